@@ -204,7 +204,8 @@ static uint32_t {base}_octant(uint32_t num, uint32_t den)
         angle = 8192u;
     }} else {{
         const uint32_t t = ((num << 16u) + (den >> 1u)) / den;
-        const uint32_t i = t >> {sh}u;
+        /* t <= 65535, so the mask changes nothing: it states the table bound for analysers */
+        const uint32_t i = (t >> {sh}u) & {(1 << design.segment_bits) - 1}u;
         const uint32_t f = t & {(1 << sh) - 1}u;
         const uint32_t lo = (uint32_t){base}_table[i];
         const uint32_t hi = (uint32_t){base}_table[i + 1u];

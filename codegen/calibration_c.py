@@ -10,6 +10,7 @@ import re
 import textwrap
 
 from . import cfmt
+from .common_c import fixed_header_name
 from .kernel import EmittedKernel
 
 KERNEL_NAME = "calibration"
@@ -37,6 +38,8 @@ def _values(design) -> dict:
         "ELLIPSE_MAX_SAMPLES": design.ellipse_max_samples,
         "OFFSET_LIMIT": 32768 << design.offset_frac_bits,
         "PIVOT_MIN": 1 << (2 * design.pivot_min_bits),
+        "CHOL_LIMIT": design.chol_limit,
+        "E_LIMIT": design.e_limit,
         "COVERAGE_NUM": design.coverage_num,
         "COVERAGE_DEN": design.coverage_den,
         "METHOD_COUNT": len(methods),
@@ -283,30 +286,10 @@ void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t
 FIT_SOURCE = """\
 #define LC_CAL_FIT_Q24 16777216LL
 #define LC_CAL_FIT_Q30 1073741824LL
-
-static uint64_t lc_cal_fit_magnitude(int64_t value)
-{
-    uint64_t result;
-    if (value < 0) {
-        result = 0U - (uint64_t)value;
-    } else {
-        result = (uint64_t)value;
-    }
-    return result;
-}
-
-/* Two's-complement reinterpretation of a uint64 that holds an exact int64 result. */
-static int64_t lc_cal_fit_to_signed(uint64_t value)
-{
-    int64_t result;
-    if (value > 0x7FFFFFFFFFFFFFFFU) {
-        const uint64_t complement = ~value;
-        result = -(int64_t)complement - 1;
-    } else {
-        result = (int64_t)value;
-    }
-    return result;
-}
+#define LC_CAL_FIT_2_61 2305843009213693952LL
+#define LC_CAL_FIT_2_62 4611686018427387904LL
+#define LC_CAL_FIT_CHOL_LIMIT @CHOL_LIMIT@LL
+#define LC_CAL_FIT_E_LIMIT @E_LIMIT@LL
 
 /* floor((value + 2^(shift-1)) / 2^shift), shift 1..62, without a signed shift. */
 static int64_t lc_cal_fit_round_shift(int64_t value, uint32_t shift)
@@ -331,15 +314,21 @@ static uint8_t lc_cal_fit_scale(int64_t value, int32_t e, int64_t *result)
             }
             *result = 0;
         } else {
-            const uint32_t limit_bit = 62U - s;
-            const uint64_t limit = 1ULL << limit_bit;
-            const uint64_t factor = 1ULL << s;
-            if (lc_cal_fit_magnitude(value) >= limit) {
+            /* s guarded doublings: |scaled| < 2^61 before each, so none overflows, and
+               one is refused exactly when |value| 2^s >= 2^62 */
+            int64_t scaled = value;
+            uint32_t i;
+            if ((scaled >= LC_CAL_FIT_2_62) || (scaled <= -LC_CAL_FIT_2_62)) {
                 ok = 0u;
-                *result = 0;
-            } else {
-                *result = value * (int64_t)factor;
             }
+            for (i = 0u; i < s; i++) {
+                if ((scaled < LC_CAL_FIT_2_61) && (scaled > -LC_CAL_FIT_2_61)) {
+                    scaled = scaled * 2;
+                } else {
+                    ok = 0u;
+                }
+            }
+            *result = (ok != 0u) ? scaled : 0;
         }
     } else {
         const int32_t negated = -e;
@@ -377,7 +366,7 @@ static uint8_t lc_cal_fit_muldiv(int64_t a, int64_t b, int64_t c, int64_t *resul
     uint64_t hi;
     uint64_t lo;
     uint8_t ok = 0u;
-    lc_cal_fit_mul128(lc_cal_fit_magnitude(a), lc_cal_fit_magnitude(b), &hi, &lo);
+    lc_cal_fit_mul128(lc_magnitude64(a), lc_magnitude64(b), &hi, &lo);
     {
         const uint64_t sum = lo + (d >> 1U);
         if (sum < lo) {
@@ -433,26 +422,16 @@ static uint64_t lc_cal_fit_isqrt(uint64_t value)
     return root;
 }
 
-/* floor(sqrt(value)) for a non-negative int64. */
+/* floor(sqrt(value)) for a non-negative int64: below 2^32, which the mask (no-op) states
+   for analysers. */
 static int64_t lc_cal_fit_sqrt(int64_t value)
 {
     int64_t result = 0;
     if (value > 0) {
-        const uint64_t root = lc_cal_fit_isqrt((uint64_t)value);
+        const uint64_t root = lc_cal_fit_isqrt((uint64_t)value) & 0xFFFFFFFFU;
         result = (int64_t)root;
     }
     return result;
-}
-
-static int32_t lc_cal_fit_bit_length(int64_t value)
-{
-    uint64_t v = (uint64_t)value;
-    int32_t bits = 0;
-    while (v != 0U) {
-        v = v >> 1U;
-        bits++;
-    }
-    return bits;
 }
 
 /* The smallest shift with every rshift_round(gain, 9 + shift) in int16, and the entries. */
@@ -463,17 +442,20 @@ static uint8_t lc_cal_fit_quantise(const int64_t gain[4], uint8_t *shift, int16_
     *shift = 0u;
     for (s = 0u; s <= 15u; s++) {
         if (found == 0u) {
+            int16_t candidate[4] = { 0 };
             uint8_t fits = 1u;
             uint32_t i;
             for (i = 0u; i < 4u; i++) {
                 const int64_t q = lc_cal_fit_round_shift(gain[i], 9u + s);
                 if ((q > 32767) || (q < -32768)) {
                     fits = 0u;
+                } else {
+                    candidate[i] = (int16_t)q;
                 }
             }
             if (fits != 0u) {
                 for (i = 0u; i < 4u; i++) {
-                    entry[i] = (int16_t)lc_cal_fit_round_shift(gain[i], 9u + s);
+                    entry[i] = candidate[i];
                 }
                 *shift = (uint8_t)s;
                 found = 1u;
@@ -504,6 +486,13 @@ static void lc_cal_fit_store(lc_cal_params_t *params, uint8_t method, uint8_t sh
     params->matrix[8] = entry[3];
     params->reserved = 0u;
     lc_cal_params_seal(params);
+}
+
+/* *sum += term modulo 2^64: exact for every state reached from init (|sum| < 2^62), and
+   defined (wrapping) for a corrupted state, which finish then refuses or fits. */
+static void lc_cal_fit_accumulate(int64_t *sum, int64_t term)
+{
+    *sum = lc_as_int64((uint64_t)*sum + (uint64_t)term);
 }
 
 /* ---- min/max --------------------------------------------------------------------- */
@@ -633,21 +622,21 @@ lc_cal_status_t lc_cal_ellipse_add(lc_cal_ellipse_t *state, const int16_t raw[3]
         const int32_t uu = u * u;
         const int32_t uv = u * v;
         const int32_t vv = v * v;
-        state->moment[0] += 1;
-        state->moment[1] += (int64_t)u;
-        state->moment[2] += (int64_t)v;
-        state->moment[3] += (int64_t)uu;
-        state->moment[4] += (int64_t)uv;
-        state->moment[5] += (int64_t)vv;
-        state->moment[6] += (int64_t)uu * (int64_t)u;
-        state->moment[7] += (int64_t)uu * (int64_t)v;
-        state->moment[8] += (int64_t)vv * (int64_t)u;
-        state->moment[9] += (int64_t)vv * (int64_t)v;
-        state->moment[10] += (int64_t)uu * (int64_t)uu;
-        state->moment[11] += (int64_t)uu * (int64_t)uv;
-        state->moment[12] += (int64_t)uu * (int64_t)vv;
-        state->moment[13] += (int64_t)uv * (int64_t)vv;
-        state->moment[14] += (int64_t)vv * (int64_t)vv;
+        lc_cal_fit_accumulate(&state->moment[0], 1);
+        lc_cal_fit_accumulate(&state->moment[1], (int64_t)u);
+        lc_cal_fit_accumulate(&state->moment[2], (int64_t)v);
+        lc_cal_fit_accumulate(&state->moment[3], (int64_t)uu);
+        lc_cal_fit_accumulate(&state->moment[4], (int64_t)uv);
+        lc_cal_fit_accumulate(&state->moment[5], (int64_t)vv);
+        lc_cal_fit_accumulate(&state->moment[6], (int64_t)uu * (int64_t)u);
+        lc_cal_fit_accumulate(&state->moment[7], (int64_t)uu * (int64_t)v);
+        lc_cal_fit_accumulate(&state->moment[8], (int64_t)vv * (int64_t)u);
+        lc_cal_fit_accumulate(&state->moment[9], (int64_t)vv * (int64_t)v);
+        lc_cal_fit_accumulate(&state->moment[10], (int64_t)uu * (int64_t)uu);
+        lc_cal_fit_accumulate(&state->moment[11], (int64_t)uu * (int64_t)uv);
+        lc_cal_fit_accumulate(&state->moment[12], (int64_t)uu * (int64_t)vv);
+        lc_cal_fit_accumulate(&state->moment[13], (int64_t)uv * (int64_t)vv);
+        lc_cal_fit_accumulate(&state->moment[14], (int64_t)vv * (int64_t)vv);
         if (raw[0] < state->min[0]) {
             state->min[0] = raw[0];
         }
@@ -721,13 +710,14 @@ static void lc_cal_fit_recentre(const int64_t moment[15], int32_t cu, int32_t cv
             for (i = 0u; i <= q; i++) {
                 acc += binomial[(5u * q) + i] * pv[q - i] * shifted[(5u * p) + i];
             }
-            centred[(5u * p) + q] = lc_cal_fit_to_signed(acc);
+            centred[(5u * p) + q] = lc_as_int64(acc);
         }
     }
 }
 
 /* Equilibrated Gram matrix of (uv, v^2, u, v, 1, u^2): gram[6a + b] = K_ab 2^-(e_a + e_b),
-   diagonal in [2^28, 2^30). */
+   diagonal in [2^28, 2^30], so |gram| <= 2^30 everywhere (Cauchy-Schwarz on the exact
+   moments); an entry beyond it (impossible for moments of real samples) is refused. */
 static lc_cal_status_t lc_cal_fit_gram(const int64_t centred[25], int64_t gram[36], int32_t expo[6])
 {
     /* Exponents (p, q) of the basis uv, v^2, u, v, 1, u^2 (u^2 = the x^2 term, fixed to 1). */
@@ -744,7 +734,7 @@ static lc_cal_status_t lc_cal_fit_gram(const int64_t centred[25], int64_t gram[3
             status = LC_CAL_ERR_DEGENERATE;
             expo[a] = 0;
         } else {
-            const int32_t bits = lc_cal_fit_bit_length(diagonal);
+            const int32_t bits = (int32_t)lc_bit_length64((uint64_t)diagonal);
             if (bits >= 29) {
                 expo[a] = (bits - 29) / 2;
             } else {
@@ -756,10 +746,30 @@ static lc_cal_status_t lc_cal_fit_gram(const int64_t centred[25], int64_t gram[3
         for (b = 0u; b < 6u; b++) {
             const uint32_t p = (uint32_t)basis_p[a] + (uint32_t)basis_p[b];
             const uint32_t q = (uint32_t)basis_q[a] + (uint32_t)basis_q[b];
-            (void)lc_cal_fit_scale(centred[(5u * p) + q], -(expo[a] + expo[b]), &gram[(6u * a) + b]);
+            int64_t g = 0;
+            if ((lc_cal_fit_scale(centred[(5u * p) + q], -(expo[a] + expo[b]), &g) == 0u)
+                || (g > LC_CAL_FIT_Q30) || (g < -LC_CAL_FIT_Q30)) {
+                status = LC_CAL_ERR_DEGENERATE;
+                g = 0;
+            }
+            gram[(6u * a) + b] = g;
         }
     }
     return status;
+}
+
+/* A Cholesky entry kept only when |value| <= 2^30 + 2^27: exact arithmetic gives <= 2^30
+   (the squares of a row sum to its diagonal, <= 2^60), and the limit keeps every sum of
+   the factorisation and the back substitution below 2^63. Beyond it: ERR_DEGENERATE. */
+static int64_t lc_cal_fit_chol_entry(int64_t value, lc_cal_status_t *status)
+{
+    int64_t result = 0;
+    if ((value <= LC_CAL_FIT_CHOL_LIMIT) && (value >= -LC_CAL_FIT_CHOL_LIMIT)) {
+        result = value;
+    } else {
+        *status = LC_CAL_ERR_DEGENERATE;
+    }
+    return result;
 }
 
 /* Cholesky factor (Q30, lower, chol[6i + j]) of the equilibrated Gram matrix; the last
@@ -783,13 +793,17 @@ static lc_cal_status_t lc_cal_fit_cholesky(const int64_t gram[36], int64_t chol[
             if ((j < 5u) && (acc < @PIVOT_MIN@LL)) {
                 status = LC_CAL_ERR_DEGENERATE;
             } else {
-                chol[(6u * j) + j] = lc_cal_fit_sqrt(acc);
+                chol[(6u * j) + j] = lc_cal_fit_chol_entry(lc_cal_fit_sqrt(acc), &status);
                 for (i = j + 1u; i < 6u; i++) {
                     int64_t num = gram[(6u * i) + j] * LC_CAL_FIT_Q30;
+                    int64_t entry = 0;
                     for (k = 0u; k < j; k++) {
                         num -= chol[(6u * i) + k] * chol[(6u * j) + k];
                     }
-                    (void)lc_cal_fit_muldiv(num, 1, chol[(6u * j) + j], &chol[(6u * i) + j]);
+                    if (lc_cal_fit_muldiv(num, 1, chol[(6u * j) + j], &entry) == 0u) {
+                        status = LC_CAL_ERR_DEGENERATE;
+                    }
+                    chol[(6u * i) + j] = lc_cal_fit_chol_entry(entry, &status);
                 }
             }
         }
@@ -831,6 +845,19 @@ static lc_cal_status_t lc_cal_fit_conic(const int64_t chol[36], const int32_t ex
     return status;
 }
 
+/* a + b when |a|, |b| < 2^62 (so the sum fits int64); otherwise 0 with the overflow flag
+   cleared. The limit is far above every sum the fit forms; it makes the proof local. */
+static int64_t lc_cal_fit_add(int64_t a, int64_t b, uint8_t *ok)
+{
+    int64_t result = 0;
+    if ((a < LC_CAL_FIT_2_62) && (a > -LC_CAL_FIT_2_62) && (b < LC_CAL_FIT_2_62) && (b > -LC_CAL_FIT_2_62)) {
+        result = a + b;
+    } else {
+        *ok = 0u;
+    }
+    return result;
+}
+
 /* Product helper for the ellipse geometry: a b / c with the overflow flag accumulated. */
 static int64_t lc_cal_fit_md(int64_t a, int64_t b, int64_t c, uint8_t *ok)
 {
@@ -857,7 +884,8 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
     if (b <= 0) {
         status = LC_CAL_ERR_NOT_ELLIPSE;
     } else if ((a >= 268435456LL) || (a <= -268435456LL) || (b >= 1073741824LL) || (c >= 1099511627776LL)
-               || (c <= -1099511627776LL) || (d >= 1099511627776LL) || (d <= -1099511627776LL)) {
+               || (c <= -1099511627776LL) || (d >= 1099511627776LL) || (d <= -1099511627776LL)
+               || (e >= LC_CAL_FIT_E_LIMIT) || (e <= -LC_CAL_FIT_E_LIMIT)) {
         status = LC_CAL_ERR_RANGE;
     } else {
         det4 = (4 * b) - lc_cal_fit_round_shift(a * a, 24u);
@@ -873,17 +901,18 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
         }
     }
     if (status == LC_CAL_OK) {
-        const int64_t u0 = lc_cal_fit_md(a, d, det4, &ok) - lc_cal_fit_md(2 * b, c, det4, &ok);
-        const int64_t v0 = lc_cal_fit_md(a, c, det4, &ok) - lc_cal_fit_md(2 * LC_CAL_FIT_Q24, d, det4, &ok);
+        const int64_t u0 = lc_cal_fit_add(lc_cal_fit_md(a, d, det4, &ok), -lc_cal_fit_md(2 * b, c, det4, &ok), &ok);
+        const int64_t v0 = lc_cal_fit_add(lc_cal_fit_md(a, c, det4, &ok),
+                                          -lc_cal_fit_md(2 * LC_CAL_FIT_Q24, d, det4, &ok), &ok);
         int64_t k = 0;
         if ((ok == 0u) || (u0 >= LC_CAL_FIT_Q30) || (u0 <= -LC_CAL_FIT_Q30) || (v0 >= LC_CAL_FIT_Q30)
             || (v0 <= -LC_CAL_FIT_Q30)) {
             status = LC_CAL_ERR_RANGE;
         } else {
             k = lc_cal_fit_md(u0, u0, 65536, &ok);
-            k += lc_cal_fit_md(lc_cal_fit_md(a, u0, LC_CAL_FIT_Q24, &ok), v0, 65536, &ok);
-            k += lc_cal_fit_md(lc_cal_fit_md(b, v0, LC_CAL_FIT_Q24, &ok), v0, 65536, &ok);
-            k -= e * 256;
+            k = lc_cal_fit_add(k, lc_cal_fit_md(lc_cal_fit_md(a, u0, LC_CAL_FIT_Q24, &ok), v0, 65536, &ok), &ok);
+            k = lc_cal_fit_add(k, lc_cal_fit_md(lc_cal_fit_md(b, v0, LC_CAL_FIT_Q24, &ok), v0, 65536, &ok), &ok);
+            k = lc_cal_fit_add(k, -(e * 256), &ok);
             if (k <= 0) {
                 status = LC_CAL_ERR_NOT_ELLIPSE;
             } else if ((ok == 0u) || (k >= 70368744177664LL)) {
@@ -940,14 +969,20 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
                         }
                     }
                     if (status == LC_CAL_OK) {
-                        int32_t offset[3] = { 0 };
                         const int64_t ox = ((((int64_t)origin[0] + (int64_t)box[4]) * 256)
                                             + lc_cal_fit_round_shift(u0, 8u));
                         const int64_t oy = ((((int64_t)origin[1] + (int64_t)box[5]) * 256)
                                             + lc_cal_fit_round_shift(v0, 8u));
-                        offset[0] = (int32_t)ox;
-                        offset[1] = (int32_t)oy;
-                        lc_cal_fit_store(params, LC_CAL_METHOD_ELLIPSE, shift, offset, entry);
+                        /* |ox|, |oy| < 2^24 for a centre within the box (|u0| < 2^30); the test
+                           states the int32 range the conversion needs */
+                        if ((ox > INT32_MAX) || (ox < INT32_MIN) || (oy > INT32_MAX) || (oy < INT32_MIN)) {
+                            status = LC_CAL_ERR_RANGE;
+                        } else {
+                            int32_t offset[3] = { 0 };
+                            offset[0] = (int32_t)ox;
+                            offset[1] = (int32_t)oy;
+                            lc_cal_fit_store(params, LC_CAL_METHOD_ELLIPSE, shift, offset, entry);
+                        }
                     }
                 }
             }
@@ -1003,7 +1038,7 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     correct = cfmt.source(spec_name, f"{base}: parameter struct and correction; see {header_name}.",
                           [f'"{header_name}"'], _render(CORRECT_SOURCE, prefix, values))
     fit = cfmt.source(spec_name, f"{base}: on-device min/max and ellipse calibration; see {header_name}.",
-                      [f'"{header_name}"'], _render(FIT_SOURCE, prefix, values))
+                      [f'"{header_name}"', f'"{fixed_header_name(prefix)}"'], _render(FIT_SOURCE, prefix, values))
     params_type = f"{base}_params_t"
     cdef = [
         f"typedef struct {{ uint16_t version; uint8_t shift; uint8_t method; int32_t offset[3]; "

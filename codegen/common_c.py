@@ -86,30 +86,9 @@ def geometry_primitives(p: str) -> str:
     """Magnitudes, bit lengths and a rounded integer square root (atan2 and heading).
     Their Python models are in design/heading.py (sqrt_round, bit_length)."""
     return f"""
-/* |v| as uint32_t, for every v: INT32_MIN gives 2^31 (unsigned negation, no overflow). */
-static inline uint32_t {p}_magnitude32(int32_t v)
-{{
-    uint32_t m;
-    if (v < 0) {{
-        m = 0u - (uint32_t)v;
-    }} else {{
-        m = (uint32_t)v;
-    }}
-    return m;
-}}
-
-/* |v| as uint64_t, for every v: INT64_MIN gives 2^63. */
-static inline uint64_t {p}_magnitude64(int64_t v)
-{{
-    uint64_t m;
-    if (v < 0) {{
-        m = 0ULL - (uint64_t)v;
-    }} else {{
-        m = (uint64_t)v;
-    }}
-    return m;
-}}
-
+{_magnitude(p, 32)}
+{_magnitude(p, 64)}
+{_as_int64(p)}
 /* Significant bits of v: 0 for v = 0, else floor(log2(v)) + 1 (1..32). Binary search. */
 static inline uint32_t {p}_bit_length32(uint32_t v)
 {{
@@ -176,5 +155,41 @@ static inline uint32_t {p}_sqrt_round32(uint32_t v)
         root = root + 1u;
     }}
     return root;
+}}
+"""
+
+
+def _magnitude(p: str, bits: int) -> str:
+    u, i = f"uint{bits}_t", f"int{bits}_t"
+    zero = "0u" if bits == 32 else "0ULL"
+    return f"""\
+/* |v| as {u}, for every v: INT{bits}_MIN gives 2^{bits - 1} (unsigned negation, no overflow). */
+static inline {u} {p}_magnitude{bits}({i} v)
+{{
+    {u} m;
+    if (v < 0) {{
+        m = {zero} - ({u})v;
+    }} else {{
+        m = ({u})v;
+    }}
+    return m;
+}}
+"""
+
+
+def _as_int64(p: str) -> str:
+    return f"""\
+/* The int64_t whose two's-complement bits are v, for every v: no out-of-range conversion
+   (implementation-defined, C99 6.3.1.3); compilers emit no instruction for it. */
+static inline int64_t {p}_as_int64(uint64_t v)
+{{
+    int64_t r;
+    if (v > 0x7FFFFFFFFFFFFFFFULL) {{
+        const uint64_t complement = ~v;
+        r = -(int64_t)complement - 1;
+    }} else {{
+        r = (int64_t)v;
+    }}
+    return r;
 }}
 """

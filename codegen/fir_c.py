@@ -446,6 +446,8 @@ Coefficient words: (low, high) halves, as int32_t.""")
     pair_word_needed = _uses_word(plan.pair_items)
     out_fn = f"{name}_output"
 
+    always = f"{c.api.base}_ALWAYS_INLINE".upper()
+
     def acc_fn(fn, items, params, pointer, word_needed):
         body = [f"int32_t acc = {acc0};"]
         if word_needed:
@@ -453,7 +455,7 @@ Coefficient words: (low, high) halves, as int32_t.""")
         body.append("")
         body += _statements(items)
         body.append("return acc;")
-        return (f"/* {pointer} */\nstatic inline int32_t {fn}({params})\n{{\n"
+        return (f"/* {pointer} */\nstatic inline {always} int32_t {fn}({params})\n{{\n"
                 + cfmt.indent("\n".join(body)) + "\n}\n")
 
     # Parameters only for what a function reads: the window pointer if it loads a word,
@@ -470,13 +472,23 @@ Coefficient words: (low, high) halves, as int32_t.""")
     word_fn = f"""\
 /* The word (pair[0], pair[1]), pair[0] in the low half, composed from the two int16
    values: defined on any core and byte order, no pointer cast (MISRA 11.3) or memcpy
-   (21.15). GCC merges the two loads into one LDR; Clang 14 keeps two LDRH. */
-static inline int32_t {name}_word(const int16_t *pair)
+   (21.15), and the bits read back as int32_t by two's complement, not by an out-of-range
+   conversion (implementation-defined, C99 6.3.1.3), written out here: a shared helper in
+   the fixed-point header is not inlined by GCC -Os into this always-inlined one. GCC
+   merges it all into one LDR; Clang 14 keeps two LDRH and an ORR. */
+static inline {always} int32_t {name}_word(const int16_t *pair)
 {{
     const uint32_t lo = (uint32_t)(uint16_t)pair[0];
     const uint32_t hi = (uint32_t)(uint16_t)pair[1];
     const uint32_t word = lo | (hi << 16u);
-    return (int32_t)word;
+    int32_t value;
+    if (word > 0x7FFFFFFFu) {{
+        const uint32_t complement = ~word;
+        value = -(int32_t)complement - 1;
+    }} else {{
+        value = (int32_t)word;
+    }}
+    return value;
 }}
 """
     output_fn = f"""\
@@ -520,6 +532,15 @@ static inline int16_t {out_fn}(int32_t acc)
     return f"""
 {doc}
 {defines}
+
+/* GCC/Clang (MISRA C:2012 Rule 1.2 advisory, as {noinline}): always inline the word and
+   accumulation helpers. Their source is larger than what they compile to (a word is one
+   LDR), and GCC's early size estimate would otherwise keep them out of line. */
+#if defined(__GNUC__)
+#define {always} __attribute__((always_inline))
+#else
+#define {always}
+#endif
 
 {word_fn if (odd_word_needed or even_word_needed or pair_word_needed) else ""}
 {output_fn}
@@ -567,6 +588,9 @@ static {noinline} void {name}_block({api.state_type} *state, const int16_t *in, 
         }} else {{
             s = head - 1u;
         }}
+        /* ACSL for Frama-C/Eva (proof/run.py): analyse each window start on its own, since
+           the pair bounds below relate s, k, i and count */
+        /*@ split s; */
         if (((s & 1u) == 0u) || ((i + 1u) == count)) {{
             out[i] = {name}_sample(state, in[i]);
             i += 1u;

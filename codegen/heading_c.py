@@ -106,30 +106,19 @@ typedef struct {{
     decl_offset = design.declination_offset
     true_line = (f"out->true_heading = (uint16_t)(((uint32_t)angle + {decl_offset}u) & 0xFFFFu);"
                  if decl_offset else "out->true_heading = angle;")
+    normalise_stages = _normalise_stages()
     source_body = f"""\
 /*
- * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15].
- * A left shift written as a multiplication: exact, and no shift of a signed value.
+ * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15]:
+ * a binary search of scalings by 2^s (s = 8, 4, 2, 1), each taken when every
+ * |v_i| < 2^(15 - s), so the scaled components stay within +-2^15 and every product of
+ * two normalised values fits int32_t.
+ * The bounds are the comparisons themselves, which static analysers can follow.
+ * Left shifts written as multiplications: exact, and no shift of a signed value.
  */
 static void {base}_normalise(int32_t v[3])
 {{
-    uint32_t big = {prefix}_magnitude32(v[0]);
-    uint32_t bits;
-    if ({prefix}_magnitude32(v[1]) > big) {{
-        big = {prefix}_magnitude32(v[1]);
-    }}
-    if ({prefix}_magnitude32(v[2]) > big) {{
-        big = {prefix}_magnitude32(v[2]);
-    }}
-    bits = {prefix}_bit_length32(big);
-    if (bits < 15u) {{
-        const uint32_t scale = 1u << (15u - bits);
-        const int32_t factor = (int32_t)scale;
-        v[0] = v[0] * factor;
-        v[1] = v[1] * factor;
-        v[2] = v[2] * factor;
-    }}
-}}
+{normalise_stages}}}
 
 /* A binary angle in [-90, 90] deg (from atan2 with x >= 0) as int16_t. */
 static int16_t {base}_signed(uint16_t angle)
@@ -175,6 +164,9 @@ static uint16_t {base}_atan2_64(int64_t y, int64_t x)
         my = my >> shift;
         mx = mx >> shift;
     }}
+    /* both < 2^16 now: the masks change nothing and state the bound for analysers */
+    my = my & 0xFFFFu;
+    mx = mx & 0xFFFFu;
     ys = (int32_t)my;
     xs = (int32_t)mx;
     if (y < 0) {{
@@ -329,3 +321,14 @@ def _decl_entry(decl) -> dict:
         out[key] = float(cfmt.number(value)) if isinstance(value, float) else value
     return out
 
+
+
+def _normalise_stages() -> str:
+    """The doubling stages of <base>_normalise: shifts 8, 4, 2, 1 (a binary search to 2^15)."""
+    stages = []
+    for shift in (8, 4, 2, 1):
+        limit = 1 << (15 - shift)
+        test = " &&\n        ".join(f"(v[{i}] < {limit}) && (v[{i}] > -{limit})" for i in range(3))
+        scale = "\n".join(f"        v[{i}] = v[{i}] * {1 << shift};" for i in range(3))
+        stages.append(f"    if ({test}) {{\n{scale}\n    }}\n")
+    return "".join(stages)

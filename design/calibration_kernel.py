@@ -102,6 +102,10 @@ B_LIMIT = 64 << COEF_Q
 LIN_LIMIT = 1 << 40                # |C|, |D| < 2^24 counts
 CENTRE_LIMIT = 1 << 30             # |centre - box centre| < 2^14 counts
 K_LIMIT = 1 << 46                  # k < 2^30 counts^2
+E_LIMIT = 1 << 54                  # |E| < 2^46 counts^2 (so E 2^8 fits with room)
+GRAM_LIMIT = 1 << 30               # |equilibrated Gram entry| (Cauchy-Schwarz)
+CHOL_LIMIT = (1 << 30) + (1 << 27) # |Cholesky entry| (exact: <= 2^30)
+SUM_OPERAND_LIMIT = 1 << 62        # checked sums of the geometry: |operands| < 2^62
 COVERAGE_NUM, COVERAGE_DEN = 8, 10  # observed extent >= 0.8 x fitted half-extent, all 4 sides
 INT64_MAX = 2**63 - 1
 
@@ -349,6 +353,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
         L = _bitlen(K[a][a])
         e.append((L - 29) // 2)                       # floor
     Kh = [[scale_pow2(K[a][b], -(e[a] + e[b])) for b in range(size)] for a in range(size)]
+    if any(g is None or abs(g) > GRAM_LIMIT for row in Kh for g in row):     # the C's checked entries
+        return "ERR_DEGENERATE", None
     tr["e"], tr["K_hat"] = list(e), [row[:] for row in Kh]
     one = 1 << GRAM_Q
     Lm = [[0] * size for _ in range(size)]
@@ -364,6 +370,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
         if acc < 0:
             acc = 0
         Lm[j][j] = isqrt(acc)
+        if Lm[j][j] > CHOL_LIMIT:
+            return "ERR_DEGENERATE", None
         pivots.append(Lm[j][j])
         if j == size - 1:
             break
@@ -373,6 +381,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
                 num -= Lm[i][k] * Lm[j][k]
             _check64(num, "cholesky column")
             Lm[i][j] = muldiv(num, 1, Lm[j][j])
+            if Lm[i][j] is None or abs(Lm[i][j]) > CHOL_LIMIT:
+                return "ERR_DEGENERATE", None
     tr["pivots"] = pivots
     y = [0] * (size - 1)
     last = size - 1
@@ -397,7 +407,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     tr["conic_q"] = list(coef)
     if B <= 0:
         return "ERR_NOT_ELLIPSE", None
-    if abs(A) >= A_LIMIT or B >= B_LIMIT or abs(C) >= LIN_LIMIT or abs(D) >= LIN_LIMIT:
+    if (abs(A) >= A_LIMIT or B >= B_LIMIT or abs(C) >= LIN_LIMIT or abs(D) >= LIN_LIMIT
+            or abs(E) >= E_LIMIT):
         return "ERR_RANGE", None
     q1 = 1 << COEF_Q
     det4 = 4 * B - rshift_round(A * A, COEF_Q)                 # 4B - A^2 = 4 det Q, Q24
@@ -415,12 +426,20 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
             return 0
         return r
 
-    u0 = md(A, D, det4) - md(2 * B, C, det4)                   # centre - box centre, Q16 counts
-    v0 = md(A, C, det4) - md(2 * q1, D, det4)
+    def add(a, b):                                              # the C's checked sum
+        if abs(a) >= SUM_OPERAND_LIMIT or abs(b) >= SUM_OPERAND_LIMIT:
+            ok[0] = False
+            return 0
+        return a + b
+
+    u0 = add(md(A, D, det4), -md(2 * B, C, det4))              # centre - box centre, Q16 counts
+    v0 = add(md(A, C, det4), -md(2 * q1, D, det4))
     if not ok[0] or abs(u0) >= CENTRE_LIMIT or abs(v0) >= CENTRE_LIMIT:
         return "ERR_RANGE", None
-    k = (md(u0, u0, 1 << LIN_Q) + md(md(A, u0, q1), v0, 1 << LIN_Q)
-         + md(md(B, v0, q1), v0, 1 << LIN_Q) - (E << (LIN_Q - CONST_Q)))      # Q16 counts^2
+    k = md(u0, u0, 1 << LIN_Q)                                 # Q16 counts^2
+    k = add(k, md(md(A, u0, q1), v0, 1 << LIN_Q))
+    k = add(k, md(md(B, v0, q1), v0, 1 << LIN_Q))
+    k = add(k, -(E << (LIN_Q - CONST_Q)))
     tr["centre_q16"], tr["k_q16"] = (u0, v0), k
     if k <= 0:
         return "ERR_NOT_ELLIPSE", None
@@ -457,6 +476,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     m00, m01, m11, mzz = q
     offset = ((st.reference[0] + cu) * 256 + rshift_round(u0, LIN_Q - OFFSET_FRAC_BITS),
               (st.reference[1] + cv) * 256 + rshift_round(v0, LIN_Q - OFFSET_FRAC_BITS), 0)
+    if any(not -(2**31) <= o < 2**31 for o in offset):          # the C checks before converting
+        return "ERR_RANGE", None
     return "OK", CalParams(shift=shift, method=METHOD_CODES["ellipse"], offset=offset,
                            matrix=(m00, m01, 0, m01, m11, 0, 0, 0, mzz))
 
@@ -479,6 +500,8 @@ class CalibrationKernelDesign:
     ellipse_span: int = ELLIPSE_SPAN
     ellipse_max_samples: int = ELLIPSE_MAX_SAMPLES
     pivot_min_bits: int = PIVOT_MIN_BITS
+    chol_limit: int = CHOL_LIMIT
+    e_limit: int = E_LIMIT
     coverage_num: int = COVERAGE_NUM
     coverage_den: int = COVERAGE_DEN
 
@@ -502,10 +525,14 @@ class CalibrationKernelDesign:
             "ellipse_moments": f"|sum| <= {self.ellipse_max_samples} * {self.ellipse_span}^4 = {mom} < 2^62 (int64)",
             "recentred_moments": "centred on the integer box centre: |u - c| <= span, same bound; "
                                  "the binomial shift is evaluated modulo 2^64 and is exact",
-            "gram_scaling": "equilibrated by 2^-(e_a + e_b): diagonal in [2^28, 2^30), off-diagonal "
-                            "|K_ab| <= sqrt(K_aa K_bb) < 2^30 (Cauchy-Schwarz)",
-            "cholesky": "Q30: |L_ij| <= sqrt(K_ii) < 2^30, products < 2^60, sums of 6 < 2^63",
-            "back_substitution": "y in Q26 with |y| < 16 (else ERR_DEGENERATE): |L y| < 2^60",
+            "gram_scaling": "equilibrated by 2^-(e_a + e_b): diagonal in [2^28, 2^30], off-diagonal "
+                            "|K_ab| <= sqrt(K_aa K_bb) <= 2^30 (Cauchy-Schwarz); checked (ERR_DEGENERATE)",
+            "cholesky": "Q30: |L_ij| <= sqrt(K_ii) <= 2^30, checked against 2^30 + 2^27 (ERR_DEGENERATE): "
+                        "2^60 + 5 (2^30 + 2^27)^2 < 2^63",
+            "back_substitution": "y in Q26 with |y| < 16 (else ERR_DEGENERATE): |L y| < 1.13 * 2^60, "
+                                 "2^56 + 4 of them < 2^63",
+            "geometry": "|E| < 2^54 (else ERR_RANGE); sums of the centre and k checked (operands < 2^62); "
+                        "the offset checked against int32 before conversion",
         }
 
 

@@ -10,7 +10,8 @@
    with any (even unchecked) image is free of UB and equals a 64-bit C reference of the
    header's formula (shift modulo 16); after lc_cal_params_seal the check is OK exactly
    when the documented ranges hold; minmax/ellipse finish return a documented status,
-   write *params only on OK, and what they write passes lc_cal_params_check. */
+   write *params only on OK, and what they write passes lc_cal_params_check; the same
+   for fit states whose bytes are the input's last ones (corrupted RAM). */
 #include "fuzz_common.h"
 #include "lc_cal.h"
 
@@ -116,5 +117,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     memset(&out_params, 0, sizeof out_params);
     check_finish(lc_cal_ellipse_finish(&el, radius, &out_params), &out_params, "ellipse_finish");
+
+    /* corrupted fit states: the input's last bytes as the state images (zero-padded),
+       then one add and finish: defined behaviour, a documented status */
+    {
+        uint8_t image[sizeof(lc_cal_ellipse_t)];
+        const size_t take = size < sizeof image ? size : sizeof image;
+        lc_cal_ellipse_t *bad_el;
+        lc_cal_minmax_t *bad_mm;
+        memset(image, 0, sizeof image);
+        memcpy(image, data + (size - take), take);
+        bad_el = (lc_cal_ellipse_t *)fz_dup(image, sizeof(lc_cal_ellipse_t));
+        bad_mm = (lc_cal_minmax_t *)fz_dup(image, sizeof(lc_cal_minmax_t));
+        st = lc_cal_ellipse_add(bad_el, raw);
+        FUZZ_CHECK(st == LC_CAL_OK || st == LC_CAL_ERR_RANGE, "corrupted ellipse_add status %u", st);
+        memset(&out_params, 0, sizeof out_params);
+        check_finish(lc_cal_ellipse_finish(bad_el, radius, &out_params), &out_params, "corrupted ellipse_finish");
+        lc_cal_minmax_add(bad_mm, raw);
+        memset(&out_params, 0, sizeof out_params);
+        check_finish(lc_cal_minmax_finish(bad_mm, axes, radius, &out_params), &out_params, "corrupted minmax_finish");
+        free(bad_el);
+        free(bad_mm);
+    }
     return 0;
 }

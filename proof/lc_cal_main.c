@@ -1,23 +1,8 @@
 /* Eva driver for lc_cal (lc_cal.c): every struct content (the header states the
    correction is overflow-free for any content) and every int16 raw triple. */
 #include "__fc_builtin.h"
+#include "any_params.h"
 #include "lc_cal.h"
-
-static void any_params(lc_cal_params_t *p)
-{
-    uint32_t i;
-    p->version = Frama_C_unsigned_short_interval(0u, 65535u);
-    p->shift = Frama_C_unsigned_char_interval(0u, 255u);
-    p->method = Frama_C_unsigned_char_interval(0u, 255u);
-    for (i = 0u; i < 3u; i++) {
-        p->offset[i] = Frama_C_int_interval(-2147483647 - 1, 2147483647);
-    }
-    for (i = 0u; i < 9u; i++) {
-        p->matrix[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-    p->reserved = Frama_C_unsigned_short_interval(0u, 65535u);
-    p->checksum = Frama_C_unsigned_int_interval(0u, 4294967295u);
-}
 
 int main(void)
 {

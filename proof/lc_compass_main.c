@@ -1,24 +1,19 @@
-/* Eva driver for lc_compass: init, a bounded run of steps with arbitrary int16 sensor
-   triples and arbitrary calibration parameters, then one lc_compass_process call. */
+/* Eva driver for lc_compass: init, a run of steps (bounded: RUN; unbounded: any number)
+   with arbitrary int16 sensor triples and arbitrary calibration parameters, one
+   lc_compass_process call, then one step from a state whose every byte is arbitrary. */
 #include "__fc_builtin.h"
+#include "any_params.h"
 #include "lc_compass.h"
 
 #define RUN 20u
 
-static void any_params(lc_cal_params_t *p)
+static void any_samples(int16_t mag[6], int16_t acc[6])
 {
     uint32_t i;
-    p->version = Frama_C_unsigned_short_interval(0u, 65535u);
-    p->shift = Frama_C_unsigned_char_interval(0u, 255u);
-    p->method = Frama_C_unsigned_char_interval(0u, 255u);
-    for (i = 0u; i < 3u; i++) {
-        p->offset[i] = Frama_C_int_interval(-2147483647 - 1, 2147483647);
+    for (i = 0u; i < 6u; i++) {
+        mag[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
+        acc[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
     }
-    for (i = 0u; i < 9u; i++) {
-        p->matrix[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-    p->reserved = Frama_C_unsigned_short_interval(0u, 65535u);
-    p->checksum = Frama_C_unsigned_int_interval(0u, 4294967295u);
 }
 
 int main(void)
@@ -28,19 +23,27 @@ int main(void)
     lc_compass_output_t out[2];
     int16_t mag[6];
     int16_t acc[6];
+#if !defined(LC_PROOF_UNBOUNDED)
     uint32_t k;
-    uint32_t i;
+#endif
     uint32_t n;
     any_params(&cal);
     lc_compass_init(&st);
+#if defined(LC_PROOF_UNBOUNDED)
+    /* any number of steps: Eva widens the state (loop invariant) */
+    while (Frama_C_interval(0, 1) != 0) {
+#else
     for (k = 0u; k < RUN; k++) {
-        for (i = 0u; i < 6u; i++) {
-            mag[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-            acc[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-        }
+#endif
+        any_samples(mag, acc);
         (void)lc_compass_step(&st, &cal, mag, acc, &out[0]);
     }
+    any_samples(mag, acc);
     n = Frama_C_unsigned_int_interval(0u, 2u);
     lc_compass_process(&st, &cal, mag, acc, out, n);
+    /* a state no run from init reaches (every byte arbitrary: corrupted RAM) */
+    Frama_C_make_unknown((char *)&st, sizeof st);
+    any_samples(mag, acc);
+    (void)lc_compass_step(&st, &cal, mag, acc, &out[0]);
     return 0;
 }

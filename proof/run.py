@@ -1,15 +1,18 @@
 #!/usr/bin/env python3
-"""Run the Frama-C/Eva drivers of proof/ and print kernel -> alarms, time.
+"""Run the Frama-C/Eva analyses of proof/ and print kernel -> alarms, coverage, time.
 
-    python3 proof/run.py                 # every kernel
+    python3 proof/run.py                 # every kernel, bounded runs
+    python3 proof/run.py --unbounded     # every kernel, runs of any length
     python3 proof/run.py lc_fir lc_iir   # a subset
     python3 proof/run.py --proven        # exactly the PROVEN kernels
 
-Each driver proof/<kernel>_main.c feeds the kernel every input of its documented range
-(Frama_C_*_interval of __fc_builtin.h); the filter drivers reach their states through
-init and a run of steps with arbitrary int16 inputs.  Mode "bounded" (default) runs 4*N
-steps (N = window/taps/state words); mode "unbounded" (-DLC_PROOF_UNBOUNDED) runs any
-number of steps, Eva closing the loop by widening.
+Each driver in proof/ feeds a kernel every input of its documented range
+(Frama_C_*_interval of __fc_builtin.h).  The filters share proof/filter_main.c: init,
+a run of steps with arbitrary int16 inputs (mode "bounded", the default: a fixed number
+of steps, 2-4 times the window; mode "unbounded", -DLC_PROOF_UNBOUNDED: any number of
+steps, Eva closing the loop by widening), a block call, then the same calls on a state
+whose every byte is arbitrary (Frama_C_make_unknown: corrupted RAM).  lc_fir_dsp is the
+Cortex-M4 path of lc_fir.c with the ACLE intrinsics modelled in proof/acle/arm_acle.h.
 
 Counted as a failure of a kernel: any Eva alarm (signed overflow, out-of-bounds access,
 division by zero, invalid shift, signed downcast, uninitialised read, ...), any logical
@@ -34,47 +37,50 @@ PROOF = REPO / "proof"
 INCLUDE = REPO / "libcompass" / "include"
 SRC = REPO / "libcompass" / "src"
 
-# kernel -> the libcompass sources its driver links (driver proof/<kernel>_main.c)
-KERNELS: dict[str, list[str]] = {
-    "lc_fir": ["lc_fir.c"],
-    "lc_iir": ["lc_iir.c"],
-    "lc_limit": ["lc_limit.c"],
-    "lc_median": ["lc_median.c"],
-    "lc_mean": ["lc_mean.c"],
-    "lc_median_average": ["lc_median_average.c"],
-    "lc_moving_average": ["lc_moving_average.c"],
-    "lc_atan2": ["lc_atan2.c"],
-    "lc_heading": ["lc_heading.c", "lc_atan2.c"],
-    "lc_cal": ["lc_cal.c"],
-    "lc_cal_fit": ["lc_cal_fit.c", "lc_cal.c"],
-    "lc_compass": ["lc_compass.c", "lc_median_average.c", "lc_cal.c", "lc_heading.c", "lc_atan2.c"],
+@dataclass(frozen=True)
+class Kernel:
+    """What one analysis links: libcompass sources, its driver in proof/, and the
+    preprocessor arguments that select the kernel (generic filter driver) or a code path."""
+
+    sources: tuple
+    driver: str
+    cpp: tuple = ()
+    precision: int = 3
+
+
+def _filter(name: str, run: str, cpp: tuple = (), precision: int = 3) -> Kernel:
+    """A filter through proof/filter_main.c: RUN steps from init in bounded mode."""
+    return Kernel((f"{name}.c",), "filter_main.c",
+                  (f"-DLC_PROOF_KERNEL={name}", f"-DLC_PROOF_RUN={run}", f"-include {name}.h", *cpp), precision)
+
+
+KERNELS: dict[str, Kernel] = {
+    "lc_fir": _filter("lc_fir", "2u*LC_FIR_TAPS"),
+    # the Cortex-M4 path of lc_fir.c, its ACLE intrinsics modelled in proof/acle/arm_acle.h
+    "lc_fir_dsp": _filter("lc_fir", "2u*LC_FIR_TAPS", ("-D__ARM_FEATURE_DSP=1", f"-I{PROOF / 'acle'}"), 5),
+    "lc_iir": _filter("lc_iir", "4u*LC_IIR_STATE_WORDS"),
+    "lc_limit": _filter("lc_limit", "20u"),
+    "lc_median": _filter("lc_median", "4u*LC_MEDIAN_N"),
+    "lc_mean": _filter("lc_mean", "4u*LC_MEAN_N"),
+    "lc_median_average": _filter("lc_median_average", "4u*LC_MEDIAN_AVERAGE_N"),
+    "lc_moving_average": _filter("lc_moving_average", "4u*LC_MOVING_AVERAGE_N"),
+    "lc_atan2": Kernel(("lc_atan2.c",), "lc_atan2_main.c"),
+    "lc_heading": Kernel(("lc_heading.c", "lc_atan2.c"), "lc_heading_main.c"),
+    "lc_cal": Kernel(("lc_cal.c",), "lc_cal_main.c"),
+    "lc_cal_fit": Kernel(("lc_cal_fit.c", "lc_cal.c"), "lc_cal_fit_main.c"),
+    "lc_compass": Kernel(("lc_compass.c", "lc_median_average.c", "lc_cal.c", "lc_heading.c", "lc_atan2.c"),
+                         "lc_compass_main.c"),
 }
 
-# Kernels that reach zero alarms (bounded mode); tests/test_proof.py asserts exactly these.
-PROVEN = [
-    "lc_fir",
-    "lc_iir",
-    "lc_limit",
-    "lc_median",
-    "lc_mean",
-    "lc_median_average",
-    "lc_moving_average",
-    "lc_cal",
-]
-
-# Kernels whose drivers also reach zero alarms for runs of any length.
-PROVEN_UNBOUNDED = [
-    "lc_fir",
-    "lc_iir",
-    "lc_limit",
-    "lc_median",
-]
+# Every kernel reaches zero alarms, for bounded runs and for runs of any length;
+# tests/test_proof.py asserts exactly these lists.
+PROVEN = list(KERNELS)
+PROVEN_UNBOUNDED = list(KERNELS)
 
 # ILP32 like Cortex-M (int 32 bits, long 32 bits); gcc_x86_32 accepts GCC extensions.
 MACHDEP = "gcc_x86_32"
 EVA_OPTIONS = [
     "-eva",
-    "-eva-precision", "3",
     "-eva-widening-delay", "60",   # let small state sets (ring heads) stabilise before widening
     "-eva-ilevel", "64",
     "-warn-signed-downcast",       # also flag out-of-range conversions to signed types
@@ -85,6 +91,7 @@ ALARMS_RE = re.compile(r"^\s*(\d+) alarms? generated by the analysis", re.M)
 ALARM_RE = re.compile(r"^\[eva:alarm\] (?P<loc>\S+):(?P<line>\d+): Warning: *\n\s*(?P<msg>[^\n]*)", re.M)
 PROPS_RE = re.compile(r"^\s*(?P<kind>Assertions|Preconditions|Postconditions|Invariants)\s+"
                       r"(?P<valid>\d+) valid\s+(?P<unknown>\d+) unknown\s+(?P<invalid>\d+) invalid", re.M)
+COVERAGE_RE = re.compile(r"(\d+) statements reached \(out of (\d+)\)")
 BAD_RE = re.compile(r"NON TERMINATING|degeneration|\[kernel\] User Error|\[kernel\] Plug-in .* aborted")
 
 
@@ -96,6 +103,7 @@ class Result:
     returncode: int
     alarms: int | None            # None: no summary found
     unproven: int = 0             # unknown + invalid logical properties
+    coverage: str = "?"           # statements reached in the analysed functions
     details: list = field(default_factory=list)
     problems: list = field(default_factory=list)
     argv: list = field(default_factory=list)
@@ -112,10 +120,12 @@ def frama_c() -> str | None:
 
 
 def argv_for(kernel: str, mode: str, exe: str = "frama-c") -> list[str]:
-    defines = "-DLC_PROOF_UNBOUNDED" if mode == "unbounded" else ""
-    cpp = f"-I{INCLUDE} {defines}".strip()
-    srcs = [str(SRC / s) for s in KERNELS[kernel]]
-    return [exe, *EVA_OPTIONS, f"-cpp-extra-args={cpp}", *srcs, str(PROOF / f"{kernel}_main.c")]
+    k = KERNELS[kernel]
+    defines = ("-DLC_PROOF_UNBOUNDED",) if mode == "unbounded" else ()
+    cpp = " ".join([f"-I{INCLUDE}", *k.cpp, *defines])
+    srcs = [str(SRC / s) for s in k.sources]
+    return [exe, *EVA_OPTIONS, "-eva-precision", str(k.precision), f"-cpp-extra-args={cpp}", *srcs,
+            str(PROOF / k.driver)]
 
 
 def run_kernel(kernel: str, mode: str = "bounded", exe: str | None = None, timeout: float = 600) -> Result:
@@ -136,6 +146,9 @@ def run_kernel(kernel: str, mode: str = "bounded", exe: str | None = None, timeo
         res.details.append(f"{loc}:{a['line']}: {a['msg'].strip()}")
     for p in PROPS_RE.finditer(out):
         res.unproven += int(p["unknown"]) + int(p["invalid"])
+    cov = COVERAGE_RE.search(out)
+    if cov:
+        res.coverage = f"{cov.group(1)}/{cov.group(2)}"
     res.problems = sorted(set(b.group(0) for b in BAD_RE.finditer(out)))
     if rc != 0:
         res.problems.append(f"frama-c exit status {rc}")
@@ -171,15 +184,15 @@ def main(argv=None) -> int:
         print("frama-c not found (Debian: apt-get install frama-c-base)", file=sys.stderr)
         return 2
 
-    print(f"frama-c {' '.join(EVA_OPTIONS)}  [mode {mode}]")
-    print(f"{'kernel':<20} {'alarms':>6} {'unproven':>8} {'time':>8}  status")
+    print(f"frama-c {' '.join(EVA_OPTIONS)} -eva-precision <per kernel>  [mode {mode}]")
+    print(f"{'kernel':<20} {'alarms':>6} {'unproven':>8} {'reached':>9} {'time':>8}  status")
     failed = []
     for k in kernels:
         r = run_kernel(k, mode, exe)
         alarms = "?" if r.alarms is None else str(r.alarms)
         status = "clean" if r.clean else "ALARMS"
         tag = " (PROVEN)" if k in proven else ""
-        print(f"{k:<20} {alarms:>6} {r.unproven:>8} {r.seconds:>7.1f}s  {status}{tag}")
+        print(f"{k:<20} {alarms:>6} {r.unproven:>8} {r.coverage:>9} {r.seconds:>7.1f}s  {status}{tag}")
         if args.verbose or (k in proven and not r.clean):
             for d in r.details:
                 print(f"    {d}")

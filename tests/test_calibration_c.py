@@ -26,9 +26,9 @@ from calibration_synth import (THESIS_ELLIPSES, heading_error_deg, level_field, 
 from compassgen.bindings.api import cal_params_struct
 from compassgen.design.calibration import CalibrationError, fit_ellipse, fit_minmax
 from compassgen.design.calibration_kernel import (ELLIPSE_MAX_SAMPLES, ELLIPSE_SPAN, STATUS, CalParams,
-                                                  correct_model, correction_error_bound, ellipse_accumulate,
-                                                  ellipse_finish_model, identity_params, minmax_finish_model,
-                                                  quantize)
+                                                  EllipseState, ModelError, correct_model, correction_error_bound,
+                                                  ellipse_accumulate, ellipse_finish_model, identity_params,
+                                                  minmax_finish_model, quantize)
 
 INT16 = st.integers(-32768, 32767)
 NAMES = sorted(THESIS_ELLIPSES)
@@ -330,6 +330,69 @@ def test_ellipse_worst_case_sums_stay_exact(cal):
     assert adds[-1] == STATUS["ERR_RANGE"] and adds.count(STATUS["OK"]) == ELLIPSE_MAX_SAMPLES
     assert list(state.moment) == model_state.moments
     assert status == STATUS[ellipse_finish_model(model_state, 8192)[0]]
+
+
+def _wrap64(v: int) -> int:
+    return (v + 2**63) % 2**64 - 2**63
+
+
+def test_ellipse_add_wraps_a_corrupted_state(cal):
+    """A state no run from init can reach (sums at INT64_MAX / INT64_MIN): add is still
+    defined and wraps modulo 2^64 (the sanitized suite would flag a signed overflow)."""
+    st_ = cal.ffi.new("lc_cal_ellipse_t *")
+    cal.lib.lc_cal_ellipse_init(st_)
+    start = [2**63 - 1 if i % 2 == 0 else -2**63 for i in range(15)]
+    for i, v in enumerate(start):
+        st_.moment[i] = v
+    st_.count = 7
+    u, v = 4095, -4095                                       # reference (0, 0), so u, v are the sample
+    assert cal.lib.lc_cal_ellipse_add(st_, cal.vec([u, v, 0])) == STATUS["OK"]
+    order = [(p, n - p) for n in range(5) for p in range(n, -1, -1)]     # as documented in lc_cal.h
+    assert list(st_.moment) == [_wrap64(s + u**p * v**q) for s, (p, q) in zip(start, order)]
+    assert st_.count == 8
+
+
+def _c_finish_on_state(cal, state: EllipseState, radius: int):
+    st_ = cal.ffi.new("lc_cal_ellipse_t *")
+    for i, m in enumerate(state.moments):
+        st_.moment[i] = m
+    st_.reference = list(state.reference)
+    st_.min = list(state.lo)
+    st_.max = list(state.hi)
+    st_.count = state.count
+    out = cal.ffi.new("lc_cal_params_t *")
+    return cal.lib.lc_cal_ellipse_finish(st_, radius, out), out
+
+
+INT64 = st.integers(-2**63, 2**63 - 1)
+
+
+@settings(max_examples=300, deadline=None)
+@given(name=st.sampled_from(NAMES), changes=st.lists(st.tuples(st.integers(0, 14), INT64), max_size=3),
+       scale=st.sampled_from([1, 2**20, 2**40]), radius=st.integers(0, 16384))
+def test_ellipse_finish_on_a_corrupted_state(cal, name, changes, scale, radius):
+    """finish on moment sums no sample run produces (a genuine turn's sums, some replaced or
+    multiplied): always a documented status, params written only on OK, and wherever the
+    exact-integer model can follow (its re-centred moments fit int64) the same status and
+    params bit for bit; the guards of the fit are the model's."""
+    _, clean = level_turn_clean(name)
+    state, _ = ellipse_accumulate(np.round(clean).astype(int))
+    moments = [_wrap64(m * scale) for m in state.moments]
+    for i, value in changes:
+        moments[i] = value
+    corrupted = EllipseState(moments=moments, reference=state.reference, lo=state.lo, hi=state.hi,
+                             count=state.count)
+    status, c = _c_finish_on_state(cal, corrupted, radius)
+    assert status in STATUS.values()
+    if status != STATUS["OK"]:
+        assert c.version == 0 and c.checksum == 0
+    try:
+        model_status, model = ellipse_finish_model(corrupted, radius)
+    except ModelError:
+        return                                               # wrapped re-centring: the C alone defines it
+    assert status == STATUS[model_status]
+    if model is not None:
+        assert cal.params(c) == model
 
 
 @pytest.mark.parametrize("case", ["too_few", "constant", "line", "half_turn", "radius"])

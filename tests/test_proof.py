@@ -10,6 +10,7 @@ CI=true, skip otherwise (tests/ctools.py policy).
 from __future__ import annotations
 
 import importlib.util
+import subprocess
 import sys
 
 import pytest
@@ -37,3 +38,33 @@ def test_eva_zero_alarms(mode, kernel):
         "command: " + " ".join(res.argv),
     ])
     assert res.clean, report + "\n" + res.output[-4000:]
+
+
+def test_every_generated_source_is_analysed():
+    """A new kernel cannot escape the proof: every libcompass/src file is linked by some
+    analysis, and the M4 path of the FIR has its own."""
+    ctools.require_generated()
+    analysed = {s for k in proof_run.KERNELS.values() for s in k.sources}
+    generated = {p.name for p in (ctools.REPO / "libcompass" / "src").glob("*.c")}
+    assert analysed == generated
+    assert "-D__ARM_FEATURE_DSP=1" in proof_run.KERNELS["lc_fir_dsp"].cpp
+
+
+def test_the_harness_reports_an_alarm(tmp_path):
+    """The counting is not vacuous: a driver with a real signed overflow and an
+    out-of-bounds index, run through the same options, is reported with both alarms."""
+    exe = ctools.require_tool("frama-c")
+    bad = tmp_path / "bad_main.c"
+    bad.write_text('#include "__fc_builtin.h"\n'
+                   "int main(void)\n{\n"
+                   "    int a[4] = { 0 };\n"
+                   "    int i = Frama_C_interval(0, 4);\n"
+                   "    int x = Frama_C_interval(0, 2147483647);\n"
+                   "    a[i] = x + 1;\n"
+                   "    return a[0];\n}\n")
+    argv = [exe, *proof_run.EVA_OPTIONS, "-eva-precision", "3", str(bad)]
+    proc = subprocess.run(argv, capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    out = proc.stdout + proc.stderr
+    assert [int(m.group(1)) for m in proof_run.ALARMS_RE.finditer(out)] == [2], out[-2000:]
+    messages = " ".join(a["msg"] for a in proof_run.ALARM_RE.finditer(out))
+    assert "signed overflow" in messages and "out of bounds" in messages, out[-2000:]

@@ -83,7 +83,7 @@ static inline uint32_t lc_magnitude32(int32_t v)
     return m;
 }
 
-/* |v| as uint64_t, for every v: INT64_MIN gives 2^63. */
+/* |v| as uint64_t, for every v: INT64_MIN gives 2^63 (unsigned negation, no overflow). */
 static inline uint64_t lc_magnitude64(int64_t v)
 {
     uint64_t m;
@@ -93,6 +93,20 @@ static inline uint64_t lc_magnitude64(int64_t v)
         m = (uint64_t)v;
     }
     return m;
+}
+
+/* The int64_t whose two's-complement bits are v, for every v: no out-of-range conversion
+   (implementation-defined, C99 6.3.1.3); compilers emit no instruction for it. */
+static inline int64_t lc_as_int64(uint64_t v)
+{
+    int64_t r;
+    if (v > 0x7FFFFFFFFFFFFFFFULL) {
+        const uint64_t complement = ~v;
+        r = -(int64_t)complement - 1;
+    } else {
+        r = (int64_t)v;
+    }
+    return r;
 }
 
 /* Significant bits of v: 0 for v = 0, else floor(log2(v)) + 1 (1..32). Binary search. */

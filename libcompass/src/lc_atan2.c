@@ -36,7 +36,8 @@ static uint32_t lc_atan2_octant(uint32_t num, uint32_t den)
         angle = 8192u;
     } else {
         const uint32_t t = ((num << 16u) + (den >> 1u)) / den;
-        const uint32_t i = t >> 9u;
+        /* t <= 65535, so the mask changes nothing: it states the table bound for analysers */
+        const uint32_t i = (t >> 9u) & 127u;
         const uint32_t f = t & 511u;
         const uint32_t lo = (uint32_t)lc_atan2_table[i];
         const uint32_t hi = (uint32_t)lc_atan2_table[i + 1u];

@@ -78,15 +78,34 @@
 #define LC_FIR_K8 131854983  /* (-3449, 2011): h[7..8], h[11..12] */
 #define LC_FIR_K9 1097613676  /* (16748, 16748): h[9..10] */
 
+/* GCC/Clang (MISRA C:2012 Rule 1.2 advisory, as LC_FIR_NOINLINE): always inline the word and
+   accumulation helpers. Their source is larger than what they compile to (a word is one
+   LDR), and GCC's early size estimate would otherwise keep them out of line. */
+#if defined(__GNUC__)
+#define LC_FIR_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define LC_FIR_ALWAYS_INLINE
+#endif
+
 /* The word (pair[0], pair[1]), pair[0] in the low half, composed from the two int16
    values: defined on any core and byte order, no pointer cast (MISRA 11.3) or memcpy
-   (21.15). GCC merges the two loads into one LDR; Clang 14 keeps two LDRH. */
-static inline int32_t fir_word(const int16_t *pair)
+   (21.15), and the bits read back as int32_t by two's complement, not by an out-of-range
+   conversion (implementation-defined, C99 6.3.1.3), written out here: a shared helper in
+   the fixed-point header is not inlined by GCC -Os into this always-inlined one. GCC
+   merges it all into one LDR; Clang 14 keeps two LDRH and an ORR. */
+static inline LC_FIR_ALWAYS_INLINE int32_t fir_word(const int16_t *pair)
 {
     const uint32_t lo = (uint32_t)(uint16_t)pair[0];
     const uint32_t hi = (uint32_t)(uint16_t)pair[1];
     const uint32_t word = lo | (hi << 16u);
-    return (int32_t)word;
+    int32_t value;
+    if (word > 0x7FFFFFFFu) {
+        const uint32_t complement = ~word;
+        value = -(int32_t)complement - 1;
+    } else {
+        value = (int32_t)word;
+    }
+    return value;
 }
 
 /* sat16(floor(T / 2^15)) of the exact sum T = acc + 2^14 (|T| < 2^31). The
@@ -103,7 +122,7 @@ static inline int16_t fir_output(int32_t acc)
 }
 
 /* s odd: p = &delay[s - 1]; x = delay[s] */
-static inline int32_t fir_acc_odd(const int16_t *p, int16_t x)
+static inline LC_FIR_ALWAYS_INLINE int32_t fir_acc_odd(const int16_t *p, int16_t x)
 {
     int32_t acc = LC_FIR_ACC0;
     int32_t u;
@@ -133,7 +152,7 @@ static inline int32_t fir_acc_odd(const int16_t *p, int16_t x)
 }
 
 /* s even: p = &delay[s] */
-static inline int32_t fir_acc_even(const int16_t *p)
+static inline LC_FIR_ALWAYS_INLINE int32_t fir_acc_even(const int16_t *p)
 {
     int32_t acc = LC_FIR_ACC0;
     int32_t u;
@@ -246,6 +265,9 @@ static LC_FIR_NOINLINE void fir_block(lc_fir_state_t *state, const int16_t *in, 
         } else {
             s = head - 1u;
         }
+        /* ACSL for Frama-C/Eva (proof/run.py): analyse each window start on its own, since
+           the pair bounds below relate s, k, i and count */
+        /*@ split s; */
         if (((s & 1u) == 0u) || ((i + 1u) == count)) {
             out[i] = fir_sample(state, in[i]);
             i += 1u;

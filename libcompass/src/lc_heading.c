@@ -10,26 +10,42 @@
 #include "lc_fixed.h"
 
 /*
- * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15].
- * A left shift written as a multiplication: exact, and no shift of a signed value.
+ * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15]:
+ * a binary search of scalings by 2^s (s = 8, 4, 2, 1), each taken when every
+ * |v_i| < 2^(15 - s), so the scaled components stay within +-2^15 and every product of
+ * two normalised values fits int32_t.
+ * The bounds are the comparisons themselves, which static analysers can follow.
+ * Left shifts written as multiplications: exact, and no shift of a signed value.
  */
 static void lc_heading_normalise(int32_t v[3])
 {
-    uint32_t big = lc_magnitude32(v[0]);
-    uint32_t bits;
-    if (lc_magnitude32(v[1]) > big) {
-        big = lc_magnitude32(v[1]);
+    if ((v[0] < 128) && (v[0] > -128) &&
+        (v[1] < 128) && (v[1] > -128) &&
+        (v[2] < 128) && (v[2] > -128)) {
+        v[0] = v[0] * 256;
+        v[1] = v[1] * 256;
+        v[2] = v[2] * 256;
     }
-    if (lc_magnitude32(v[2]) > big) {
-        big = lc_magnitude32(v[2]);
+    if ((v[0] < 2048) && (v[0] > -2048) &&
+        (v[1] < 2048) && (v[1] > -2048) &&
+        (v[2] < 2048) && (v[2] > -2048)) {
+        v[0] = v[0] * 16;
+        v[1] = v[1] * 16;
+        v[2] = v[2] * 16;
     }
-    bits = lc_bit_length32(big);
-    if (bits < 15u) {
-        const uint32_t scale = 1u << (15u - bits);
-        const int32_t factor = (int32_t)scale;
-        v[0] = v[0] * factor;
-        v[1] = v[1] * factor;
-        v[2] = v[2] * factor;
+    if ((v[0] < 8192) && (v[0] > -8192) &&
+        (v[1] < 8192) && (v[1] > -8192) &&
+        (v[2] < 8192) && (v[2] > -8192)) {
+        v[0] = v[0] * 4;
+        v[1] = v[1] * 4;
+        v[2] = v[2] * 4;
+    }
+    if ((v[0] < 16384) && (v[0] > -16384) &&
+        (v[1] < 16384) && (v[1] > -16384) &&
+        (v[2] < 16384) && (v[2] > -16384)) {
+        v[0] = v[0] * 2;
+        v[1] = v[1] * 2;
+        v[2] = v[2] * 2;
     }
 }
 
@@ -77,6 +93,9 @@ static uint16_t lc_heading_atan2_64(int64_t y, int64_t x)
         my = my >> shift;
         mx = mx >> shift;
     }
+    /* both < 2^16 now: the masks change nothing and state the bound for analysers */
+    my = my & 0xFFFFu;
+    mx = mx & 0xFFFFu;
     ys = (int32_t)my;
     xs = (int32_t)mx;
     if (y < 0) {
