@@ -179,17 +179,6 @@ class OurFilter:
         return Run(ins, lo, hi, block, rules, ok)
 
 
-def proto_fir() -> OurFilter:
-    """benchmarks/proto/lcp_fir.c: the proposed M4 (DSP extension) path of the FIR."""
-    entry = {"c": {"init": "void lcp_fir_init(lcp_fir_state_t *state)",
-                   "step": "int16_t lcp_fir_step(lcp_fir_state_t *state, int16_t x)",
-                   "process": "void lcp_fir_process(lcp_fir_state_t *state, const int16_t *in, "
-                              "int16_t *out, uint32_t count)"}}
-    k = OurFilter("proto_fir", entry, ref_name="fir")
-    k.library = "proto (benchmarks/proto)"
-    return k
-
-
 class CmsisFir:
     library = "CMSIS-DSP"
 

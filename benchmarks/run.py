@@ -86,7 +86,6 @@ def plan(manifest: dict, quick: bool) -> list:
         taps = by_kind["fir"][0][1]["fixed_point"]["coefficients_int"]
         for f in CMSIS_FOR["fir"][: 1 if quick else None]:
             items.append(("fir", K.CmsisFir(f, taps), ("block1", "block64")))
-        items.append(("fir", K.proto_fir(), ("block1", "block64", "step")))
     if "iir" in by_kind:
         sos = by_kind["iir"][0][1]["design"]["sos_float"]
         for f in CMSIS_FOR["iir"][: 1 if quick else None]:
@@ -162,9 +161,6 @@ def size_row(image, kind, adapter) -> dict:
     if adapter.library == "CMSIS-DSP":
         groups = ["cmsis"]
         funcs = adapter.functions
-    elif adapter.library.startswith("proto"):
-        groups = ["proto"]
-        funcs = [adapter.init, adapter.process]
     else:
         groups = ["ours"]
         funcs = [adapter.init, adapter.process] if hasattr(adapter, "process") else list(adapter.functions)
@@ -220,7 +216,7 @@ def comparison_table(result: dict) -> list[str]:
              "CMSIS-DSP | CMSIS instr/sample | CMSIS est. cycles/sample (model) | ratio ours/CMSIS (cycles) |",
              "|---|---|---|---:|---:|---|---:|---:|---:|"]
     for kind in ("fir", "iir", "atan2"):
-        ours_fns = sorted(f for f in by_kind.get(kind, ()) if not f.startswith("arm_") and not f.startswith("lcp"))
+        ours_fns = sorted(f for f in by_kind.get(kind, ()) if not f.startswith("arm_"))
         cm = PRIMARY[kind]
         configs = sorted({r["config"] for r in result["rows"]}, key=lambda c: build_order(c))
         cmsis_fns = [cm] + [f for f in CMSIS_FOR[kind] if f != cm and f in by_kind.get(kind, ())]
@@ -232,7 +228,7 @@ def comparison_table(result: dict) -> list[str]:
                         lines.append(f"| {kind}: not generated yet | {cfg} | {mode[5:]} | — | — | {cm} | "
                                      f"{_fmt(c['instructions_per_sample'])} | {_fmt(c['cycles_per_sample'])} | — |")
             continue
-        for fn in ours_fns + ([f for f in sorted(by_kind[kind]) if f.startswith("lcp")] if kind == "fir" else []):
+        for fn in ours_fns:
             for cfg in configs:
                 for mode in ("block1", "block64"):
                     o = idx.get(f"{kind}|{fn}|{cfg}|{mode}")
@@ -243,8 +239,7 @@ def comparison_table(result: dict) -> list[str]:
                         if not c:
                             continue
                         ratio = o["cycles_per_sample"] / c["cycles_per_sample"]
-                        name = fn + (" (proto)" if fn.startswith("lcp") else "")
-                        lines.append(f"| {name} | {cfg} | {mode[5:]} | {_fmt(o['instructions_per_sample'])} | "
+                        lines.append(f"| {fn} | {cfg} | {mode[5:]} | {_fmt(o['instructions_per_sample'])} | "
                                      f"{_fmt(o['cycles_per_sample'])} | {cmf} | {_fmt(c['instructions_per_sample'])} | "
                                      f"{_fmt(c['cycles_per_sample'])} | **{ratio:.2f}** |")
     for kind in result["missing_kinds"]:
@@ -325,20 +320,11 @@ def goals(result: dict) -> list[dict]:
              ("5th-order IIR, block 64", "iir", iir, "arm_biquad_cascade_df1_q15", "block64", K.GOALS["iir"]),
              ("5th-order IIR, block 1", "iir", iir, "arm_biquad_cascade_df1_q15", "block1", K.GOALS["iir"]),
              ("atan2 (per call)", "atan2", at, "arm_atan2_q15", "block64", K.GOALS["atan2"])]
-    if fir:
-        specs.append(("20-tap FIR, block 64, proposed M4 path (proto)", "fir", "lcp_fir", "arm_fir_q15",
-                      "block64", K.GOALS["fir_b64"]))
-        specs.append(("20-tap FIR, block 1, proposed M4 path (proto)", "fir", "lcp_fir", "arm_fir_q15",
-                      "block1", K.GOALS["fir_b1"]))
-        specs.append(("20-tap FIR, one sample via step(), proposed M4 path (proto)", "fir", "lcp_fir",
-                      "arm_fir_q15", "step", K.GOALS["fir_b1"]))
     for label, kind, ours, cm, mode, limit in specs:
         for cfg in cfgs:
             if ours is None:
                 out.append({"goal": label, "config": cfg, "limit": limit, "ratio": None, "ratio_lo": None,
                             "met": None, "status": "not generated yet"})
-                continue
-            if ours == "lcp_fir" and not cfg.startswith("M4"):
                 continue
             r, rl = ratio(kind, ours, cm, cfg, mode), ratio(kind, ours, cm, cfg, mode, lo=True)
             if r is None:
@@ -441,7 +427,7 @@ def chart(result: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     idx = _index(result["rows"])
-    pairs = [("fir", "lc_fir", "arm_fir_q15"), ("fir", "lcp_fir", "arm_fir_q15"),
+    pairs = [("fir", "lc_fir", "arm_fir_q15"),
              ("iir", "lc_iir", "arm_biquad_cascade_df1_q15"), ("atan2", None, "arm_atan2_q15")]
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=False)
     for ax, cfg in zip(axes, ("M3-O2", "M4-O2")):
@@ -449,7 +435,7 @@ def chart(result: dict, path: Path) -> None:
         for kind, o, c in pairs:
             cr = idx.get(f"{kind}|{c}|{cfg}|block64")
             orow = idx.get(f"{kind}|{o}|{cfg}|block64") if o else None
-            if not cr or (o == "lcp_fir" and not cfg.startswith("M4")):
+            if not cr:
                 continue
             labels.append(f"{kind}\n{o or 'not generated'}")
             ours.append(orow["cycles_per_sample"] if orow else 0)
