@@ -242,34 +242,40 @@ static uint32_t {kind}_push({state} *state, int16_t x)
 {{
     uint32_t head = (uint32_t)state->head;
     uint32_t m = (uint32_t)state->count;
-    uint32_t i;
+    uint32_t at;
     if ((head >= {macro}) || (m > {macro}){sum_check}) {{
         /* only a corrupted state gets here: restart the window (defined behaviour) */
         head = 0u;
         m = 0u;{sum_reset}
     }}
     if (m < {macro}) {{
+        /* filling: x goes in at the end and moves down past the larger values */
+        at = m;
         m++;
         state->count = (uint16_t)m;
+        while ((at > 0u) && (state->sorted[at - 1u] > x)) {{
+            state->sorted[at] = state->sorted[at - 1u];
+            at--;
+        }}
     }} else {{
-        /* remove the oldest sample from the sorted window */
+        /* full: x takes the oldest sample's place in the sorted window, then moves to its
+           own; only the values between the two shift (few on a slowly varying signal) */
         const int16_t oldest = state->ring[head];
-        uint32_t at = 0u;
+        at = 0u;
         while ((at < (m - 1u)) && (state->sorted[at] != oldest)) {{
             at++;
         }}
-        for (i = at; i < (m - 1u); i++) {{
-            state->sorted[i] = state->sorted[i + 1u];
+        while ((at < (m - 1u)) && (state->sorted[at + 1u] < x)) {{
+            state->sorted[at] = state->sorted[at + 1u];
+            at++;
+        }}
+        while ((at > 0u) && (state->sorted[at - 1u] > x)) {{
+            state->sorted[at] = state->sorted[at - 1u];
+            at--;
         }}
 {sum_remove}
     }}
-    /* insert x: shift larger values up by one */
-    i = m - 1u;
-    while ((i > 0u) && (state->sorted[i - 1u] > x)) {{
-        state->sorted[i] = state->sorted[i - 1u];
-        i--;
-    }}
-    state->sorted[i] = x;
+    state->sorted[at] = x;
 {sum_add}
     state->ring[head] = x;
     head++;
