@@ -68,7 +68,7 @@ On-device calibration, level turn (x = raw[0], y = raw[1]; z is passed through w
 
 radius argument of the finish functions: 1..@MAX_RADIUS@ maps the fitted ellipse (or box) onto a circle of that radius in output counts (8192 is a good choice: a quarter of full scale, 0.007 degrees of heading per LSB); 0 keeps the thesis's scale (largest semi-axis / half-range, every gain >= 1). finish writes *params (sealed with its checksum) only when it returns LC_CAL_OK.
 
-Cost (Cortex-M3, no FPU): lc_cal_correct 9 MACs in 64 bits; lc_cal_ellipse_add 14 64-bit accumulations; lc_cal_ellipse_finish runs once (a few thousand integer operations, 64-bit divisions by the compiler's helper, about 1.3 KB of stack). State: lc_cal_minmax_t 16 bytes, lc_cal_ellipse_t 144 bytes."""
+Cost (Cortex-M3, no FPU): lc_cal_correct 9 MACs into 64 bits (32 x 32 -> 64-bit products when every |offset| <= 2^23, as for any struct that passes lc_cal_params_check; 64-bit products otherwise, same results); lc_cal_ellipse_add 14 64-bit accumulations; lc_cal_ellipse_finish runs once (a few thousand integer operations, 64-bit divisions by the compiler's helper, about 1.3 KB of stack). State: lc_cal_minmax_t 16 bytes, lc_cal_ellipse_t 144 bytes."""
 
 HEADER_BODY = """\
 #define LC_CAL_PARAMS_VERSION @VERSION@u
@@ -265,9 +265,32 @@ lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params)
     return status;
 }
 
-void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3])
+/* d_j = 256 raw_j - offset_j for offsets within +-2^23 (every struct that passes
+   lc_cal_params_check): |d| <= 2^24 fits int32_t, so each product of a row is one
+   32 x 32 -> 64-bit multiply (SMULL/SMLAL on the Cortex-M3), not a 64 x 64 one. Written
+   out beside the general path below: a row helper shared by both, taking int64_t d, loses
+   that (measured: no saving). */
+static void lc_cal_correct_small(const lc_cal_params_t *params, const int16_t raw[3], uint32_t shift,
+                                 int16_t out[3])
 {
-    const uint32_t shift = 23u - ((uint32_t)params->shift & 15u);
+    int32_t d[3];
+    uint32_t i;
+    for (i = 0u; i < 3u; i++) {
+        d[i] = ((int32_t)raw[i] * 256) - params->offset[i];
+    }
+    for (i = 0u; i < 3u; i++) {
+        const uint32_t row = 3u * i;
+        int64_t acc = (int64_t)params->matrix[row] * (int64_t)d[0];
+        acc += (int64_t)params->matrix[row + 1u] * (int64_t)d[1];
+        acc += (int64_t)params->matrix[row + 2u] * (int64_t)d[2];
+        out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+    }
+}
+
+/* The same for any offset (|d| < 2^32 in int64_t): defined for every struct content. */
+static void lc_cal_correct_any(const lc_cal_params_t *params, const int16_t raw[3], uint32_t shift,
+                               int16_t out[3])
+{
     int64_t d[3];
     uint32_t i;
     for (i = 0u; i < 3u; i++) {
@@ -279,6 +302,18 @@ void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t
         acc += (int64_t)params->matrix[row + 1u] * d[1];
         acc += (int64_t)params->matrix[row + 2u] * d[2];
         out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+    }
+}
+
+void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3])
+{
+    const uint32_t shift = 23u - ((uint32_t)params->shift & 15u);
+    const int32_t limit = 8388608;
+    if ((params->offset[0] <= limit) && (params->offset[0] >= -limit) && (params->offset[1] <= limit)
+        && (params->offset[1] >= -limit) && (params->offset[2] <= limit) && (params->offset[2] >= -limit)) {
+        lc_cal_correct_small(params, raw, shift, out);
+    } else {
+        lc_cal_correct_any(params, raw, shift, out);
     }
 }
 """

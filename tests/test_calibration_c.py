@@ -164,6 +164,21 @@ def test_correct_is_the_documented_integer_formula(cal, p, raws):
     assert np.array_equal(got, correct_model(p, np.array(raws)))
 
 
+OFFSET_EDGES = [0, 2**23, -2**23, 2**23 + 1, -2**23 - 1, 2**31 - 1, -2**31]
+
+
+@given(offset=st.lists(st.sampled_from(OFFSET_EDGES) | st.integers(-2**23, 2**23), min_size=3, max_size=3),
+       matrix=st.lists(st.sampled_from([-32768, 32767]) | INT16, min_size=9, max_size=9),
+       shift=st.integers(0, 15), raws=st.lists(st.lists(st.sampled_from([-32768, 32767]) | INT16, min_size=3,
+                                                       max_size=3), min_size=1, max_size=4))
+def test_correct_both_paths_at_the_offset_limit(cal, offset, matrix, shift, raws):
+    """The 32-bit-product path (every |offset| <= 2^23) and the general one meet at the
+    limit: exact on both sides of it, full-scale inputs and matrices included."""
+    p = CalParams(shift=shift, method=0, offset=tuple(offset), matrix=tuple(matrix))
+    got = cal.correct(cal.struct(p), raws)
+    assert got.tolist() == [reference_correct(p, r) for r in raws]
+
+
 @given(st.floats(-2000, 2000), st.floats(-2000, 2000), st.floats(-500, 500),
        st.floats(0.05, 40.0), st.floats(0.7, 1.4), st.floats(-0.3, 0.3), st.floats(0.5, 2.0),
        st.lists(st.lists(INT16, min_size=3, max_size=3), min_size=1, max_size=8))

@@ -53,7 +53,9 @@
  * semi-axis / half-range, every gain >= 1). finish writes *params (sealed with its
  * checksum) only when it returns LC_CAL_OK.
  *
- * Cost (Cortex-M3, no FPU): lc_cal_correct 9 MACs in 64 bits; lc_cal_ellipse_add 14
+ * Cost (Cortex-M3, no FPU): lc_cal_correct 9 MACs into 64 bits (32 x 32 -> 64-bit
+ * products when every |offset| <= 2^23, as for any struct that passes
+ * lc_cal_params_check; 64-bit products otherwise, same results); lc_cal_ellipse_add 14
  * 64-bit accumulations; lc_cal_ellipse_finish runs once (a few thousand integer
  * operations, 64-bit divisions by the compiler's helper, about 1.3 KB of stack). State:
  * lc_cal_minmax_t 16 bytes, lc_cal_ellipse_t 144 bytes.
