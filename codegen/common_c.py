@@ -131,28 +131,34 @@ static inline uint32_t {p}_bit_length64(uint64_t v)
 }}
 
 /*
- * round(sqrt(v)) for every uint32_t v (0..65536): bit-by-bit square root, 16 fixed
- * iterations, no division. |result - sqrt(v)| <= 1/2.
+ * round(sqrt(v)) for every uint32_t v (result 0..65536), |result - sqrt(v)| <= 1/2.
+ * Newton's iteration from x0 = 2^e (u + 1) / 2 >= sqrt(v) (v = u 4^e, 1 <= u < 4: within
+ * 25 %), three steps rounding up (so x never reaches 0: no division by zero), then one
+ * correction to floor(sqrt(v)) and the rounding. Equal to round(sqrt(v)) for all 2^32
+ * inputs (python -m compassgen.sweep sqrt; a slice in the test suite). Three UDIVs instead
+ * of a 16-step bit-by-bit loop.
  */
 static inline uint32_t {p}_sqrt_round32(uint32_t v)
 {{
-    uint32_t rest = v;
     uint32_t root = 0u;
-    uint32_t bit = 0x40000000u;
-    uint32_t i;
-    for (i = 0u; i < 16u; i++) {{
-        const uint32_t trial = root + bit;
-        if (rest >= trial) {{
-            rest = rest - trial;
-            root = (root >> 1u) + bit;
-        }} else {{
-            root = root >> 1u;
+    if (v != 0u) {{
+        const uint32_t e = ({p}_bit_length32(v) - 1u) >> 1u;
+        uint32_t x = ((v >> e) + (1u << e)) >> 1u;
+        uint32_t i;
+        for (i = 0u; i < 3u; i++) {{
+            x = ((x + (v / x)) + 1u) >> 1u;
         }}
-        bit = bit >> 2u;
-    }}
-    /* root = floor(sqrt(v)), rest = v - root^2; sqrt(v) >= root + 1/2 iff rest > root. */
-    if (rest > root) {{
-        root = root + 1u;
+        if (x > 65535u) {{
+            x = 65535u;
+        }}
+        if ((x * x) > v) {{
+            x = x - 1u;
+        }}
+        /* x = floor(sqrt(v)); sqrt(v) >= x + 1/2 iff v - x^2 > x */
+        if ((v - (x * x)) > x) {{
+            x = x + 1u;
+        }}
+        root = x;
     }}
     return root;
 }}

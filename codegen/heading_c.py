@@ -294,7 +294,8 @@ static uint8_t {base}_impl(const int16_t mag[3], const int16_t acc[3], {htype} *
         "fixed_point": {
             "normalisation": "each vector scaled by 2^k (exact) so max |component| is in [2^14, 2^15]",
             "ranges": design.ranges,
-            "sqrt": "round(sqrt(|d|^2)), 16-iteration bit-by-bit integer square root",
+            "sqrt": "round(sqrt(|d|^2)): Newton's iteration (three UDIVs) with a final correction, "
+                    "equal to round(sqrt(v)) for all 2^32 inputs (python -m compassgen.sweep sqrt)",
             "final_reduction": "magnitudes truncated to their top 16 bits before atan2",
         },
         "error_bound_deg": {

@@ -6,7 +6,7 @@
     compassgen report      report (Markdown + self-contained HTML) for an existing library
     compassgen calibrate   fit a magnetometer calibration to a CSV log
     compassgen bench       Cortex-M3/M4 cycle counts and code size vs CMSIS-DSP
-    compassgen sweep       exhaustive atan2 sweep, heading and RepoIMU checks
+    compassgen sweep       exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks
 
 Exit codes: 0 success; 1 bad input or a failed check (the message names the spec
 field, file or line); 2 usage error; 3 calibration with poor coverage (calibrate)."""
@@ -159,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4 model) and code size vs CMSIS-DSP", spec=False)
     p.add_argument("--quick", action="store_true", help="the CI subset only")
     p.add_argument("--check", action="store_true", help="fail on a >2 %% instruction-count regression")
-    p = add("sweep", cmd_sweep, "exhaustive atan2 sweep, heading and RepoIMU checks "
+    p = add("sweep", cmd_sweep, "exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks "
             "(arguments as `python -m compassgen.sweep --help`)", spec=False)
     p.add_argument("rest", nargs=argparse.REMAINDER)
     return parser

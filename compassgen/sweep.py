@@ -2,11 +2,13 @@
 
     python -m compassgen.sweep atan2      all 2^32 int16 pairs: ours and CMSIS-DSP's
                                           arm_atan2_q15 on the same pairs (2 threads)
+    python -m compassgen.sweep sqrt       all 2^32 inputs of the fixed-point header's rounded
+                                          integer square root against round(sqrt(v))
     python -m compassgen.sweep heading    random attitudes through the C: |C - float64|
                                           per tilt bin against the proven bound
     python -m compassgen.sweep repoimu    the RepoIMU TStick roll recording: fixed vs float
                                           at every sample, heading vs Vicon
-    python -m compassgen.sweep all        the three above, then the atan2/heading/declination
+    python -m compassgen.sweep all        the four above, then the atan2/heading/declination
                                           pytest files with the "thorough" Hypothesis profile
                                           (3000 examples per property)
 
@@ -39,6 +41,7 @@ import numpy as np
 REPO_ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_LIBRARY = REPO_ROOT / "libcompass"
 HARNESS_SOURCE = REPO_ROOT / "tools" / "sweep" / "atan2_sweep.c"
+SQRT_HARNESS = REPO_ROOT / "tools" / "sweep" / "sqrt_sweep.c"
 BUILD_DIR = REPO_ROOT / "build" / "sweep"
 SWEEP_BINS = 1024
 HARNESS_FLAGS = ["-std=c99", "-O2", "-shared", "-fPIC"]
@@ -90,19 +93,16 @@ def atan2_entry(library_dir: Path = DEFAULT_LIBRARY) -> dict:
     return kernels["atan2"]
 
 
-def build_harness(library_dir: Path = DEFAULT_LIBRARY, build_dir: Path = BUILD_DIR, cc: str = "gcc"):
-    """Compile (cached by content hash) and load the sweep harness; returns the ctypes CDLL."""
-    library_dir = Path(library_dir).resolve()
-    entry = atan2_entry(library_dir)
-    function = entry["c"]["atan2"].split("(")[0].split()[-1]
-    source = library_dir / "src" / f"{function}.c"
+def _compile_shared(name: str, harness: Path, args: list, sources: list, library_dir: Path,
+                    build_dir: Path, cc: str) -> ctypes.CDLL:
+    """Compile a harness with library sources into a shared object (cached by the content
+    hash of every input) and load it."""
     headers = sorted((library_dir / "include").glob("*.h"))
-    argv_tail = [*HARNESS_FLAGS, f"-DLC_SWEEP_ATAN2={function}", f"-I{library_dir / 'include'}",
-                 str(HARNESS_SOURCE), str(source), "-lm"]
+    argv_tail = [*HARNESS_FLAGS, *args, f"-I{library_dir / 'include'}", str(harness), *map(str, sources), "-lm"]
     digest = hashlib.sha256(" ".join([cc, *argv_tail]).encode())
-    for path in [HARNESS_SOURCE, source, *headers]:
-        digest.update(path.read_bytes())
-    out = Path(build_dir) / digest.hexdigest()[:16] / "atan2_sweep.so"
+    for path in [harness, *sources, *headers]:
+        digest.update(Path(path).read_bytes())
+    out = Path(build_dir) / digest.hexdigest()[:16] / f"{name}.so"
     if not out.exists():
         out.parent.mkdir(parents=True, exist_ok=True)
         tmp = out.with_suffix(f".{os.getpid()}.tmp")
@@ -110,7 +110,16 @@ def build_harness(library_dir: Path = DEFAULT_LIBRARY, build_dir: Path = BUILD_D
         if proc.returncode != 0:
             raise RuntimeError(f"harness build failed:\n{' '.join([cc, *argv_tail])}\n{proc.stderr}")
         tmp.replace(out)
-    lib = ctypes.CDLL(str(out))
+    return ctypes.CDLL(str(out))
+
+
+def build_harness(library_dir: Path = DEFAULT_LIBRARY, build_dir: Path = BUILD_DIR, cc: str = "gcc"):
+    """Compile (cached by content hash) and load the atan2 sweep harness; returns the ctypes CDLL."""
+    library_dir = Path(library_dir).resolve()
+    entry = atan2_entry(library_dir)
+    function = entry["c"]["atan2"].split("(")[0].split()[-1]
+    lib = _compile_shared("atan2_sweep", HARNESS_SOURCE, [f"-DLC_SWEEP_ATAN2={function}"],
+                          [library_dir / "src" / f"{function}.c"], library_dir, build_dir, cc)
     stats_p = ctypes.POINTER(SweepStats)
     lib.sweep_init.argtypes = [stats_p]
     lib.sweep_rows.argtypes = [ctypes.c_int32, ctypes.c_int32, ctypes.c_void_p, ctypes.c_double, stats_p, stats_p]
@@ -249,6 +258,66 @@ def run_exhaustive(library_dir: Path = DEFAULT_LIBRARY, workers: int = 2, use_cm
     if progress:
         print(file=sys.stderr)
     return _result(ours, theirs, bound, version, started, kind="exhaustive", workers=workers)
+
+
+# --- the integer square root of the fixed-point header --------------------------------------
+
+SQRT_CHUNK = 1 << 26
+
+
+def build_sqrt_harness(library_dir: Path = DEFAULT_LIBRARY, build_dir: Path = BUILD_DIR, cc: str = "gcc",
+                       function: str | None = None):
+    """tools/sweep/sqrt_sweep.c against <prefix>_sqrt_round32 (or `function`, a name the
+    fixed-point header defines)."""
+    library_dir = Path(library_dir).resolve()
+    prefix = _manifest(library_dir)["prefix"]
+    function = function or f"{prefix}_sqrt_round32"
+    lib = _compile_shared("sqrt_sweep", SQRT_HARNESS, [f"-DLC_SWEEP_SQRT={function}", "-include",
+                                                       f"{prefix}_fixed.h"], [], library_dir, build_dir, cc)
+    lib.sweep_sqrt.argtypes = [ctypes.c_uint32, ctypes.c_uint64, ctypes.POINTER(ctypes.c_uint32)]
+    lib.sweep_sqrt.restype = ctypes.c_uint64
+    return lib
+
+
+def run_sqrt(ranges, library_dir: Path = DEFAULT_LIBRARY, workers: int = 2, progress: bool = False,
+             lib=None) -> dict:
+    """Mismatches of the C square root against round(sqrt(v)) over (first, count) ranges,
+    `workers` threads (the harness releases the GIL through ctypes)."""
+    lib = lib or build_sqrt_harness(library_dir)
+    started = time.monotonic()
+    total = sum(c for _, c in ranges)
+    checked, mismatches, first_bad = 0, 0, None
+
+    def work(r):
+        worst = ctypes.c_uint32(0)
+        return r, int(lib.sweep_sqrt(r[0], r[1], ctypes.byref(worst))), int(worst.value)
+
+    with concurrent.futures.ThreadPoolExecutor(workers) as pool:
+        for (first, count), bad, worst in pool.map(work, ranges):
+            checked += count
+            mismatches += bad
+            if bad and first_bad is None:
+                first_bad = worst
+            if progress:
+                _progress(f"sqrt: {100.0 * checked / total:5.1f}% of {total:.3e} values, "
+                          f"{time.monotonic() - started:5.0f} s, mismatches {mismatches}", end="")
+    if progress:
+        print(file=sys.stderr)
+    return {"values": checked, "mismatches": mismatches, "first_mismatch": first_bad,
+            "elapsed_s": round(time.monotonic() - started, 1), "workers": workers}
+
+
+def sqrt_exhaustive_ranges() -> list:
+    return [(first, SQRT_CHUNK) for first in range(0, 1 << 32, SQRT_CHUNK)]
+
+
+def sqrt_slice_ranges() -> list:
+    """The quick slice: v < 2^22, the top 2^20 values, and 2^10-value windows around 64
+    squares spread over the range (where floor and rounding change)."""
+    ranges = [(0, 1 << 22), ((1 << 32) - (1 << 20), 1 << 20)]
+    for k in np.linspace(2048, 65535, 64).astype(np.int64):
+        ranges.append((int(k * k) - 512, 1024))
+    return ranges
 
 
 # --- heading ------------------------------------------------------------------------------
@@ -495,7 +564,7 @@ def _print_atan2(result: dict) -> bool:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m compassgen.sweep", description=__doc__.splitlines()[0])
-    parser.add_argument("what", choices=("atan2", "heading", "repoimu", "all"))
+    parser.add_argument("what", choices=("atan2", "sqrt", "heading", "repoimu", "all"))
     parser.add_argument("--library", type=Path, default=DEFAULT_LIBRARY)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--slice", type=int, default=0, metavar="N",
@@ -514,6 +583,11 @@ def main(argv=None) -> int:
         ok &= _print_atan2(result)
         saved = _save(result, "atan2_" + result["kind"] + ".json")
         print(f"  -> {saved}")
+    if args.what in ("sqrt", "all"):
+        r = run_sqrt(sqrt_exhaustive_ranges(), args.library, args.workers, progress=True)
+        print(f"sqrt_round32: {r['values']} values, {r['mismatches']} mismatches against round(sqrt(v)) "
+              f"({r['elapsed_s']} s on {r['workers']} threads); -> {_save(r, 'sqrt_exhaustive.json')}")
+        ok &= r["mismatches"] == 0 and r["values"] == 1 << 32
     if args.what in ("heading", "all"):
         r = run_heading(args.samples, library_dir=args.library)
         for k, v in r["max_abs_deg"].items():
