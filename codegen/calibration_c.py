@@ -192,17 +192,6 @@ static uint32_t lc_cal_checksum_impl(const lc_cal_params_t *params)
     return crc ^ 0xFFFFFFFFu;
 }
 
-/* floor((acc + 2^(shift-1)) / 2^shift) for shift 8..23, without shifting a negative value. */
-static int64_t lc_cal_round_shift64(int64_t acc, uint32_t shift)
-{
-    const uint32_t half_bit = shift - 1U;
-    const uint32_t offset_bit = 63U - shift;
-    const uint64_t biased = ((uint64_t)acc + 0x8000000000000000U) + (1ULL << half_bit);
-    const uint64_t shifted = biased >> shift;
-    const uint64_t offset = 1ULL << offset_bit;
-    return (int64_t)shifted - (int64_t)offset;
-}
-
 static int16_t lc_cal_sat16_64(int64_t value)
 {
     int16_t result;
@@ -283,7 +272,7 @@ static void lc_cal_correct_small(const lc_cal_params_t *params, const int16_t ra
         int64_t acc = (int64_t)params->matrix[row] * (int64_t)d[0];
         acc += (int64_t)params->matrix[row + 1u] * (int64_t)d[1];
         acc += (int64_t)params->matrix[row + 2u] * (int64_t)d[2];
-        out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+        out[i] = lc_cal_sat16_64(lc_round_shift64(acc, shift));
     }
 }
 
@@ -301,7 +290,7 @@ static void lc_cal_correct_any(const lc_cal_params_t *params, const int16_t raw[
         int64_t acc = (int64_t)params->matrix[row] * d[0];
         acc += (int64_t)params->matrix[row + 1u] * d[1];
         acc += (int64_t)params->matrix[row + 2u] * d[2];
-        out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+        out[i] = lc_cal_sat16_64(lc_round_shift64(acc, shift));
     }
 }
 
@@ -325,17 +314,6 @@ FIT_SOURCE = """\
 #define LC_CAL_FIT_2_62 4611686018427387904LL
 #define LC_CAL_FIT_CHOL_LIMIT @CHOL_LIMIT@LL
 #define LC_CAL_FIT_E_LIMIT @E_LIMIT@LL
-
-/* floor((value + 2^(shift-1)) / 2^shift), shift 1..62, without a signed shift. */
-static int64_t lc_cal_fit_round_shift(int64_t value, uint32_t shift)
-{
-    const uint32_t half_bit = shift - 1U;
-    const uint32_t offset_bit = 63U - shift;
-    const uint64_t biased = ((uint64_t)value + 0x8000000000000000U) + (1ULL << half_bit);
-    const uint64_t shifted = biased >> shift;
-    const uint64_t offset = 1ULL << offset_bit;
-    return (int64_t)shifted - (int64_t)offset;
-}
 
 /* value * 2^e: a left shift (fails when |value| 2^e >= 2^62) or a rounding right shift. */
 static uint8_t lc_cal_fit_scale(int64_t value, int32_t e, int64_t *result)
@@ -371,7 +349,7 @@ static uint8_t lc_cal_fit_scale(int64_t value, int32_t e, int64_t *result)
         if (s > 62u) {
             *result = 0;
         } else {
-            *result = lc_cal_fit_round_shift(value, s);
+            *result = lc_round_shift64(value, s);
         }
     }
     return ok;
@@ -481,7 +459,7 @@ static uint8_t lc_cal_fit_quantise(const int64_t gain[4], uint8_t *shift, int16_
             uint8_t fits = 1u;
             uint32_t i;
             for (i = 0u; i < 4u; i++) {
-                const int64_t q = lc_cal_fit_round_shift(gain[i], 9u + s);
+                const int64_t q = lc_round_shift64(gain[i], 9u + s);
                 if ((q > 32767) || (q < -32768)) {
                     fits = 0u;
                 } else {
@@ -923,7 +901,7 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
                || (e >= LC_CAL_FIT_E_LIMIT) || (e <= -LC_CAL_FIT_E_LIMIT)) {
         status = LC_CAL_ERR_RANGE;
     } else {
-        det4 = (4 * b) - lc_cal_fit_round_shift(a * a, 24u);
+        det4 = (4 * b) - lc_round_shift64(a * a, 24u);
         if (det4 <= 0) {
             status = LC_CAL_ERR_NOT_ELLIPSE;
         } else {
@@ -1005,9 +983,9 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
                     }
                     if (status == LC_CAL_OK) {
                         const int64_t ox = ((((int64_t)origin[0] + (int64_t)box[4]) * 256)
-                                            + lc_cal_fit_round_shift(u0, 8u));
+                                            + lc_round_shift64(u0, 8u));
                         const int64_t oy = ((((int64_t)origin[1] + (int64_t)box[5]) * 256)
-                                            + lc_cal_fit_round_shift(v0, 8u));
+                                            + lc_round_shift64(v0, 8u));
                         /* |ox|, |oy| < 2^24 for a centre within the box (|u0| < 2^30); the test
                            states the int32 range the conversion needs */
                         if ((ox > INT32_MAX) || (ox < INT32_MIN) || (oy > INT32_MAX) || (oy < INT32_MIN)) {
@@ -1070,10 +1048,11 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     doc = "\n".join(textwrap.fill(line, 84, subsequent_indent="  ") if line.startswith("- ") else line
                     for line in _render(HEADER_DOC, prefix, values).split("\n"))
     header = cfmt.header("cal", prefix, spec_name, doc, ["<stdint.h>"], _render(HEADER_BODY, prefix, values))
+    includes = [f'"{header_name}"', f'"{fixed_header_name(prefix)}"']
     correct = cfmt.source(spec_name, f"{base}: parameter struct and correction; see {header_name}.",
-                          [f'"{header_name}"'], _render(CORRECT_SOURCE, prefix, values))
+                          includes, _render(CORRECT_SOURCE, prefix, values))
     fit = cfmt.source(spec_name, f"{base}: on-device min/max and ellipse calibration; see {header_name}.",
-                      [f'"{header_name}"', f'"{fixed_header_name(prefix)}"'], _render(FIT_SOURCE, prefix, values))
+                      includes, _render(FIT_SOURCE, prefix, values))
     params_type = f"{base}_params_t"
     cdef = [
         f"typedef struct {{ uint16_t version; uint8_t shift; uint8_t method; int32_t offset[3]; "

@@ -42,6 +42,20 @@ static inline int32_t lc_round_shift(int32_t acc, uint32_t shift)
 }
 
 /*
+ * The same in 64 bits: floor((value + 2^(shift-1)) / 2^shift), shift 1..62, in unsigned
+ * arithmetic (no shift of a negative value). Exact when |value + 2^(shift-1)| < 2^63.
+ */
+static inline int64_t lc_round_shift64(int64_t value, uint32_t shift)
+{
+    const uint32_t half_bit = shift - 1U;      /* named: MISRA 10.7 (no 32-bit composite as a */
+    const uint32_t offset_bit = 63U - shift;   /* 64-bit shift count) */
+    const uint64_t biased = ((uint64_t)value + 0x8000000000000000U) + (1ULL << half_bit);
+    const uint64_t shifted = biased >> shift;
+    const uint64_t offset = 1ULL << offset_bit;
+    return (int64_t)shifted - (int64_t)offset;
+}
+
+/*
  * acc / 2^shift truncated toward zero (magnitude truncation). shift: 1..30.
  * Exact for every acc, INT32_MIN included.
  */

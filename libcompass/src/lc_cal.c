@@ -6,6 +6,7 @@
  */
 
 #include "lc_cal.h"
+#include "lc_fixed.h"
 
 /* CRC-32 (reflected, polynomial 0xEDB88320) of the low `bytes` bytes of value, LSB first. */
 static uint32_t lc_cal_crc_update(uint32_t crc, uint32_t value, uint32_t bytes)
@@ -44,17 +45,6 @@ static uint32_t lc_cal_checksum_impl(const lc_cal_params_t *params)
     }
     crc = lc_cal_crc_update(crc, (uint32_t)params->reserved, 2u);
     return crc ^ 0xFFFFFFFFu;
-}
-
-/* floor((acc + 2^(shift-1)) / 2^shift) for shift 8..23, without shifting a negative value. */
-static int64_t lc_cal_round_shift64(int64_t acc, uint32_t shift)
-{
-    const uint32_t half_bit = shift - 1U;
-    const uint32_t offset_bit = 63U - shift;
-    const uint64_t biased = ((uint64_t)acc + 0x8000000000000000U) + (1ULL << half_bit);
-    const uint64_t shifted = biased >> shift;
-    const uint64_t offset = 1ULL << offset_bit;
-    return (int64_t)shifted - (int64_t)offset;
 }
 
 static int16_t lc_cal_sat16_64(int64_t value)
@@ -137,7 +127,7 @@ static void lc_cal_correct_small(const lc_cal_params_t *params, const int16_t ra
         int64_t acc = (int64_t)params->matrix[row] * (int64_t)d[0];
         acc += (int64_t)params->matrix[row + 1u] * (int64_t)d[1];
         acc += (int64_t)params->matrix[row + 2u] * (int64_t)d[2];
-        out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+        out[i] = lc_cal_sat16_64(lc_round_shift64(acc, shift));
     }
 }
 
@@ -155,7 +145,7 @@ static void lc_cal_correct_any(const lc_cal_params_t *params, const int16_t raw[
         int64_t acc = (int64_t)params->matrix[row] * d[0];
         acc += (int64_t)params->matrix[row + 1u] * d[1];
         acc += (int64_t)params->matrix[row + 2u] * d[2];
-        out[i] = lc_cal_sat16_64(lc_cal_round_shift64(acc, shift));
+        out[i] = lc_cal_sat16_64(lc_round_shift64(acc, shift));
     }
 }
 

@@ -15,17 +15,6 @@
 #define LC_CAL_FIT_CHOL_LIMIT 1207959552LL
 #define LC_CAL_FIT_E_LIMIT 18014398509481984LL
 
-/* floor((value + 2^(shift-1)) / 2^shift), shift 1..62, without a signed shift. */
-static int64_t lc_cal_fit_round_shift(int64_t value, uint32_t shift)
-{
-    const uint32_t half_bit = shift - 1U;
-    const uint32_t offset_bit = 63U - shift;
-    const uint64_t biased = ((uint64_t)value + 0x8000000000000000U) + (1ULL << half_bit);
-    const uint64_t shifted = biased >> shift;
-    const uint64_t offset = 1ULL << offset_bit;
-    return (int64_t)shifted - (int64_t)offset;
-}
-
 /* value * 2^e: a left shift (fails when |value| 2^e >= 2^62) or a rounding right shift. */
 static uint8_t lc_cal_fit_scale(int64_t value, int32_t e, int64_t *result)
 {
@@ -60,7 +49,7 @@ static uint8_t lc_cal_fit_scale(int64_t value, int32_t e, int64_t *result)
         if (s > 62u) {
             *result = 0;
         } else {
-            *result = lc_cal_fit_round_shift(value, s);
+            *result = lc_round_shift64(value, s);
         }
     }
     return ok;
@@ -170,7 +159,7 @@ static uint8_t lc_cal_fit_quantise(const int64_t gain[4], uint8_t *shift, int16_
             uint8_t fits = 1u;
             uint32_t i;
             for (i = 0u; i < 4u; i++) {
-                const int64_t q = lc_cal_fit_round_shift(gain[i], 9u + s);
+                const int64_t q = lc_round_shift64(gain[i], 9u + s);
                 if ((q > 32767) || (q < -32768)) {
                     fits = 0u;
                 } else {
@@ -612,7 +601,7 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
                || (e >= LC_CAL_FIT_E_LIMIT) || (e <= -LC_CAL_FIT_E_LIMIT)) {
         status = LC_CAL_ERR_RANGE;
     } else {
-        det4 = (4 * b) - lc_cal_fit_round_shift(a * a, 24u);
+        det4 = (4 * b) - lc_round_shift64(a * a, 24u);
         if (det4 <= 0) {
             status = LC_CAL_ERR_NOT_ELLIPSE;
         } else {
@@ -694,9 +683,9 @@ static lc_cal_status_t lc_cal_fit_map(const int64_t conic[5], const int32_t box[
                     }
                     if (status == LC_CAL_OK) {
                         const int64_t ox = ((((int64_t)origin[0] + (int64_t)box[4]) * 256)
-                                            + lc_cal_fit_round_shift(u0, 8u));
+                                            + lc_round_shift64(u0, 8u));
                         const int64_t oy = ((((int64_t)origin[1] + (int64_t)box[5]) * 256)
-                                            + lc_cal_fit_round_shift(v0, 8u));
+                                            + lc_round_shift64(v0, 8u));
                         /* |ox|, |oy| < 2^24 for a centre within the box (|u0| < 2^30); the test
                            states the int32 range the conversion needs */
                         if ((ox > INT32_MAX) || (ox < INT32_MIN) || (oy > INT32_MAX) || (oy < INT32_MIN)) {
