@@ -138,6 +138,17 @@ def _fn_name(signature: str) -> str:
     return signature.split("(")[0].split()[-1].lstrip("*")
 
 
+def _warm_up(m, func: str, handle: int, x, block: int) -> tuple[int, int]:
+    """Copy x into the emulator, allocate the output, and run func(handle, in, out, n) over
+    the first WARMUP samples in calls of `block` (uncounted), so the state is not zero.
+    Returns the input and output addresses; the measured call starts at sample WARMUP."""
+    inp = m.array_i16(x)
+    out = m.alloc(2 * len(x))
+    for i in range(0, WARMUP, block):
+        m.call(func, handle, inp + 2 * i, out + 2 * i, min(block, WARMUP - i), count=False)
+    return inp, out
+
+
 class OurFilter:
     """A manifest kernel with state_type + init/step/process (every filter we generate)."""
     library = "libcompass"
@@ -163,10 +174,7 @@ class OurFilter:
         x = test_signal(WARMUP + block)
         state = m.alloc(max(self.state_bytes(m), 4))
         m.call(self.init, state, count=False)
-        inp = m.array_i16(x)
-        out = m.alloc(2 * len(x))
-        for i in range(0, WARMUP, block):
-            m.call(self.process, state, inp + 2 * i, out + 2 * i, min(block, WARMUP - i), count=False)
+        inp, out = _warm_up(m, self.process, state, x, block)
         if step:
             r = m.call(self.step, state, int(x[WARMUP]))   # int16 argument: sign-extended (AAPCS)
             m.write_i16(out + 2 * WARMUP, [np.int16(np.uint16(r.ret & 0xFFFF))])
@@ -206,10 +214,7 @@ class CmsisFir:
         coeffs = m.array_i16(self.pcoeffs)
         state = m.alloc(2 * (len(self.taps) + block))
         m.call("arm_fir_init_q15", inst, len(self.taps), coeffs, state, block, count=False)
-        inp = m.array_i16(x)
-        out = m.alloc(2 * len(x))
-        for i in range(0, WARMUP, block):
-            m.call(self.func, inst, inp + 2 * i, out + 2 * i, min(block, WARMUP - i), count=False)
+        inp, out = _warm_up(m, self.func, inst, x, block)
         r = m.call(self.func, inst, inp + 2 * WARMUP, out + 2 * WARMUP, block)
         ins, lo, hi, rules = _cost(r)
         ok = bool(np.array_equal(m.read_i16(out, len(x)), ref_cmsis_fir(self.taps, x)))
@@ -242,10 +247,7 @@ class CmsisBiquad:
         state = m.alloc(2 * 4 * self.stages)
         m.call("arm_biquad_cascade_df1_init_q15", inst, self.stages, coeffs, state, self.post_shift,
                count=False)
-        inp = m.array_i16(x)
-        out = m.alloc(2 * len(x))
-        for i in range(0, WARMUP, block):
-            m.call(self.func, inst, inp + 2 * i, out + 2 * i, min(block, WARMUP - i), count=False)
+        inp, out = _warm_up(m, self.func, inst, x, block)
         r = m.call(self.func, inst, inp + 2 * WARMUP, out + 2 * WARMUP, block)
         ins, lo, hi, rules = _cost(r)
         ref = ref_cmsis_biquad(self.coeffs, self.post_shift, x, self.fast)
