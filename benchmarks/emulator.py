@@ -43,7 +43,10 @@ MAX_INSNS = 5_000_000
 
 CPU_MODELS = {}
 if IMPORT_ERROR is None:
-    CPU_MODELS = {"cortex-m3": uc_arm.UC_CPU_ARM_CORTEX_M3, "cortex-m4": uc_arm.UC_CPU_ARM_CORTEX_M4}
+    # Unicorn has no Cortex-M0+ model; its Cortex-M0 runs the same ARMv6-M code (it also runs
+    # ARMv7-M instructions: timing_model.price_v6m rejects those in an M0+ trace).
+    CPU_MODELS = {"cortex-m3": uc_arm.UC_CPU_ARM_CORTEX_M3, "cortex-m4": uc_arm.UC_CPU_ARM_CORTEX_M4,
+                  "cortex-m0plus": uc_arm.UC_CPU_ARM_CORTEX_M0}
 
 
 def require_tools() -> None:

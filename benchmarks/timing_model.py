@@ -1,4 +1,4 @@
-"""The cycle model: estimated cycles (model) for Cortex-M3 and Cortex-M4, zero wait states.
+"""The cycle model: estimated cycles (model) for Cortex-M3, Cortex-M4 and Cortex-M0+, zero wait states.
 
 Every figure this module produces is an *estimate from this model*, never a measurement:
 label it "estimated cycles (model)".  Instruction counts come from the emulator and are
@@ -10,6 +10,8 @@ Sources (the ARM Technical Reference Manuals, zero-wait-state memory, no interru
   section 3.3 "Instruction set summary" and 3.3.1 "Load/store timings").
 * [M4] Cortex-M4 TRM, ARM DDI 0439 (section 3.3 "Instruction set summary", Table 3-1,
   and 3.3.2 "Load/store timings").
+* [M0+] Cortex-M0+ TRM, ARM DDI 0484C (section 3.3 "Instruction set summary", Table 3.1
+  "Cortex-M0+ instruction summary"); its cores are priced by rules V1..V7 below.
 
 The rules, each with its basis (``RULES`` below repeats them for the README):
 
@@ -61,12 +63,37 @@ R15 The call itself: every measured call adds one BL to the function (1 instruct
 Not modelled (documented, same for every kernel): wait states, bus contention of
 literal loads ("LDR Rx,[PC,#imm] might add a cycle"), unaligned accesses, interrupts,
 the write buffer filling.
+
+The Cortex-M0+ (ARMv6-M, two-stage pipeline) is priced from [M0+] Table 3.1 alone, which
+gives one figure per instruction and no pipelining or stall rule:
+
+V1  Data processing (MOVS/MOV, ADDS/ADD, ADCS, SUBS, SBCS, RSBS, CMP, CMN, ANDS, EORS, ORRS,
+    BICS, MVNS, TST, the shifts and RORS, ADR, SP adjustments, SXTB/SXTH/UXTB/UXTH, REV*):
+    1; MOV or ADD writing the PC: 2.
+V2  MULS: "1 or 32", an implementation option (fast or small multiplier).  The model takes
+    the fast one (1 cycle, e.g. NXP's LPC800 manual lists MULS at 1); on a part built with
+    the small multiplier add 31 cycles per MULS (by_rule["V2"] counts them).
+V3  Single loads and stores, every addressing mode (LDR, LDRH, LDRB, LDRSH, LDRSB, STR,
+    STRH, STRB; literal and SP-relative included): 2.  The table's "or 1" is the
+    single-cycle I/O port, which no kernel touches.
+V4  LDM, STM, PUSH, POP: 1 + N; POP loading the PC: 3 + N (N = registers in the list,
+    the PC included, as R10 counts them).
+V5  B<cond>: 2 taken, 1 not taken; B: 2; BL: 3; BX, BLX: 2.  No alignment term: the table
+    gives none.
+V6  MRS, MSR, DMB, DSB, ISB: 3 (in no kernel; listed so that a trace holding one is priced).
+V7  The call itself: the caller's BL (1 instruction, 3 cycles by V5).
+
+An instruction outside ARMv6-M (Thumb-2 wide data processing, IT, CBZ, UDIV, MLA, SMULL,
+LDRD, ...) in a Cortex-M0+ trace is an error.  This check matters: Unicorn's Cortex-M0
+CPU model, which the benchmark runs ARMv6-M code on, executes such instructions (a UDIV
+ran on it), so the model is what guarantees that a priced M0+ trace is ARMv6-M code.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-CORES = ("cortex-m3", "cortex-m4")
+CORES = ("cortex-m3", "cortex-m4", "cortex-m0plus")
+V6M_CORES = ("cortex-m0plus",)      # priced by the V rules (ARMv6-M)
 
 RULES = {
     "R1": "data processing 1; writing the PC 1+P",
@@ -84,6 +111,16 @@ RULES = {
     "R13": "TBB/TBH 6",
     "R14": "IT 1; condition-failed instruction in an IT block 1",
     "R15": "each call adds the caller's BL (1 instruction, 1+P cycles)",
+}
+
+RULES_V6M = {
+    "V1": "data processing 1; MOV/ADD writing the PC 2",
+    "V2": "MULS 1 (fast-multiplier option; 32 with the small multiplier)",
+    "V3": "single load or store 2 (1 only to the single-cycle I/O port)",
+    "V4": "LDM/STM/PUSH/POP 1+N; POP with PC 3+N (N counts PC)",
+    "V5": "B<cond> taken 2, not taken 1; B 2; BL 3; BX/BLX 2",
+    "V6": "MRS/MSR/DMB/DSB/ISB 3",
+    "V7": "each call adds the caller's BL (1 instruction, 3 cycles)",
 }
 
 # --- instruction classes, by capstone's canonical instruction name (insn_name()) -------
@@ -129,6 +166,20 @@ MEMORY = LOAD_SINGLE | STORE_SINGLE | LOAD_DUAL | STORE_DUAL | LOAD_MULTIPLE | S
 ALU_LIKE = DATA_PROCESSING | DSP_EXTENSION | MUL | MLA | LONG_MUL | LONG_MLA | DIV
 
 KNOWN = ALU_LIKE | MEMORY | BRANCH_DIRECT | BRANCH_REGISTER | TABLE_BRANCH | IT
+
+# ARMv6-M (Cortex-M0/M0+): the 16-bit Thumb instructions without CBZ/CBNZ/IT, plus BL,
+# MRS, MSR and the barriers.  capstone names some with, some without the S suffix.
+V6M_DATA = frozenset("""
+adc adcs add adds adr and ands asr asrs bic bics cmn cmp eor eors lsl lsls lsr lsrs mov movs
+mvn mvns neg negs orr orrs rev rev16 revsh ror rors rsb rsbs sbc sbcs sub subs sxtb sxth tst
+uxtb uxth nop yield sev wfe wfi cpsie cpsid bkpt udf svc
+""".split())
+V6M_MUL = frozenset({"mul", "muls"})
+V6M_LOAD_STORE = frozenset({"ldr", "ldrb", "ldrh", "ldrsb", "ldrsh", "str", "strb", "strh"})
+V6M_MULTIPLE = frozenset({"ldm", "stm", "push", "pop"})
+V6M_BRANCH = frozenset({"b", "bl", "bx", "blx"})
+V6M_SPECIAL = frozenset({"mrs", "msr", "dmb", "dsb", "isb"})
+V6M_KNOWN = V6M_DATA | V6M_MUL | V6M_LOAD_STORE | V6M_MULTIPLE | V6M_BRANCH | V6M_SPECIAL
 
 
 @dataclass(frozen=True)
@@ -235,6 +286,8 @@ def call_overhead(table: CoreTable, entry: Insn | None) -> Cost:
 def price(core: str, events, include_call: Insn | None | bool = False) -> Cost:
     """Price a trace (an iterable of Event) on `core`.  Returns instructions and the
     estimated cycles (model) as a (lo, hi) pair, hi = worst case of the R3/R4 ranges."""
+    if core in V6M_CORES:
+        return price_v6m(core, events, include_call is not False)
     table = TABLES[core]
     cost = Cost()
     prev: Event | None = None
@@ -308,3 +361,34 @@ def _agu_stall(prev: Event | None, insn: Insn) -> bool:
     if prev.insn.name not in ALU_LIKE or prev.insn.name in IT:
         return False
     return bool(prev.insn.writes & insn.addr_regs)
+
+
+def price_v6m(core: str, events, include_call: bool = False) -> Cost:
+    """Price a trace on an ARMv6-M core (rules V1..V7): one figure per instruction, so lo = hi."""
+    cost = Cost()
+    for ev in events:
+        insn = ev.insn
+        name = insn.name
+        if name not in V6M_KNOWN or (insn.wide and name != "bl" and name not in V6M_SPECIAL):
+            raise ModelError(f"not an ARMv6-M instruction ({core}): {insn.text or name} at {insn.address:#x}")
+        cost.instructions += 1
+        if name in V6M_MUL:
+            cost.add("V2", 1)
+        elif name in V6M_LOAD_STORE:
+            cost.add("V3", 2)
+        elif name in V6M_MULTIPLE:
+            cost.add("V4", (3 if insn.writes_pc else 1) + insn.nregs)
+        elif name == "b":
+            cost.add("V5", 2 if ev.taken or not insn.conditional else 1)
+        elif name == "bl":
+            cost.add("V5", 3)
+        elif name in V6M_BRANCH:                          # bx, blx
+            cost.add("V5", 2)
+        elif name in V6M_SPECIAL:
+            cost.add("V6", 3)
+        else:
+            cost.add("V1", 2 if insn.writes_pc else 1)
+    if include_call:
+        cost.instructions += 1
+        cost.add("V7", 3)
+    return cost

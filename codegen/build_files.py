@@ -5,6 +5,10 @@
                             sources only, include/ public.
   sources.mk                plain Make: <PREFIX>_SOURCES, <PREFIX>_INCLUDES, <PREFIX>_CFLAGS
                             (the C standard, for the library's objects only).
+
+The C standard is the target's (design/target.py): C99, or GNU99 for AVR, where avr-gcc
+needs GNU C for the `__flash` address space that keeps the constant tables in program
+memory (the sources themselves are strict C99 either way).
   cmake/arm-none-eabi.cmake a toolchain file for Cortex-M with arm-none-eabi-gcc.
 
 Names derive from the prefix, so two libraries with different prefixes build side by side
@@ -18,21 +22,27 @@ from . import cfmt
 from .render import render
 
 
-def emit_cmake(prefix: str, sources: list[str], spec_name: str) -> str:
+C_STANDARDS = {"c99": ("99", "OFF"), "gnu99": ("99", "ON")}   # -std -> CMake C_STANDARD, C_EXTENSIONS
+
+
+def emit_cmake(prefix: str, sources: list[str], spec_name: str, c_standard: str = "c99") -> str:
+    standard, extensions = C_STANDARDS[c_standard]
     return render("CMakeLists.txt.in", prefix=prefix, banner=cfmt.BANNER.format(spec=spec_name),
-                  sources=sorted(sources))
+                  sources=sorted(sources), c_standard=standard, c_extensions=extensions)
 
 
-def emit_make(prefix: str, sources: list[str], spec_name: str) -> str:
+def emit_make(prefix: str, sources: list[str], spec_name: str, c_standard: str = "c99") -> str:
     # one source a line, each but the last continued with a backslash
     listed = " \\\n".join(f"$({prefix.upper()}_DIR)/{path}" for path in sorted(sources))
-    return render("sources.mk.in", prefix=prefix, banner=cfmt.BANNER.format(spec=spec_name), sources=listed)
+    return render("sources.mk.in", prefix=prefix, banner=cfmt.BANNER.format(spec=spec_name), sources=listed,
+                  c_standard=c_standard)
 
 
-def emit_build_files(prefix: str, sources: list[str], spec_name: str) -> dict[str, str]:
-    """{relative path: text} of the build files for the given src/ paths."""
+def emit_build_files(prefix: str, sources: list[str], spec_name: str, c_standard: str = "c99") -> dict[str, str]:
+    """{relative path: text} of the build files for the given src/ paths, the library's
+    own objects compiled as `c_standard` (a key of C_STANDARDS)."""
     return {
-        "CMakeLists.txt": emit_cmake(prefix, sources, spec_name),
-        "sources.mk": emit_make(prefix, sources, spec_name),
+        "CMakeLists.txt": emit_cmake(prefix, sources, spec_name, c_standard),
+        "sources.mk": emit_make(prefix, sources, spec_name, c_standard),
         "cmake/arm-none-eabi.cmake": render("arm-none-eabi.cmake.in", banner=cfmt.BANNER.format(spec=spec_name)),
     }

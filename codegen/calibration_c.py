@@ -10,7 +10,7 @@ import textwrap
 from . import cfmt
 from .common_c import fixed_header_name
 from .kernel import EmittedKernel
-from .render import render
+from .render import placeholders, render
 
 KERNEL_NAME = "calibration"
 
@@ -44,15 +44,19 @@ def _fit_values(design) -> dict:
     }
 
 
-def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
+def emit_calibration(design, prefix: str, spec_name: str, on_device_fit: bool = True) -> EmittedKernel:
+    """on_device_fit=False (spec target.on_device_fit = false): no <prefix>_cal_fit.c; the header
+    and the manifest then declare the correction only."""
     base = f"{prefix}_cal"
     header_name = f"{base}.h"
     doc_text = render("cal_doc.txt.in", prefix, max_radius=design.max_radius, ellipse_span=design.ellipse_span,
                       ellipse_max_samples=design.ellipse_max_samples)
     doc = "\n".join(textwrap.fill(line, 84, subsequent_indent="  ") if line.startswith("- ") else line
                     for line in doc_text.split("\n"))
+    if not on_device_fit:
+        doc = render("cal_no_fit.txt.in", prefix) + "\n\n" + doc
     header = cfmt.header("cal", prefix, spec_name, doc, ["<stdint.h>"],
-                         render("cal.h.in", prefix, **_header_values(design)))
+                         _header_body(prefix, _header_values(design), on_device_fit))
     includes = [f'"{header_name}"', f'"{fixed_header_name(prefix)}"']
     correct = cfmt.source(spec_name, f"{base}: parameter struct and correction; see {header_name}.",
                           includes, render("cal.c.in", prefix, offset_limit=32768 << design.offset_frac_bits))
@@ -62,14 +66,16 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     cdef = [
         f"typedef struct {{ uint16_t version; uint8_t shift; uint8_t method; int32_t offset[3]; "
         f"int16_t matrix[9]; uint16_t reserved; uint32_t checksum; }} {params_type};",
-        f"typedef struct {{ int16_t min[3]; int16_t max[3]; uint32_t count; }} {base}_minmax_t;",
-        f"typedef struct {{ int64_t moment[15]; int16_t reference[2]; int16_t min[2]; int16_t max[2]; "
-        f"uint16_t count; uint32_t rejected; }} {base}_ellipse_t;",
         f"uint32_t {base}_params_checksum(const {params_type} *params);",
         f"void {base}_params_seal({params_type} *params);",
         f"void {base}_params_identity({params_type} *params);",
         f"uint8_t {base}_params_check(const {params_type} *params);",
         f"void {base}_correct(const {params_type} *params, const int16_t raw[3], int16_t out[3]);",
+    ]
+    fit_cdef = [
+        f"typedef struct {{ int16_t min[3]; int16_t max[3]; uint32_t count; }} {base}_minmax_t;",
+        f"typedef struct {{ int64_t moment[15]; int16_t reference[2]; int16_t min[2]; int16_t max[2]; "
+        f"uint16_t count; uint32_t rejected; }} {base}_ellipse_t;",
         f"void {base}_minmax_init({base}_minmax_t *state);",
         f"void {base}_minmax_add({base}_minmax_t *state, const int16_t raw[3]);",
         f"uint8_t {base}_minmax_finish(const {base}_minmax_t *state, uint8_t axes, uint16_t radius, "
@@ -78,6 +84,8 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
         f"uint8_t {base}_ellipse_add({base}_ellipse_t *state, const int16_t raw[3]);",
         f"uint8_t {base}_ellipse_finish(const {base}_ellipse_t *state, uint16_t radius, {params_type} *params);",
     ]
+    if on_device_fit:
+        cdef += fit_cdef
     manifest = {
         "kind": "calibration",
         "c": {"header": header_name, "params_type": params_type, "cdef": cdef,
@@ -126,8 +134,22 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
             "proofs": design.proofs(),
         },
     }
-    files = {f"include/{header_name}": header, f"src/{base}.c": correct, f"src/{base}_fit.c": fit}
+    files = {f"include/{header_name}": header, f"src/{base}.c": correct}
+    if on_device_fit:
+        files[f"src/{base}_fit.c"] = fit
+    else:
+        manifest["on_device"] = {"generated": False, "why": "spec target.on_device_fit = false: fit offline "
+                                                              "(compassgen calibrate), compile the parameters in"}
     return EmittedKernel(KERNEL_NAME, files, manifest)
+
+
+def _header_body(prefix: str, values: dict, on_device_fit: bool) -> str:
+    """cal.h.in, with templates/cal_fit.h.in (everything only the on-device fits use) at
+    its {{fit_api}} when they are generated; each template takes the values it names."""
+    fit_names = placeholders("cal_fit.h.in")
+    fit = (render("cal_fit.h.in", prefix, **{k: v for k, v in values.items() if k in fit_names})
+           if on_device_fit else [])
+    return render("cal.h.in", prefix, fit_api=fit, **{k: v for k, v in values.items() if k not in fit_names})
 
 
 def emit_params_header(params, prefix: str, name: str, note: str) -> str:

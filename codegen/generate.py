@@ -10,6 +10,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from ..design.target import TargetDesign, design_target
 from .build_files import emit_build_files
 from .common_c import emit_fixed_header, fixed_header_name
 from .kernel import EmittedKernel
@@ -33,13 +34,15 @@ def origin(spec_name: str, version: str, digest: str) -> str:
 
 
 def assemble_library(prefix: str, kernels: list[EmittedKernel], spec_dict: dict, spec_name: str,
-                     version: str) -> dict[str, str]:
+                     version: str, target: TargetDesign | None = None) -> dict[str, str]:
     """All generated files as {relative path: text}: the shared fixed-point header (with the
     generator version and spec digest macros), every emitted kernel (in the given order, which the manifest keeps),
-    manifest.json and the firmware build files. spec_name is the banner's origin()."""
+    manifest.json and the firmware build files. spec_name is the banner's origin(); target
+    (default: the generic core) picks the header's square root and the build files' C dialect."""
+    target = target or design_target(None)
     digest = spec_sha256(spec_dict)
     files = {f"include/{fixed_header_name(prefix)}": emit_fixed_header(prefix, spec_name, version, digest,
-                                                                               rom_tables=True)}
+                                                                       rom_tables=True, sqrt=target.sqrt)}
     for kernel in kernels:
         files.update(kernel.files)
     manifest = {
@@ -50,12 +53,13 @@ def assemble_library(prefix: str, kernels: list[EmittedKernel], spec_dict: dict,
         "spec": spec_dict,
         "prefix": prefix,
         "fixed_point_header": fixed_header_name(prefix),
+        "target": target.as_dict(),
         "sources": sorted(path for path in files if path.startswith("src/")),
         "kernels": {kernel.name: kernel.manifest for kernel in kernels},
     }
     files["manifest.json"] = json.dumps(manifest, indent=2) + "\n"
     # Firmware build files (CMakeLists.txt, sources.mk): the same source list.
-    files.update(emit_build_files(prefix, manifest["sources"], spec_name))
+    files.update(emit_build_files(prefix, manifest["sources"], spec_name, target.c_standard))
     return files
 
 

@@ -83,7 +83,7 @@ Status (the return value; heading fields are 0 unless OK):
 
 Error against the float64 evaluation of the same algorithm on the same inputs, proven for every input where the status is OK (independent of tilt, inclination and field magnitude, because everything before the final atan2 is exact): magnetic heading <= {cfmt.number(bound)} LSB = {cfmt.number(design.heading_bound_deg)} deg ({cfmt.number(design.atan2.bound32_lsb)} LSB atan2 incl. truncation to 16 bits, {cfmt.number(design.sqrt_term_lsb)} LSB square root); true heading <= {cfmt.number(design.true_heading_bound_deg)} deg (declination rounding {cfmt.number(design.declination_rounding_lsb)} LSB); pitch and roll <= {cfmt.number(design.tilt_bound_lsb)} LSB = {cfmt.number(design.tilt_bound_deg)} deg. Spec targets: {targets}. Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
 
-No state; reentrant; no division except inside {atan2_32}."""
+No state; reentrant; divisions only inside {atan2_32} and, for a target with a hardware divide, {prefix}_sqrt_round32 ({fixed_header_name(prefix)} says which square root this library has)."""
 
     status_defines = [f"#define {status[s]} {design.status_codes[s]}u" for s in design.status_codes]
     header_body = render("heading.h.in", status_defines=status_defines, htype=htype, heading=names["heading"],
@@ -138,8 +138,8 @@ No state; reentrant; no division except inside {atan2_32}."""
         "fixed_point": {
             "normalisation": "each vector scaled by 2^k (exact) so max |component| is in [2^14, 2^15]",
             "ranges": design.ranges,
-            "sqrt": "round(sqrt(|d|^2)): Newton's iteration (three UDIVs) with a final correction, "
-                    "equal to round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt)",
+            "sqrt": "round(sqrt(|d|^2)) by the fixed-point header's square root (its method: the manifest's "
+                    "target.choices.sqrt), equal to round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt)",
             "final_reduction": "magnitudes truncated to their top 16 bits before atan2",
         },
         "error_bound_deg": {

@@ -34,6 +34,11 @@ def load_template(name: str) -> str:
     return resources.files(__package__).joinpath("templates", name).read_text(encoding="utf-8")
 
 
+def placeholders(template: str) -> set[str]:
+    """The placeholder names a template uses (the prefix's included)."""
+    return set(PLACEHOLDER.findall(load_template(template)))
+
+
 def template_names() -> list[str]:
     """Every template shipped with the package."""
     folder = resources.files(__package__).joinpath("templates")

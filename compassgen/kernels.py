@@ -93,7 +93,9 @@ class KernelFamily:
     the named int16 signals that realise the bound (measured by verify.measure);
     binding the bindings.api wrapper class; summary(name, design) its one line in
     `compassgen design`; report(context, name, design) its report section (Markdown,
-    figures written beside it); proof and fuzz its analyses."""
+    figures written beside it); proof and fuzz its analyses. target_options(target) gives
+    emit's keyword arguments for the spec's target (design.target.TargetDesign), for a
+    family whose C depends on it."""
 
     name: str
     spec_table: str
@@ -107,6 +109,7 @@ class KernelFamily:
     report: Callable[..., str] | None = None
     proof: tuple[ProofAnalysis, ...] = ()
     fuzz: FuzzHarness | None = None
+    target_options: Callable[[Any], dict] | None = None
 
 
 # --- design adapters: spec (and earlier designs) -> one family's design ---------------
@@ -140,6 +143,11 @@ def _design_heading(spec: Spec, designed: Mapping[str, Any]):
 def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
     # Magnetometer correction and on-device fits: always generated (thesis firmware).
     return design_calibration_kernel()
+
+
+def _calibration_options(target) -> dict:
+    # target.on_device_fit = false: the correction only, no <prefix>_cal_fit.c
+    return {"on_device_fit": target.on_device_fit}
 
 
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
@@ -204,7 +212,7 @@ REGISTRY: tuple[KernelFamily, ...] = (
         report=calibration_section,
         proof=(ProofAnalysis("cal", ("cal",), "lc_cal_main.c"),
                ProofAnalysis("cal_fit", ("cal_fit", "cal"), "lc_cal_fit_main.c")),
-        fuzz=FuzzHarness("cal", "fuzz_cal.c", 49 + 6 * 2048)),
+        fuzz=FuzzHarness("cal", "fuzz_cal.c", 49 + 6 * 2048), target_options=_calibration_options),
     # Last: its C uses the filter, heading and calibration types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,

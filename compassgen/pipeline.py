@@ -8,7 +8,7 @@ from typing import Callable
 
 from .bindings.api import Library
 from . import __version__
-from .codegen.generate import assemble_library, origin, spec_sha256, write_library
+from .codegen.generate import GENERATED_DIRS, assemble_library, origin, spec_sha256, write_library
 from .design.library import LibraryDesign
 from .design.spec import Spec, SpecError, load_spec, parse_spec, spec_to_dict
 from .kernels import REGISTRY
@@ -33,11 +33,17 @@ def design_library(spec: Spec) -> LibraryDesign:
 
 
 def emit_library(designs: LibraryDesign, spec_dict: dict, spec_name: str) -> dict[str, str]:
-    """Every generated file of the library as {relative path: text}."""
+    """Every generated file of the library as {relative path: text}, for the spec's target
+    (a family's target_options turn the target into its emitter's keyword arguments)."""
     families = {f.name: f for f in REGISTRY}
     stamp = origin(spec_name, __version__, spec_sha256(spec_dict))
-    kernels = [families[name].emit(design, designs.prefix, stamp) for name, design in designs.kernels.items()]
-    return assemble_library(designs.prefix, kernels, spec_dict, stamp, __version__)
+    target = designs.target
+    kernels = []
+    for name, design in designs.kernels.items():
+        family = families[name]
+        options = family.target_options(target) if family.target_options is not None else {}
+        kernels.append(family.emit(design, designs.prefix, stamp, **options))
+    return assemble_library(designs.prefix, kernels, spec_dict, stamp, __version__, target)
 
 
 def load_library(library_dir: Path, **build_options) -> Library:
@@ -89,13 +95,33 @@ def variant_library(name: str, heading: dict | None = None, atan2: dict | None =
     spec = parse_spec(data, source=f"<variant {name}>")
     designs = design_library(spec)
     out = Path(build_root) / name / "libcompass"
-    files = emit_library(designs, spec_to_dict(spec), f"variant {name}")
-    current = {}
-    if (out / "manifest.json").exists():
-        current = {rel: (out / rel).read_text() for rel in files if (out / rel).exists()}
-    if current != files:
-        write_library(files, out)
+    refresh_library(emit_library(designs, spec_to_dict(spec), f"variant {name}"), out)
     return designs, load_library(out, build_dir=Path(build_root) / name / "cffi"), out
+
+
+def target_library(name: str, target: dict, build_root: Path | None = None, base: dict | None = None):
+    """The whole library of `base` (a spec dict; default: the thesis spec) generated for
+    another [target] table (e.g. {"core": "avr", "on_device_fit": False}), in the cache
+    folder, not compiled. Returns (LibraryDesign, library directory)."""
+    build_root = Path(build_root) if build_root is not None else cache_dir("targets")
+    base = base if base is not None else spec_to_dict(load_spec())
+    spec = parse_spec({**base, "target": target}, source=f"<target {name}>")
+    designs = design_library(spec)
+    out = build_root / name / "libcompass"
+    refresh_library(emit_library(designs, spec_to_dict(spec), f"target {name}"), out)
+    return designs, out
+
+
+def refresh_library(files: dict[str, str], out: Path) -> None:
+    """Write the library's files into out unless they are there already, unchanged and with
+    no other generated file beside them (the build caches keep their timestamps)."""
+    out = Path(out)
+    present = {str(p.relative_to(out)) for folder in GENERATED_DIRS if (out / folder).is_dir()
+               for p in (out / folder).rglob("*") if p.is_file()}
+    ours = {rel for rel in files if rel.split("/")[0] in GENERATED_DIRS}
+    current = {rel: (out / rel).read_text() for rel in files if (out / rel).exists()}
+    if current != files or present != ours:
+        write_library(files, out)
 
 
 def repoimu_check(path: Path | None = None, write_csv: Path | None = None, base: dict | None = None) -> dict:

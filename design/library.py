@@ -9,6 +9,7 @@ from typing import Any, Mapping
 
 from .smoothing import SmoothingDesign
 from .spec import Spec
+from .target import TargetDesign, design_target
 
 
 @dataclass(frozen=True)
@@ -20,6 +21,11 @@ class LibraryDesign:
     @property
     def prefix(self) -> str:
         return self.spec.library.prefix
+
+    @property
+    def target(self) -> TargetDesign:
+        """The core the library is generated for (the spec's [target]; generic without one)."""
+        return design_target(self.spec.target)
 
     @property
     def smoothing(self) -> tuple[SmoothingDesign, ...]:

@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .target import CORES, DEFAULT_CORE
+
 
 class _Required:
     def __repr__(self) -> str:
@@ -25,9 +27,9 @@ AUTO = "auto"
 
 @dataclass(frozen=True)
 class Key:
-    """One key of a table. kind: integer, number, string, choice, axes (three signed axes),
-    pairs (an array of [x, y] number pairs), names (an array of filter names), date,
-    table (an inline table of `keys`)."""
+    """One key of a table. kind: integer, number, string, boolean, choice, axes (three
+    signed axes), pairs (an array of [x, y] number pairs), names (an array of filter
+    names), date, table (an inline table of `keys`)."""
 
     name: str
     kind: str
@@ -106,6 +108,8 @@ DECLINATION_MODELS = ("auto", "WMM2010", "WMM2015", "WMM2015v2", "WMM2020", "WMM
 DEFAULT_AXES = ("+x", "+y", "+z")
 DEFAULT_HEADING_TARGETS = ((60.0, 0.05), (85.0, 0.2))
 COMPASS_CHAIN_MAX = 4
+INT_BITS = (16, 32)
+BUDGET_BYTES_MAX = 1 << 32
 
 
 def _edge(table: str, which: str) -> Key:
@@ -134,6 +138,32 @@ SCHEMA: tuple[Table, ...] = (
             "`lc_fir.c`, `LC_FIR_TAPS`).",
             rule=f"a lower-case letter, then a-z, 0-9 or '_', at most {PREFIX_MAX_LEN} characters, not a C keyword"),
     ), required=True),
+    Table("target", "The microcontroller the library is for. The C is the same portable C99 for every target "
+          "(bit-exact on every core of docs/portability.md's matrix); the target picks the cheaper of "
+          "equivalent implementations, the build files' C dialect, and the budgets `compassgen build` checks. "
+          "Absent: a generic 32-bit core with a hardware divide, no budget.", (
+        Key("core", "choice", "Core family: " + "; ".join(f"{c.name}: {c.title}" for c in CORES.values()) + ".",
+            default=DEFAULT_CORE, choices=tuple(CORES)),
+        Key("int_bits", "integer", "Width of `int`; \"auto\" takes the core's (16 on AVR and MSP430, 32 elsewhere). "
+            "Recorded and checked; the C never relies on it.", default=AUTO, auto=True, minimum=min(INT_BITS),
+            maximum=max(INT_BITS), rule="only 16 or 32, and a known core's own"),
+        Key("hardware_divide", "boolean", "Whether a 32-bit division is fast: a divide instruction, or a hardware "
+            "divider behind the compiler's division helper (RP2040's SIO with the Pico SDK). With one the square "
+            "root is Newton's (three divisions), without one a bit-by-bit loop (no division); both give the same "
+            "results. \"auto\" takes the core's.", default=AUTO, auto=True),
+        Key("long_multiply", "boolean", "Whether the core multiplies 32 x 32 -> 64 bits in one instruction; \"auto\" "
+            "takes the core's. Recorded and reported; no implementation depends on it yet.", default=AUTO,
+            auto=True),
+        Key("flash_bytes", "integer", "Flash the whole library may take (text, rodata and initialised data of "
+            "every function): `compassgen build` compiles it for the core, when its compiler is installed, and "
+            "fails when it is over.", default=None, minimum=1, maximum=BUDGET_BYTES_MAX, unit="bytes"),
+        Key("ram_bytes", "integer", "RAM the library may take (static data, the deepest call's stack and one "
+            "state of every stateful kernel), checked like flash_bytes.", default=None, minimum=1,
+            maximum=BUDGET_BYTES_MAX, unit="bytes"),
+        Key("on_device_fit", "boolean", "Generate the on-device calibration fits (<prefix>_cal_fit.c: min/max "
+            "and ellipse); false leaves them out, for parts that calibrate offline with `compassgen calibrate` "
+            "and keep only the correction.", default=True),
+    )),
     Table("sampling", "The sensor samples every kernel processes.", (
         Key("rate_hz", "number", "Sample rate of the filters.", minimum=0, exclusive_minimum=True, unit="Hz"),
         Key("data_format", "choice", "Samples and coefficients: Q15 (int16).", default="q15", choices=("q15",)),
@@ -248,6 +278,8 @@ def allowed_text(key: Key) -> str:
         parts.append(", ".join(f'"{c}"' for c in key.choices))
     elif key.kind == "axes":
         parts.append("three of +x, -x, +y, -y, +z, -z, each axis once")
+    elif key.kind == "boolean":
+        parts.append("true or false")
     elif key.kind == "table":
         parts.append("an inline table { " + ", ".join(
             f"{k.name} ({'required' if k.required else 'default ' + toml_value(k.default)}; {allowed_text(k)})"

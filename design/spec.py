@@ -10,6 +10,9 @@ error names the dotted field it is about, says what is wrong and what is allowed
 Schema (defaults in brackets; "req" = required):
 
     [library]   prefix (req)
+    [target]    optional: core ["generic"], int_bits ["auto"], hardware_divide ["auto"],
+                long_multiply ["auto"], flash_bytes, ram_bytes (budgets, absent = not
+                checked), on_device_fit [true]
     [sampling]  rate_hz (req), data_format ["q15"]
     [fir]       taps (req), passband_edge_hz (req), stopband_edge_hz (req),
                 max_passband_ripple_db [1.0], window ["kaiser"], beta ["auto"],
@@ -46,6 +49,7 @@ from typing import Any
 
 from . import schema, spec_templates
 from .names import is_name
+from .target import CORES, DEFAULT_CORE
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -56,6 +60,7 @@ __all__ = [
     "FirSpec",
     "IirSpec",
     "LibrarySpec",
+    "TargetSpec",
     "Spec",
     "SmoothingSpec",
     "CompassSpec",
@@ -131,6 +136,17 @@ class LibrarySpec:
 
 
 @dataclass(frozen=True)
+class TargetSpec:
+    core: str                       # a key of design.target.CORES
+    int_bits: int | None            # None = "auto": the core's
+    hardware_divide: bool | None    # None = "auto"
+    long_multiply: bool | None      # None = "auto"
+    flash_bytes: int | None         # budget; None = not checked
+    ram_bytes: int | None
+    on_device_fit: bool
+
+
+@dataclass(frozen=True)
 class FirSpec:
     taps: int
     passband_edge_hz: float
@@ -203,6 +219,7 @@ class Spec:
     heading: HeadingSpec | None = None
     declination: DeclinationSpec | None = None
     compass: CompassSpec | None = None
+    target: TargetSpec | None = None   # None: no [target] table (design.target's generic core)
 
 
 # ---------------------------------------------------------------------------
@@ -262,6 +279,7 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
                 )
 
     library = _parse_library(v, data["library"])
+    target = _parse_target(v, data["target"]) if "target" in data else None
     rate_hz, data_format = _parse_sampling(v, data["sampling"])
     fir = _parse_fir(v, data["fir"], rate_hz) if "fir" in data else None
     iir = _parse_iir(v, data["iir"], rate_hz) if "iir" in data else None
@@ -274,7 +292,7 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     compass = _parse_compass(v, data["compass"], data) if "compass" in data else None
     return Spec(library=library, sample_rate_hz=rate_hz, data_format=data_format, fir=fir, iir=iir,
                 smoothing=smoothing, atan2=atan2, heading=heading, declination=declination,
-                compass=compass)
+                compass=compass, target=target)
 
 
 def spec_to_dict(spec: Spec) -> dict:
@@ -286,6 +304,8 @@ def spec_to_dict(spec: Spec) -> dict:
         "library": {"prefix": spec.library.prefix},
         "sampling": {"rate_hz": spec.sample_rate_hz, "data_format": spec.data_format},
     }
+    if spec.target is not None:
+        out["target"] = _target_dict(spec.target)
     if spec.fir is not None:
         f = spec.fir
         out["fir"] = {
@@ -340,6 +360,18 @@ def spec_to_dict(spec: Spec) -> dict:
     return out
 
 
+def _target_dict(t: TargetSpec) -> dict:
+    out = {"core": t.core}
+    for key in ("int_bits", "hardware_divide", "long_multiply"):
+        value = getattr(t, key)
+        out[key] = AUTO if value is None else value
+    for key in ("flash_bytes", "ram_bytes"):   # absent budgets stay absent (TOML has no null)
+        if getattr(t, key) is not None:
+            out[key] = getattr(t, key)
+    out["on_device_fit"] = t.on_device_fit
+    return out
+
+
 # ---------------------------------------------------------------------------
 # Per-table parsing
 # ---------------------------------------------------------------------------
@@ -356,6 +388,22 @@ def _parse_library(v: _Validator, t: dict) -> LibrarySpec:
     if prefix in _C_KEYWORDS:
         raise v.error("library.prefix", f"{prefix!r} is a C keyword; choose another prefix")
     return LibrarySpec(prefix=prefix)
+
+
+def _parse_target(v: _Validator, t: dict) -> TargetSpec:
+    core = v.read(t, "target", "core")
+    int_bits = v.read(t, "target", "int_bits")
+    if int_bits is not None:
+        if int_bits not in schema.INT_BITS:
+            raise v.error("target.int_bits", f"{int_bits} is not supported: int has 16 or 32 bits (or \"auto\")")
+        own = CORES[core].int_bits
+        if core != DEFAULT_CORE and int_bits != own:
+            raise v.error("target.int_bits", f"{int_bits} does not match target.core = {core!r}, whose int has "
+                                             f"{own} bits (\"auto\" takes it)")
+    return TargetSpec(core=core, int_bits=int_bits, hardware_divide=v.read(t, "target", "hardware_divide"),
+                      long_multiply=v.read(t, "target", "long_multiply"),
+                      flash_bytes=v.read(t, "target", "flash_bytes"), ram_bytes=v.read(t, "target", "ram_bytes"),
+                      on_device_fit=v.read(t, "target", "on_device_fit"))
 
 
 def _parse_sampling(v: _Validator, t: dict) -> tuple[float, str]:
@@ -592,6 +640,10 @@ class _Validator:
                 unit = f" {key.unit}" if key.unit else ""
                 raise self.error(field, f"{number}{unit} is {what}: must be {auto}{key.range_text()}")
             return number
+        if key.kind == "boolean":
+            if not isinstance(value, bool):
+                raise self.error(field, f"must be {auto}true or false, got {_describe(value)}")
+            return value
         if not isinstance(value, str):
             raise self.error(field, f"must be a string, got {_describe(value)}")
         if key.kind == "choice" and value not in key.choices:

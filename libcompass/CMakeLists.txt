@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -8,9 +8,10 @@
 #   target_link_libraries(your_firmware PRIVATE lc::compass)
 #
 # The target is named after the prefix (lc_compass), so libraries generated with
-# different prefixes build side by side in one firmware. C99 applies to this library's
-# own sources only (a target property); no optimisation, warning or target flags are set
-# here: yours apply.
+# different prefixes build side by side in one firmware. The C standard below (C99; GNU99
+# for AVR, whose __flash keeps the tables in program memory) applies to this library's own
+# sources only (a target property); no optimisation, warning or target flags are set here:
+# yours apply.
 cmake_minimum_required(VERSION 3.13)
 project(lc_compass LANGUAGES C)
 

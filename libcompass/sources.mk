@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #

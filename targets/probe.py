@@ -21,6 +21,20 @@ DRIVERS = {
     "compass": "compass.c.in",  # uses probe_ring (calibration) and probe_hash_heading (heading)
 }
 
+
+def calibration_blocks(name: str, entry: dict, prefix: str) -> dict:
+    """The calibration driver's fit part (drivers/calibration_fit.c.in and its two calls),
+    left out for a library without the on-device fits (spec target.on_device_fit = false)."""
+    if entry.get("on_device", {}).get("generated", True) is False:
+        return {"fit_driver": [], "fit_call": [], "fit_cost": []}
+    return {"fit_driver": fill("calibration_fit.c.in", _read("drivers", "calibration_fit.c.in"), prefix,
+                               {"name": name}),
+            "fit_call": [f"h = probe_{name}_fit(h, &params);"], "fit_cost": [f"probe_{name}_fit_cost(raw);"]}
+
+
+# manifest kind -> the values a driver takes besides its name (parts that depend on the entry)
+DRIVER_BLOCKS = {"calibration": calibration_blocks}
+
 FILTER_STEP = re.compile(r"^int16_t (\w+)\((\w+) \*state, int16_t x\)$")
 FUNCTION = re.compile(r"(\w+)\(")
 
@@ -57,7 +71,8 @@ def driver(name: str, entry: dict, prefix: str) -> str:
         raise KeyError(f"kernel {name!r} (kind {kind!r}) has no probe driver: add a line to "
                        f"targets/probe.py DRIVERS and its template in targets/csrc/drivers/")
     template = DRIVERS[kind]
-    return fill(template, _read("drivers", template), prefix, {"name": name})
+    blocks = DRIVER_BLOCKS[kind](name, entry, prefix) if kind in DRIVER_BLOCKS else {}
+    return fill(template, _read("drivers", template), prefix, {"name": name, **blocks})
 
 
 def probe_source(manifest: dict) -> str:

@@ -1,11 +1,12 @@
-"""Shared fixtures: the default (thesis) design and the committed library, built once."""
+"""Shared fixtures: the default (thesis) design and the committed library, built once;
+the small-target library (the same spec for an AVR without the on-device fits)."""
 from __future__ import annotations
 
 import pytest
 from hypothesis import HealthCheck, settings
 
 from compassgen.paths import DEFAULT_LIBRARY_DIR
-from compassgen.pipeline import design_library, load_library, measure_errors
+from compassgen.pipeline import design_library, load_library, measure_errors, target_library
 from compassgen.design.spec import load_spec
 
 # A fixed profile: CI runs are reproducible and bounded in time; `--hypothesis-seed`
@@ -37,3 +38,14 @@ def library():
 def measured(designs, library):
     """The C against the float designs on the test and worst-case signals (verify.measure)."""
     return measure_errors(designs, library)
+
+
+# [target] of the small-target library: every choice differs from the committed (Cortex-M3)
+# library's: the bit-by-bit square root, GNU99 build files, no <prefix>_cal_fit.c.
+SMALL_TARGET = {"core": "avr", "on_device_fit": False}
+
+
+@pytest.fixture(scope="session")
+def small_library():
+    """(LibraryDesign, directory) of the small-target library, generated in the cache folder."""
+    return target_library("small", SMALL_TARGET)

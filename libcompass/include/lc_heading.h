@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -54,7 +54,9 @@
  * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
- * No state; reentrant; no division except inside lc_atan2_32.
+ * No state; reentrant; divisions only inside lc_atan2_32 and, for a target with a
+ * hardware divide, lc_sqrt_round32 (lc_fixed.h says which square root this library
+ * has).
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H

@@ -2,9 +2,9 @@
 the quick subset against the committed benchmarks/results.json (> 2 % more instructions
 fails).
 
-Every snippet is assembled with arm-none-eabi-gcc, run in the same emulator as the
-kernels and priced by benchmarks/timing_model.py; the expected figures are counted by
-hand from the rules (R1..R15, see the module docstring), written out in each case.
+Every snippet is assembled with arm-none-eabi-gcc (the `snippet` fixture, conftest.py),
+run in the same emulator as the kernels and priced by benchmarks/timing_model.py; the
+expected figures are counted by hand from the rules (R1..R15, see the module docstring), written out in each case.
 Every call also pays the caller's BL (R15): 1 instruction, 1 + P = 2 cycles for a
 word-aligned entry.
 
@@ -20,38 +20,13 @@ import pytest
 
 from tests.helpers import ctools
 
-from benchmarks import build, emulator, timing_model as tm
+from benchmarks import emulator, timing_model as tm
+
+from .conftest import require_tools
 
 REPO = ctools.REPO
 
 CALL = 2          # R15: the caller's BL to a word-aligned 16-bit entry (1 + P, P = 1)
-
-
-def _require_tools() -> None:
-    ctools.require_bench_tools(build, emulator, "benchmark tools missing")
-
-
-@pytest.fixture(scope="module")
-def snippet(tmp_path_factory):
-    _require_tools()
-    out = tmp_path_factory.mktemp("snippets")
-    machines = {}
-
-    def run(body: str, core: str, *args: int):
-        key = (body, core)
-        if key not in machines:
-            src = out / f"s{len(machines)}.s"
-            src.write_text(
-                ".syntax unified\n.thumb\n.text\n.align 2\n.global f\n.type f, %function\n"
-                ".thumb_func\nf:\n" + body + "\n.size f, .-f\n")
-            elf = out / f"s{len(machines)}.elf"
-            subprocess.run([build.CC, f"-mcpu={core}", "-mthumb", "-nostdlib", "-T",
-                            str(build.HARNESS / "bench.ld"), "-Wl,-e,f", str(src), "-o", str(elf)],
-                           check=True, capture_output=True, text=True)
-            machines[key] = emulator.Machine(elf, core)
-        return machines[key].call("f", *args)
-
-    return run
 
 
 M3, M4 = "cortex-m3", "cortex-m4"
@@ -174,7 +149,7 @@ def test_quick_benchmark_against_committed_results():
     """`python benchmarks/run.py --check`: the quick subset (M3/M4 -O2: FIR, IIR, the
     proposed M4 FIR, CMSIS counterparts, atan2) must not need > 2 % more instructions
     than benchmarks/results.json, and every emulated output must equal the host build."""
-    _require_tools()
+    require_tools()
     proc = subprocess.run([sys.executable, str(REPO / "benchmarks" / "run.py"), "--check"],
                           capture_output=True, text=True, cwd=REPO, timeout=300)
     assert proc.returncode == 0, proc.stdout + proc.stderr

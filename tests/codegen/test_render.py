@@ -73,7 +73,7 @@ def test_stray_braces_and_wrong_types_are_errors():
 
 def every_emitted_text(designs) -> dict[str, str]:
     """Every emitter's output for the thesis design, plus what the thesis does not
-    exercise: the polynomial atan2 and a device parameter header."""
+    exercise: the polynomial atan2, a device parameter header and other targets' choices."""
     prefix, spec_name = designs.prefix, "compass.toml"
     kernels = [emit_fir(designs.fir, prefix, spec_name), emit_iir(designs.iir, prefix, spec_name),
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
@@ -85,6 +85,10 @@ def every_emitted_text(designs) -> dict[str, str]:
     kernels.append(emit_atan2(design_atan2(polynomial.atan2), "lc", "polynomial.toml"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, rom_tables=True)
+    # what other [target] tables choose: the bit-by-bit square root, the correction without the fits
+    texts["fixed_bitwise"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, sqrt="bitwise")
+    texts.update({f"no_fit:{path}": text for path, text in
+                  emit_calibration(designs.calibration, prefix, spec_name, on_device_fit=False).files.items()})
     texts.update(emit_build_files(prefix, ["src/lc_fir.c", "src/lc_iir.c"], spec_name))
     texts["params"] = emit_params_header(identity_params(), prefix, "device", "Device calibration.")
     return texts

@@ -92,6 +92,7 @@ def test_default_spec_has_thesis_values():
         atan2=spec.atan2,
         heading=spec.heading,
         declination=spec.declination,
+        target=spec.target,
     )
 
 
