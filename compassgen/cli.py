@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -62,15 +63,28 @@ def _generate(spec, designs, spec_path: Path, out_dir: Path) -> None:
     _progress(f"wrote {len(written)} files to {out_dir}")
 
 
+def check_budget(library_dir: Path) -> list[str]:
+    """The library against its [target] flash/RAM budgets, compiled for the target's core
+    (targets/budget.py): prints what was measured (or why nothing was), returns the
+    problems, each naming the spec field."""
+    from .targets.budget import check_budget as measure_budget
+
+    _progress("compiling the library for its target (flash/RAM budget)")
+    with tempfile.TemporaryDirectory(prefix="compassgen-budget-") as work:
+        budget = measure_budget(library_dir, Path(work))
+    print(budget.summary())
+    return budget.problems()
+
+
 def _measure_and_report(designs, library_dir: Path, report_dir: Path) -> int:
     from .pipeline import load_library, measure_errors, write_report
 
+    failures = check_budget(library_dir)
     _progress("compiling the generated C with cffi")
     library = load_library(library_dir)
     _progress("measuring the C against the float design")
     measured = measure_errors(designs, library)
     md, page = write_report(designs, library, report_dir, measured, progress=_progress)
-    failures = []
     for kernel, m in measured.items():
         print(f"{kernel}: max |C - float| = {m['max_abs_error_lsb']:.3f} LSB (bound {m['bound_lsb']:.3f} LSB)")
         if m["max_abs_error_lsb"] > m["bound_lsb"]:

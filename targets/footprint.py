@@ -5,9 +5,14 @@ it) and its worst stack, with the calls it makes outside the library.
 Worst stack: -fstack-usage's frame of each function, summed along the deepest call
 chain inside the library (the call graph from the objects' relocations: a call is a
 relocation in a function's section naming another function). Calls to functions no
-library object defines are the compiler's helpers (libgcc: 64-bit shifts, multiplies
-and divides the core lacks) and C-library functions (memset/memcpy, which GCC makes
-of initialisation loops): listed per kernel, their own frames not included."""
+library object defines (symbols undefined in every object) are the compiler's helpers
+(libgcc: 64-bit shifts, multiplies and divides the core lacks) and C-library functions
+(memset/memcpy, which GCC makes of initialisation loops): listed per kernel, their own
+frames not included. Relocations naming the object's own tables or the assembler's
+markers (RISC-V's R_RISCV_RELAX against *ABS*) are not calls.
+
+On AVR the linker copies .rodata into RAM (.data) at start-up: there the column `data`
+counts it, and `rodata` only the program-memory tables (`__flash`, .progmem)."""
 from __future__ import annotations
 
 import json
@@ -40,6 +45,7 @@ class ObjectInfo:
     frames: dict[str, int]            # function -> -fstack-usage bytes
     calls: dict[str, set[str]]        # function -> called symbols
     defined: set[str]                 # global functions
+    undefined: set[str]               # symbols the object needs from elsewhere
 
 
 def section_sizes(target: Target, obj: Path) -> dict[str, int]:
@@ -50,7 +56,8 @@ def section_sizes(target: Target, obj: Path) -> dict[str, int]:
             continue
         for kind, prefixes in SECTION_KIND:
             if any(parts[0] == p or parts[0].startswith(p + ".") for p in prefixes):
-                sizes[kind] += int(parts[1])
+                in_ram = kind == "rodata" and target.rodata_in_ram and parts[0].startswith(".rodata")
+                sizes["data" if in_ram else kind] += int(parts[1])
     return sizes
 
 
@@ -59,7 +66,7 @@ def stack_frames(su: Path) -> dict[str, int]:
     frames = {}
     for line in su.read_text().splitlines():
         where, size, _qualifier = line.split("\t")
-        frames[where.rsplit(":", 1)[1]] = int(size)
+        frames[function_name(where.rsplit(":", 1)[1])] = int(size)
     return frames
 
 
@@ -93,9 +100,14 @@ def global_functions(target: Target, obj: Path) -> set[str]:
     return {parts[2] for parts in (line.split() for line in out.splitlines()) if len(parts) == 3 and parts[1] == "T"}
 
 
+def undefined_symbols(target: Target, obj: Path) -> set[str]:
+    out = run_argv([target.tool("nm"), "--undefined-only", str(obj)]).stdout
+    return {line.split()[-1] for line in out.splitlines() if line.strip()}
+
+
 def object_info(target: Target, obj: Path) -> ObjectInfo:
     return ObjectInfo(section_sizes(target, obj), stack_frames(obj.with_suffix(".su")), call_edges(target, obj),
-                      global_functions(target, obj))
+                      global_functions(target, obj), undefined_symbols(target, obj))
 
 
 def measure_target(target: Target, library: Path, out: Path) -> dict:
@@ -109,6 +121,8 @@ def measure_target(target: Target, library: Path, out: Path) -> dict:
     for info in infos.values():
         for f, callees in info.calls.items():
             calls.setdefault(f, set()).update(callees)
+    # outside the library: needed by an object, defined by none
+    outside = set().union(*(i.undefined for i in infos.values())) - set().union(*(i.defined for i in infos.values()))
 
     def worst(function: str, seen: tuple[str, ...] = ()) -> int:
         if function in seen:
@@ -119,9 +133,9 @@ def measure_target(target: Target, library: Path, out: Path) -> dict:
     def external(function: str, seen: frozenset = frozenset()) -> set[str]:
         found = set()
         for c in calls.get(function, ()):
-            if c not in frames:
+            if c in outside:
                 found.add(c)
-            elif c not in seen:
+            elif c in frames and c not in seen:
                 found |= external(c, seen | {function})
         return found
 

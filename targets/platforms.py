@@ -45,6 +45,7 @@ class Target:
     note: str = ""
     extra_lib: tuple[str, ...] = field(default=())  # flags giving libgcc's multilib path
     std: str = "c99"             # the library's C dialect (gnu99: avr-gcc's __flash tables)
+    rodata_in_ram: bool = False  # the linker copies .rodata to RAM (AVR: const data lives in .data)
 
     def strict(self) -> tuple[str, ...]:
         """STRICT in this target's dialect."""
@@ -121,12 +122,14 @@ TARGETS: tuple[Target, ...] = (
            note="QEMU virt with an RV32E core (CH32V003 class)"),
     Target("avr", "AVR ATmega1284P (8-bit, 16-bit int)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
-           counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"),
+           counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), rodata_in_ram=True,
            note="simavr; cycles from Timer1 at the CPU clock"),
     Target("avr-flash", "AVR ATmega1284P, GNU C (tables in flash)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
            counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), std="gnu99",
-           note="simavr; the library in -std=gnu99, where <PREFIX>_ROM is __flash"),
+           rodata_in_ram=True,
+           note="simavr; the library in -std=gnu99 (the generated build files' dialect for an AVR target), "
+                "where <PREFIX>_ROM is __flash"),
     Target("msp430", "MSP430 (16-bit, 16-bit int)", "clang", ("--target=msp430", "-ffreestanding"), 16,
            binutils="llvm-", packages=("clang", "llvm"),
            note="compile and clang --analyze only: Debian 12 has no MSP430 C library, linker or runtime "
