@@ -24,9 +24,12 @@ HARNESS = BENCH / "harness"
 OUR_INCLUDE = BENCH / "include"
 CC = "arm-none-eabi-gcc"
 
-CORES = ("cortex-m3", "cortex-m4")
+# The Cortex-M0+ (ARMv6-M: no divide, 32x32->32 multiply, no DSP): the same sources built
+# with -mcpu=cortex-m0plus (CMSIS-DSP's ARM_MATH_CM0_FAMILY path, libgcc/newlib's v6-m
+# multilib), run on Unicorn's Cortex-M0 and priced by timing_model's V rules.
+CORES = ("cortex-m3", "cortex-m4", "cortex-m0plus")
 OPTS = ("-O2", "-Os")
-SHORT = {"cortex-m3": "M3", "cortex-m4": "M4"}
+SHORT = {"cortex-m3": "M3", "cortex-m4": "M4", "cortex-m0plus": "M0+"}
 
 # The same flags for every C file of every library (the issue: same compiler and flags).
 # Soft float, Thumb-2, one section per function/object (for the size closures), and

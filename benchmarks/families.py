@@ -7,8 +7,8 @@ they need, the goals of issue 5 it is held to, and where results.md / results.pn
 it.  Adding a kernel family is one row here (and an adapter in kernels.py if none fits).
 
 A manifest kernel whose kind has no row is measured as a filter (FILTER) when it has a
-state struct and init/step/process, and not at all otherwise (heading and calibration:
-their cost is part of the compass step).
+state struct and init/step/process, and not at all otherwise (calibration: its cost is
+part of the compass step).
 """
 from __future__ import annotations
 
@@ -87,6 +87,7 @@ FAMILIES = (
                           "Source/FastMathFunctions/arm_divide_q15.c",
                           "Source/BasicMathFunctions/arm_abs_q15.c"),
            ratio_goals=(RatioGoal("atan2 (per call)", "block64", 0.3),), error_goal=True),
+    Family("heading", K.OurHeading, BLOCK_MODES, quick=False),
     Family("compass", K.OurCompass, BLOCK_MODES, quick=False,
            cycle_goal=CycleGoal("compass step", "M3", 1500)),
 )

@@ -11,6 +11,7 @@ from . import families as F
 from .measure import OURS, config_order, index, log, row_key
 
 TOLERANCE = 0.02
+GOAL_CORES = ("cortex-m3", "cortex-m4")
 
 
 def _entry(goal: str, config, limit, ratio=None, ratio_lo=None, met=None, status="not generated yet") -> dict:
@@ -84,7 +85,8 @@ def size_goal(result: dict, family: F.Family, configs: list[str]) -> list[dict]:
 
 def goals(result: dict) -> list[dict]:
     """Every family's goals, grouped by goal type in the order of families.FAMILIES."""
-    configs = sorted({r["config"] for r in result["rows"]}, key=config_order)
+    # issue 5 set the goals for the thesis's cores; the Cortex-M0+ rows are shown, not held to them
+    configs = sorted({r["config"] for r in result["rows"] if r["core"] in GOAL_CORES}, key=config_order)
     ours = {f.kind: next((r["function"] for r in result["rows"]
                           if r["kind"] == f.kind and r["library"] == OURS), None)
             for f in F.FAMILIES}

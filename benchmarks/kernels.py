@@ -398,18 +398,24 @@ class OurCompass:
         sym = f"lcb_sizeof_{self.name}"
         return m.read_u32(m.address(sym)) if m.has(sym) else 0
 
+    def prepare(self, m) -> tuple:
+        """The pointers passed before each sample's vectors: the step's state and calibration."""
+        state, cal = m.alloc(8192), m.alloc(256)
+        m.call(self.init, state, count=False)
+        m.call(self.identity, cal, count=False)
+        return state, cal
+
     def run(self, m, block: int) -> Run:
         m.reset_heap()
         rng = np.random.default_rng(SEED)
-        state, cal, out = m.alloc(8192), m.alloc(256), m.alloc(256)
-        m.call(self.init, state, count=False)
-        m.call(self.identity, cal, count=False)
+        before = self.prepare(m)
+        out = m.alloc(256)
         total = [0, 0, 0]
         rules: dict = {}
         for i in range(WARMUP + block):
             mag = np.round([4000, -1500, 6000] + rng.normal(0, 40, 3)).astype(np.int16)
             acc = np.round([300, -200, 8192] + rng.normal(0, 30, 3)).astype(np.int16)
-            r = m.call(self.step, state, cal, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
+            r = m.call(self.step, *before, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
             if i >= WARMUP:
                 ins, lo, hi, rr = _cost(r)
                 total = [total[0] + ins, total[1] + lo, total[2] + hi]
@@ -418,3 +424,18 @@ class OurCompass:
                     rules[k] = (c0 + a, c1 + b)
         return Run(total[0], total[1], total[2], block, rules, None,
                    note="status " + str(r.ret & 0xFF))
+
+
+class OurHeading(OurCompass):
+    """One heading call (kind "heading"): tilt compensation, the two atan2 and the square
+    root of one sample set, on the compass step's inputs unfiltered."""
+
+    def __init__(self, name: str, entry: dict, prefix: str):
+        self.name = name
+        self.entry = entry
+        self.step = _fn_name(entry["c"]["heading"])
+        self.label = self.step
+        self.functions = [self.step]
+
+    def prepare(self, m) -> tuple:
+        return ()

@@ -76,14 +76,16 @@ def plan(manifest: dict, quick: bool, reference) -> list:
     return items
 
 
-def measure(library_dir: Path, quick: bool = False) -> dict:
+def measure(library_dir: Path, quick: bool = False, configs: tuple[str, ...] | None = None) -> dict:
+    """Every config (quick: QUICK_CONFIGS; or the ones named in `configs`) on the plan."""
     missing = check_tools()
     if missing:
         raise SystemExit("benchmark tools missing:\n  " + "\n  ".join(missing))
     manifest = json.loads((Path(library_dir) / "manifest.json").read_text())
     log(f"fetching CMSIS-DSP sources (cached in {cmsis_source.CACHE}) ...")
     root = cmsis_source.source_dir()
-    configs = [c for c in build.CONFIGS if not quick or c.name in QUICK_CONFIGS]
+    chosen = configs if configs is not None else QUICK_CONFIGS if quick else None
+    configs = [c for c in build.CONFIGS if chosen is None or c.name in chosen]
     reference = K.HostReference(library_dir)
     items = plan(manifest, quick, reference)
     total = len(configs) * sum(len(m) for _, _, m in items)

@@ -67,6 +67,35 @@ def comparison_table(result: dict) -> list[str]:
     return lines
 
 
+M0PLUS = "cortex-m0plus"
+M0PLUS_NOTE = ("Cortex-M0+ (ARMv6-M: no divide, 32 x 32 -> 32 multiply, no DSP extension): the same "
+               "library and CMSIS-DSP built with `-mcpu=cortex-m0plus` (CMSIS-DSP's C path for the M0 "
+               "family), run on Unicorn's Cortex-M0 and priced by the ARMv6-M rules V1..V7 of "
+               "`benchmarks/timing_model.py`; block 64, per sample (atan2 and heading per call). "
+               "No goal is set for this core.")
+
+
+def core_table(result: dict, core: str) -> list[str]:
+    """One core's block-64 figures: each of our measured functions at every optimisation,
+    its family's primary CMSIS-DSP function beside it where there is one."""
+    idx = index(result["rows"])
+    configs = [c for c in _configs(result) if any(r["config"] == c and r["core"] == core for r in result["rows"])]
+    lines = ["| kernel | config | ours instr | ours est. cycles (model) | CMSIS-DSP | CMSIS instr | "
+             "CMSIS est. cycles (model) |", "|---|---|---:|---:|---|---:|---:|"]
+    for family in F.FAMILIES:
+        ours = sorted({r["function"] for r in result["rows"] if r["kind"] == family.kind and r["library"] == OURS})
+        for fn, cfg in ((fn, cfg) for fn in ours for cfg in configs):
+            o = idx.get(row_key(family.kind, fn, cfg, "block64"))
+            c = idx.get(row_key(family.kind, family.primary, cfg, "block64")) if family.primary else None
+            if o is None:
+                continue
+            beside = (f"{family.primary} | {_fmt(c['instructions_per_sample'])} | {_fmt(c['cycles_per_sample'])}"
+                      if c else "— | — | —")
+            lines.append(f"| {fn} | {cfg} | {_fmt(o['instructions_per_sample'])} | "
+                         f"{_fmt(o['cycles_per_sample'])} | {beside} |")
+    return lines
+
+
 def goals_table(gs: list[dict]) -> list[str]:
     lines = ["| goal | config | limit | ratio (model worst case) | ratio (model best case) | status |",
              "|---|---|---:|---:|---:|---|"]
@@ -142,6 +171,12 @@ def markdown(result: dict) -> str:
         "## Goals (issue 5)",
         "",
         *goals_table(result["goals"]),
+        "",
+        "## Cortex-M0+",
+        "",
+        M0PLUS_NOTE,
+        "",
+        *core_table(result, M0PLUS),
         "",
         "## Every generated kernel",
         "",
@@ -229,7 +264,7 @@ def write(result: dict, out_dir: Path = BENCH) -> None:
         return
     update_readme("\n".join(comparison_table(result) + ["", *goals_table(result["goals"])]))
     # The project README shows the goals; the full tables live in benchmarks/.
-    update_readme("\n".join(goals_table(result["goals"]) + [
+    update_readme("\n".join(goals_table(result["goals"]) + ["", M0PLUS_NOTE, "", *core_table(result, M0PLUS)] + [
         "", "Full tables: [benchmarks/results.md](benchmarks/results.md) (`compassgen bench`). "
         "Instruction counts are exact; cycles are estimated cycles (model), zero-wait-state memory."]),
         PROJECT_README)

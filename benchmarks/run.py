@@ -1,4 +1,4 @@
-"""Cortex-M3/M4 instruction counts and estimated cycles (model), side by side with CMSIS-DSP.
+"""Cortex-M3/M4/M0+ instruction counts and estimated cycles (model), side by side with CMSIS-DSP.
 
     compassgen bench [--library DIR]   full run: writes results.{json,md,png} into --out
                                        (default ./bench)

@@ -6,7 +6,7 @@
     compassgen generate    write libcompass/ (C sources, headers, manifest.json, build files)
     compassgen report      report (Markdown + self-contained HTML) for an existing library
     compassgen calibrate   fit a magnetometer calibration to a CSV log, for a library's prefix
-    compassgen bench       Cortex-M3/M4 cycle counts and code size vs CMSIS-DSP
+    compassgen bench       Cortex-M3/M4/M0+ cycle counts and code size vs CMSIS-DSP
     compassgen sweep       exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks
 
 Paths are relative to the current folder: the spec is ./compass.toml, the library
@@ -196,7 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .calibrate.command import configure_parser
 
     configure_parser(p)
-    p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4 model) and code size vs CMSIS-DSP", library_spec)
+    p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4/M0+ model) and code size vs CMSIS-DSP", library_spec)
     library_option(p, "generated library to measure; default: %(default)s")
     from .benchmarks.run import configure_parser as configure_bench
 

@@ -8,7 +8,9 @@
  *
  *   - attribute macros: __STATIC_FORCEINLINE, __STATIC_INLINE, __INLINE, __ALIGNED, __WEAK,
  *     __PACKED, __ASM
- *   - every core (ARMv7-M): __SSAT, __USAT, __CLZ (single instructions on Cortex-M3/M4)
+ *   - every core: __SSAT, __USAT, __CLZ (single instructions on ARMv7-M, Cortex-M3/M4;
+ *     on ARMv6-M, Cortex-M0+, which has none of them, the C of CMSIS-Core's cmsis_gcc.h
+ *     for that architecture: compare-and-clamp saturation, __builtin_clz)
  *   - DSP extension only (ARMv7E-M, __ARM_FEATURE_DSP, i.e. Cortex-M4): __PKHBT, __PKHTB,
  *     __QADD16, __QSUB16, __QADD, __QSUB, __SMLAD, __SMLADX, __SMLALD, __SMLALDX,
  *     __SMUAD, __SMUADX, __SMUSD, __SMUSDX, __SMLSDX, __SXTB16, __SMMLA.
@@ -37,6 +39,34 @@
 #define __NO_RETURN             __attribute__((__noreturn__))
 #define __USED                  __attribute__((used))
 
+#if defined(__ARM_ARCH_6M__)
+/* ARMv6-M: no SSAT/USAT/CLZ instructions; CMSIS-Core's C versions for this architecture. */
+__STATIC_FORCEINLINE int32_t __SSAT(int32_t val, uint32_t sat)
+{
+  if ((sat >= 1U) && (sat <= 32U)) {
+    const int32_t max = (int32_t)((1U << (sat - 1U)) - 1U);
+    const int32_t min = -1 - max;
+    if (val > max) { return max; }
+    if (val < min) { return min; }
+  }
+  return val;
+}
+
+__STATIC_FORCEINLINE uint32_t __USAT(int32_t val, uint32_t sat)
+{
+  if (sat <= 31U) {
+    const uint32_t max = ((1U << sat) - 1U);
+    if (val > (int32_t)max) { return max; }
+    if (val < 0) { return 0U; }
+  }
+  return (uint32_t)val;
+}
+
+__STATIC_FORCEINLINE uint8_t __CLZ(uint32_t value)
+{
+  return (value == 0U) ? 32U : (uint8_t)__builtin_clz(value);
+}
+#else
 /* Saturate a signed value to sat bits (1..32); sat must be a constant. */
 #define __SSAT(ARG1, ARG2) \
   __extension__ ({ int32_t lcb_res_, lcb_in_ = (int32_t)(ARG1); \
@@ -56,6 +86,7 @@ __STATIC_FORCEINLINE uint8_t __CLZ(uint32_t value)
   __asm ("clz %0, %1" : "=r" (result) : "r" (value));
   return (uint8_t)result;
 }
+#endif /* __ARM_ARCH_6M__ */
 
 #if defined(__ARM_FEATURE_DSP) && (__ARM_FEATURE_DSP == 1)
 #include <arm_acle.h>
