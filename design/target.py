@@ -11,7 +11,8 @@ cheaper one for the core, and the C dialect the build files ask for:
   bit-by-bit loop with no division where it is not. Estimated cycles per call, measured
   on the benchmarks' emulator and timing model (-O2, 417 inputs): Cortex-M3 Newton 106,
   bit-by-bit 171; Cortex-M0+ Newton 420 (three calls of libgcc's __aeabi_uidiv),
-  bit-by-bit 182 (docs/portability.md has the table and the command);
+  bit-by-bit 182; end to end, docs/portability.md gives heading and the compass step on
+  the M0+ for both roots, with the command that measured them;
 - the build files' C dialect: gnu99 for AVR, so that avr-gcc knows the `__flash` address
   space and <PREFIX>_ROM puts the constant tables in program memory (the sources are
   strict C99 either way; in c99 mode the tables are copied to SRAM); c99 elsewhere;
