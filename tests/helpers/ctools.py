@@ -16,6 +16,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -267,10 +268,13 @@ def write_misra_addon(directory: Path) -> Path:
 
 
 def cppcheck_argv(cppcheck: str, addon: Path, include: Path, targets,
-                  platform: str = "arm32-wchar_t4") -> list[str]:
+                  platform: str = "arm32-wchar_t4", build_dir: Path | None = None) -> list[str]:
+    # build_dir: where cppcheck writes its .dump/.ctu-info files (without one it writes them
+    # beside the sources, where two concurrent runs on one folder corrupt each other's).
     return [
         cppcheck,
         f"--addon={addon}",
+        *([f"--cppcheck-build-dir={build_dir}"] if build_dir is not None else []),
         "--enable=style,warning,portability",
         "--inline-suppr",
         "--error-exitcode=1",
@@ -317,8 +321,9 @@ class CppcheckRun:
 
 def run_cppcheck(cppcheck: str, addon: Path, include: Path, targets, cwd: Path,
                  platform: str = "arm32-wchar_t4") -> CppcheckRun:
-    argv = cppcheck_argv(cppcheck, addon, include, targets, platform)
-    proc = subprocess.run(argv, capture_output=True, text=True, check=False, cwd=cwd)
+    with tempfile.TemporaryDirectory(prefix="cppcheck-build-") as build_dir:
+        argv = cppcheck_argv(cppcheck, addon, include, targets, platform, Path(build_dir))
+        proc = subprocess.run(argv, capture_output=True, text=True, check=False, cwd=cwd)
     findings, other = [], []
     for line in (proc.stderr + "\n" + proc.stdout).splitlines():
         if not line.strip():
