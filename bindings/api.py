@@ -153,10 +153,13 @@ class Heading:
 class Compass:
     """<prefix>_compass_process over (N, 3) raw magnetometer and accelerometer arrays:
     the whole filter -> calibration -> tilt -> heading chain, one C call for N sample
-    sets. The filter states persist across calls (`reset` clears them). `cal` is a
-    design.calibration.kernel.CalParams (None: the identity, as when never calibrated)."""
+    sets. The filter states persist across calls (`reset` clears them, and makes the
+    accelerometer calibration and the alignment the identity). `cal` is a
+    design.calibration.kernel.CalParams (None: the identity, as when never calibrated);
+    `set_accel_cal` / `set_alignment` install the other two (sealed) and return the C's
+    status (0: installed)."""
 
-    VECTORS = ("mag_filtered", "mag_corrected", "accel_filtered")
+    VECTORS = ("mag_filtered", "mag_corrected", "accel_filtered", "accel_corrected")
 
     def __init__(self, module, name: str, entry: dict):
         self._ffi, self._lib = module.ffi, module.lib
@@ -183,6 +186,26 @@ class Compass:
         getattr(self._lib, f"{self.prefix}_cal_params_seal")(cal)  # any object with the fields will do
         return cal
 
+    def set_accel_cal(self, params, checksum: int | None = None) -> int:
+        """Install an accelerometer calibration (sealed unless `checksum` is given)."""
+        setter = getattr(self._lib, f"{self.prefix}_compass_set_accel_cal")
+        return int(setter(self._state, self._struct(params, checksum)))
+
+    def set_alignment(self, params, checksum: int | None = None) -> int:
+        """Install a mounting alignment (sealed unless `checksum` is given)."""
+        setter = getattr(self._lib, f"{self.prefix}_compass_set_alignment")
+        return int(setter(self._state, self._struct(params, checksum)))
+
+    def _struct(self, params, checksum):
+        if checksum is None:
+            return self.cal_struct(params)
+        return cal_params_struct(self._ffi, params, checksum=checksum, prefix=self.prefix)
+
+    @property
+    def state(self):
+        """The C state (cffi), e.g. to corrupt it in a test."""
+        return self._state
+
     def process(self, mag, acc, cal=None) -> dict:
         m, a = _vector_pair(mag, acc)
         n = len(m)
@@ -199,10 +222,57 @@ class Compass:
         heading_t = f"{self.prefix}_heading_t"
         base = ffi.offsetof(t, "heading")
         names = list(self.VECTORS) + list(Heading.FIELDS)
-        formats = [(np.int16, 3)] * 3 + [np.uint16, np.uint16, np.int16, np.int16, np.uint8]
+        formats = [(np.int16, 3)] * len(self.VECTORS) + [np.uint16, np.uint16, np.int16, np.int16, np.uint8]
         offsets = [ffi.offsetof(t, v) for v in self.VECTORS] + [base + ffi.offsetof(heading_t, f)
                                                                  for f in Heading.FIELDS]
         return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": ffi.sizeof(t)})
+
+
+class SetReset:
+    """<prefix>_setreset: split set/reset pairs, a running offset estimate (its own C state;
+    `reset` clears it) and the correction of samples read between pulses."""
+
+    def __init__(self, module, name: str, entry: dict):
+        self._ffi, self._lib = module.ffi, module.lib
+        self.name = name
+        self.manifest = entry
+        c = entry["c"]
+        self._split, self._init = getattr(self._lib, _c_name(c["split"])), getattr(self._lib, _c_name(c["init"]))
+        self._update, self._offset = getattr(self._lib, _c_name(c["update"])), getattr(self._lib, _c_name(c["offset"]))
+        self._correct = getattr(self._lib, _c_name(c["correct"]))
+        self.state = self._ffi.new(f"{c['state_type']} *")
+        self.reset()
+
+    def reset(self) -> None:
+        self._init(self.state)
+
+    def _triple(self, v):
+        return self._ffi.new("int16_t[3]", [_int16_scalar(x) for x in np.asarray(v).reshape(3)])
+
+    def split(self, set_reading, reset_reading) -> tuple[np.ndarray, np.ndarray]:
+        field, offset = self._ffi.new("int16_t[3]"), self._ffi.new("int16_t[3]")
+        self._split(self._triple(set_reading), self._triple(reset_reading), field, offset)
+        return np.array(list(field), np.int16), np.array(list(offset), np.int16)
+
+    def update(self, set_reading, reset_reading) -> np.ndarray:
+        field = self._ffi.new("int16_t[3]")
+        self._update(self.state, self._triple(set_reading), self._triple(reset_reading), field)
+        return np.array(list(field), np.int16)
+
+    def offset(self) -> np.ndarray:
+        out = self._ffi.new("int16_t[3]")
+        self._offset(self.state, out)
+        return np.array(list(out), np.int16)
+
+    def correct(self, raw, polarity: int) -> np.ndarray:
+        """(N, 3) samples read with `polarity` (0 set, else reset), one C call a sample."""
+        vectors = _int16_vectors(np.atleast_2d(raw))
+        out = np.empty_like(vectors)
+        field = self._ffi.new("int16_t[3]")
+        for i, v in enumerate(vectors):
+            self._correct(self.state, self._triple(v), int(polarity) & 0xFF, field)
+            out[i] = list(field)
+        return out
 
 
 def cal_params_struct(ffi, params, checksum: int | None = None, prefix: str = "lc"):

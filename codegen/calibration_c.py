@@ -25,7 +25,8 @@ def _header_values(design) -> dict:
         "ellipse_span": design.ellipse_span,
         "ellipse_max_samples": design.ellipse_max_samples,
         "method_count": len(methods),
-        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse")},
+        "method_last": len(methods) - 1,
+        **{f"method_{k}": v for k, v in methods.items()},
         **{f"status_{k.lower()}": v for k, v in status.items()},
     }
 

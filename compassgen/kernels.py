@@ -21,28 +21,32 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .bindings.api import Atan2, Compass, Filter, Heading
+from .bindings.api import Atan2, Compass, Filter, Heading, SetReset
 from .codegen.atan2_c import emit_atan2
 from .codegen.calibration_c import emit_calibration
 from .codegen.compass_c import emit_compass
 from .codegen.fir_c import emit_fir
+from .codegen.frame_c import emit_frame
 from .codegen.heading_c import emit_heading
 from .codegen.iir_c import emit_iir
+from .codegen.setreset_c import emit_setreset
 from .codegen.smoothing_c import emit_smoothing
 from .design.atan2 import atan2_oracle, design_atan2
-from .design.calibration.kernel import correct_model, design_calibration_kernel
+from .design.calibration.kernel import correct_model, design_calibration_kernel, identity_params
 from .design.compass import design_compass
 from .design.declination import design_declination
 from .design.fir import design_fir, fir_float_reference, fir_oracle
+from .design.frame import aligned_model, design_frame, frame_check_model
 from .design.heading import design_heading, heading_float64, heading_oracle
 from .design.iir import design_iir, iir_float_reference, iir_oracle
+from .design.setreset import design_setreset, setreset_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
 from .design.spec import Spec
 from .report.calibration_section import calibration_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
-from .report.summary import (atan2_summary, calibration_summary, compass_summary, filter_summary, heading_summary,
-                             smoothing_summary)
+from .report.summary import (atan2_summary, calibration_summary, compass_summary, filter_summary, frame_summary,
+                             heading_summary, setreset_summary, smoothing_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
 
 
@@ -142,13 +146,23 @@ def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
     return design_calibration_kernel()
 
 
+def _design_setreset(spec: Spec, designed: Mapping[str, Any]):
+    return design_setreset(spec.setreset, spec.sample_rate_hz) if spec.setreset is not None else None
+
+
+def _design_frame(spec: Spec, designed: Mapping[str, Any]):
+    # The compass step checks and applies the accelerometer calibration and the alignment.
+    return design_frame(designed["heading"], spec.accelerometer) if spec.compass is not None else None
+
+
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
     return design_compass(spec) if spec.compass is not None else None
 
 
-def compass_oracle(designs, mag, acc, params) -> dict:
+def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None) -> dict:
     """The compass step as the composition of its kernels' oracles: each axis through the
-    chain's filters in order, the calibration correction, then the heading."""
+    chain's filters in order, each sensor's calibration (accel_cal None: the identity),
+    the alignment (None: the identity) in each sensor's axes, then the heading."""
     def chain(names, samples):
         out = np.asarray(samples, dtype=np.int64).copy()
         for name in names:
@@ -156,11 +170,16 @@ def compass_oracle(designs, mag, acc, params) -> dict:
             out = np.stack([oracle(design, out[:, k]) for k in range(3)], axis=1).astype(np.int64)
         return out
 
+    frame = designs["frame"]
     mag_f = chain(designs["compass"].mag_filters, mag)
     acc_f = chain(designs["compass"].accel_filters, acc)
-    corrected = correct_model(params, mag_f).astype(np.int64)
-    return {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": corrected,
-            **heading_oracle(designs["heading"], corrected, acc_f)}
+    mag_c = correct_model(params, mag_f).astype(np.int64)
+    acc_c = correct_model(accel_cal or identity_params(), acc_f).astype(np.int64)
+    if alignment is not None:
+        mag_c = aligned_model(frame, alignment, "MAG", mag_c).astype(np.int64)
+        acc_c = aligned_model(frame, alignment, "ACCEL", acc_c).astype(np.int64)
+    return {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": mag_c, "accel_corrected": acc_c,
+            **heading_oracle(designs["heading"], mag_c, acc_c)}
 
 
 def _smoothing_family(kind: str, run: str) -> KernelFamily:
@@ -205,13 +224,22 @@ REGISTRY: tuple[KernelFamily, ...] = (
         proof=(ProofAnalysis("cal", ("cal",), "lc_cal_main.c"),
                ProofAnalysis("cal_fit", ("cal_fit", "cal"), "lc_cal_fit_main.c")),
         fuzz=FuzzHarness("cal", "fuzz_cal.c", 49 + 6 * 2048)),
-    # Last: its C uses the filter, heading and calibration types declared before it.
+    KernelFamily(
+        name="setreset", spec_table="setreset", design=_design_setreset, emit=emit_setreset,
+        oracle=setreset_oracle, binding=SetReset, summary=setreset_summary,
+        proof=(ProofAnalysis("setreset", ("setreset",), "lc_setreset_main.c"),),
+        fuzz=FuzzHarness("setreset", "fuzz_setreset.c", 1 + 16 + 13 * 128)),
+    KernelFamily(
+        name="frame", spec_table="accelerometer", design=_design_frame, emit=emit_frame, oracle=frame_check_model,
+        summary=frame_summary, proof=(ProofAnalysis("frame", ("frame", "cal"), "lc_frame_main.c"),),
+        fuzz=FuzzHarness("frame", "fuzz_frame.c", 41 + 6 * 64)),
+    # Last: its C uses the filter, heading, calibration and frame types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,
         oracle=compass_oracle, binding=Compass, summary=compass_summary,
-        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "heading", "atan2"),
+        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "frame", "heading", "atan2"),
                              "lc_compass_main.c"),),
-        fuzz=FuzzHarness("compass", "fuzz_compass.c", 41 + 12 * 128)),
+        fuzz=FuzzHarness("compass", "fuzz_compass.c", 121 + 12 * 128)),
 )
 
 FAMILIES: Mapping[str, KernelFamily] = {f.name: f for f in REGISTRY}

@@ -106,6 +106,10 @@ DECLINATION_MODELS = ("auto", "WMM2010", "WMM2015", "WMM2015v2", "WMM2020", "WMM
 DEFAULT_AXES = ("+x", "+y", "+z")
 DEFAULT_HEADING_TARGETS = ((60.0, 0.05), (85.0, 0.2))
 COMPASS_CHAIN_MAX = 4
+SETRESET_SHIFT_MAX = 10          # design/setreset.py: the running estimate's Q14 state keeps 2^(k-1) LSB error
+SETRESET_INTERVAL_MAX = 65535
+ACCEL_CORRECTED_MAX = 16384      # corrected |a| at 1 g: room for 2 g of motion in int16
+ALIGNMENT_DEG_MAX = 45.0         # beyond: a different axis map ([heading] mag_axes / accel_axes)
 
 
 def _edge(table: str, which: str) -> Key:
@@ -209,8 +213,38 @@ SCHEMA: tuple[Table, ...] = (
         Key("model", "choice", "WMM release; \"auto\" takes the one whose 5-year span holds the date.",
             default=AUTO, choices=DECLINATION_MODELS),
     )),
+    Table("setreset", "Set/reset of AMR bridges (HMC1021/1022 and the like): the field and the offset from "
+          "a reading after a set pulse and one after a reset pulse, a running offset estimate, and the correction "
+          "of the samples read between pulses (`<prefix>_setreset.h`).", (
+        Key("pulse_interval", "integer", "Samples read between two set/reset pulse pairs (1: every sample is a "
+            "pair). The firmware times the pulses; the design states the offset error that follows.", default=20,
+            minimum=1, maximum=SETRESET_INTERVAL_MAX, unit="samples"),
+        Key("estimate_shift", "integer", "k: each new pair moves the running offset estimate by 2^-k of its "
+            "difference (0 = the last pair alone). Larger k averages the pair noise (variance / (2^(k+1) - 1)) "
+            "and lags a drifting offset by up to (2^k - 1) pulse intervals of drift.", default=2, minimum=0,
+            maximum=SETRESET_SHIFT_MAX),
+        Key("max_drift_counts_per_s", "number", "The fastest offset drift (bridge offset against temperature) the "
+            "stated tracking bound is for.", default=0.0, minimum=0, unit="counts/s"),
+    )),
+    Table("accelerometer", "The accelerometer's scale, and the limits its calibration and the mounting alignment "
+          "are checked against (`<prefix>_frame_check`, `compassgen calibrate --sensor accel`); implied with its "
+          "defaults by [compass].", (
+        Key("counts_per_g", "number", "The sensor's nominal sensitivity (raw counts at 1 g).", default=8192.0,
+            minimum=0, maximum=32767, exclusive_minimum=True, unit="counts/g"),
+        Key("corrected_counts_per_g", "integer", "|corrected acceleration| at 1 g that the calibration maps to "
+            "(keep it large: the correction rounds to whole counts).", default=8192, minimum=1,
+            maximum=ACCEL_CORRECTED_MAX, unit="counts/g"),
+        Key("max_gain_error", "number", "Largest relative difference of a calibrated gain from the nominal "
+            "corrected_counts_per_g / counts_per_g.", default=0.2, minimum=0, maximum=1,
+            exclusive_minimum=True, exclusive_maximum=True),
+        Key("max_cross_axis", "number", "Largest cross-axis term of the calibration, relative to its row's gain.",
+            default=0.05, minimum=0, maximum=0.5),
+        Key("max_alignment_deg", "number", "Largest mounting rotation (angle of the alignment) accepted.",
+            default=10.0, minimum=0, maximum=ALIGNMENT_DEG_MAX, exclusive_minimum=True, unit="deg"),
+    )),
     Table("compass", "The per-sample firmware loop (thesis \"Firmware flow\"): each sensor axis through its "
-          "filter chain, then calibration, tilt compensation, heading and declination (needs [heading]).", (
+          "filter chain, then each sensor's calibration, the mounting alignment, tilt compensation, heading and "
+          "declination (needs [heading]).", (
         Key("mag_filters", "names", "Filters applied in order to each magnetometer axis.", default=[],
             rule=f"names of filters this spec defines ([fir], [iir], [smoothing]), each once, at most "
                  f"{COMPASS_CHAIN_MAX}"),

@@ -29,6 +29,11 @@ Schema (defaults in brackets; "req" = required):
     [declination] (needs [heading]; absent = 0 deg) either degrees (east positive),
                 or latitude_deg (req), longitude_deg (req), date (req, TOML date or
                 "YYYY-MM-DD"), altitude_km [0.0], model ["auto"] for the WMM
+    [setreset]  pulse_interval [20], estimate_shift [2], max_drift_counts_per_s [0.0]
+    [accelerometer] counts_per_g [8192.0], corrected_counts_per_g [8192],
+                max_gain_error [0.2], max_cross_axis [0.05], max_alignment_deg [10.0]
+                (implied with defaults by [compass])
+    [compass]   mag_filters [[]], accel_filters [[]] (needs [heading])
 
 At least one of [fir] / [iir] / [smoothing] / [atan2] / [heading] must be present.
 """
@@ -62,6 +67,8 @@ __all__ = [
     "Atan2Spec",
     "HeadingSpec",
     "DeclinationSpec",
+    "SetResetSpec",
+    "AccelerometerSpec",
     "SpecError",
     "load_spec",
     "parse_spec",
@@ -183,6 +190,22 @@ class DeclinationSpec:
 
 
 @dataclass(frozen=True)
+class SetResetSpec:
+    pulse_interval: int            # samples between two set/reset pulse pairs
+    estimate_shift: int            # k: the running offset estimate moves 2^-k of each difference
+    max_drift_counts_per_s: float  # the drift the tracking bound is stated for
+
+
+@dataclass(frozen=True)
+class AccelerometerSpec:
+    counts_per_g: float            # nominal raw sensitivity
+    corrected_counts_per_g: int    # |corrected| at 1 g
+    max_gain_error: float          # relative, of each calibrated gain from the nominal one
+    max_cross_axis: float          # |off-diagonal| / diagonal of the calibration matrix
+    max_alignment_deg: float       # largest mounting rotation accepted
+
+
+@dataclass(frozen=True)
 class CompassSpec:
     mag_filters: tuple[str, ...]    # filter names, applied in order to each axis
     accel_filters: tuple[str, ...]
@@ -200,6 +223,8 @@ class Spec:
     heading: HeadingSpec | None = None
     declination: DeclinationSpec | None = None
     compass: CompassSpec | None = None
+    setreset: SetResetSpec | None = None
+    accelerometer: AccelerometerSpec | None = None
 
 
 # ---------------------------------------------------------------------------
@@ -269,9 +294,14 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     heading = _parse_heading(v, data["heading"]) if has_heading else None
     declination = _parse_declination(v, data.get("declination", {"degrees": 0.0})) if has_heading else None
     compass = _parse_compass(v, data["compass"], data) if "compass" in data else None
+    setreset = _parse_table(v, data["setreset"], "setreset", SetResetSpec) if "setreset" in data else None
+    # [compass] checks the accelerometer calibration and the alignment: an absent table gets its defaults.
+    has_accel = "accelerometer" in data or compass is not None
+    accelerometer = _parse_table(v, data.get("accelerometer", {}), "accelerometer", AccelerometerSpec) \
+        if has_accel else None
     return Spec(library=library, sample_rate_hz=rate_hz, data_format=data_format, fir=fir, iir=iir,
                 smoothing=smoothing, atan2=atan2, heading=heading, declination=declination,
-                compass=compass)
+                compass=compass, setreset=setreset, accelerometer=accelerometer)
 
 
 def spec_to_dict(spec: Spec) -> dict:
@@ -334,6 +364,10 @@ def spec_to_dict(spec: Spec) -> dict:
     if spec.compass is not None:
         out["compass"] = {"mag_filters": list(spec.compass.mag_filters),
                           "accel_filters": list(spec.compass.accel_filters)}
+    for name in ("setreset", "accelerometer"):
+        table = getattr(spec, name)
+        if table is not None:
+            out[name] = {key: getattr(table, key) for key in _TABLE_KEYS[name]}
     return out
 
 
@@ -429,6 +463,11 @@ def _parse_compass(v: _Validator, t: dict, data: dict) -> CompassSpec:
             raise v.error(field, f"a filter appears twice in {chain}: each has one state per axis")
         chains.append(tuple(chain))
     return CompassSpec(*chains)
+
+
+def _parse_table(v: _Validator, t: dict, table: str, spec_type):
+    """A table of plain keys (schema types, ranges and defaults) as its spec dataclass."""
+    return spec_type(**{key: v.read(t, table, key) for key in _TABLE_KEYS[table]})
 
 
 def _parse_smoothing(v: _Validator, t: dict) -> tuple[SmoothingSpec, ...]:

@@ -35,6 +35,9 @@ THESIS = SpecTemplate(
         "heading": {"mag_axes": ["+x", "+y", "+z"], "accel_axes": ["+x", "+y", "+z"],
                     "max_error_deg_by_tilt": [[60.0, 0.05], [85.0, 0.2]]},
         "declination": {"degrees": -1.0},
+        "setreset": {"pulse_interval": 20, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
+        "accelerometer": {"counts_per_g": 256.0, "corrected_counts_per_g": 8192, "max_gain_error": 0.15,
+                          "max_cross_axis": 0.05, "max_alignment_deg": 10.0},
         "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"]},
     },
     notes={
@@ -59,6 +62,18 @@ THESIS = SpecTemplate(
         "declination.degrees": "Thesis Table 5-4: Chengdu, \"1 deg W\", i.e. -1 deg. (The WMM gives about "
                                "-2.1 deg for Chengdu in mid-2017: latitude_deg = 30.67, longitude_deg = "
                                "104.06, date = 2017-06-01.)",
+        "setreset": "The thesis pulses the HMC1021/HMC1022 set/reset straps at power-up and periodically; "
+                    "a pair every 20 samples (10 Hz at 200 Hz) is our choice, as is k = 2 (the pair noise "
+                    "averaged over about 4 pairs).",
+        "setreset.max_drift_counts_per_s": "A bridge offset drifting 2 % of full scale per deg C (pessimistic) "
+                                           "while the device warms by 0.01 deg C/s: 0.02 x 32768 x 0.01.",
+        "accelerometer.counts_per_g": "ADXL345 at full resolution: 3.9 mg per LSB, 256 LSB/g.",
+        "accelerometer.corrected_counts_per_g": "The correction maps 1 g to 8192 counts: its rounding (1/8192 g) "
+                                                "then costs 0.007 deg of tilt instead of the raw 0.22 deg.",
+        "accelerometer.max_gain_error": "The ADXL345 datasheet gives 230 to 282 LSB/g at full resolution "
+                                        "(+-10 %); check it against your datasheet revision.",
+        "accelerometer.max_alignment_deg": "The thesis measured level zero offsets of roll +0.3 deg and pitch "
+                                           "+3 deg: a mounting rotation of about 3 deg.",
         "compass": "The thesis's final software filter, the median-average, on both sensors so that their "
                    "delays match (a longer accelerometer delay would tilt-compensate with stale gravity).",
     },

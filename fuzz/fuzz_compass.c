@@ -1,38 +1,69 @@
 /* libFuzzer harness: lc_compass_step from a clean lc_compass_init.
 
-   Input: byte 0 selects the calibration: even -> lc_cal_params_identity, odd -> bytes
-   [1, 41) as an lc_cal_params_t image, sealed (any content: the correction is defined
-   for every struct); then samples of 12 bytes (mag xyz, accel xyz, int16 LE).
+   Input: byte 0 flags, each taking the next 40 bytes as an lc_cal_params_t image,
+   sealed (any content): bit 0 the magnetometer calibration (else
+   lc_cal_params_identity), bit 1 an accelerometer calibration and bit 2 a mounting
+   alignment, both through their setters (installed or refused); then samples of 12
+   bytes (mag xyz, accel xyz, int16 LE).
 
-   Checks: the returned status is a documented heading status and equals
-   out->heading.status; each stage equals the kernels run separately (per-axis
-   lc_median_average, lc_cal_correct of the filtered magnetometer, lc_heading of the
-   corrected and filtered vectors); lc_compass_process equals the step loop. */
+   Checks: each setter returns lc_frame_check's status for its kind; the returned status
+   is a documented heading status and equals out->heading.status; each stage equals the
+   kernels run separately (per-axis lc_median_average, lc_cal_correct of the filtered
+   magnetometer and, when installed, of the filtered accelerometer, the alignment's
+   lc_frame_alignment_sensor copies, lc_heading of the corrected vectors);
+   lc_compass_process equals the step loop. */
 #include "fuzz_common.h"
 #include "lc_compass.h"
 
 #define MAX_SAMPLES 128u
 
+static size_t take_params(const uint8_t *data, size_t size, size_t start, lc_cal_params_t *p)
+{
+    uint8_t region[40];
+    memset(region, 0, sizeof region);
+    if (start < size) memcpy(region, data + start, size - start < sizeof region ? size - start : sizeof region);
+    memcpy(p, region, sizeof *p);
+    lc_cal_params_seal(p);
+    return start + sizeof region;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    lc_cal_params_t cal;
+    lc_cal_params_t cal, accel_cal, alignment, mag_al, acc_al;
     lc_compass_state_t state, state2;
     lc_median_average_state_t mf[3], af[3];
     static lc_compass_output_t outs[MAX_SAMPLES];
     int16_t mag[3 * MAX_SAMPLES], acc[3 * MAX_SAMPLES];
-    size_t n, i, j, start;
-    uint8_t region[40];
+    size_t n, i, j, start = 1;
+    int accel_installed = 0, alignment_installed = 0;
 
     if (size < 1) return 0;
+    lc_compass_init(&state);
+    lc_compass_init(&state2);
     if ((data[0] & 1u) == 0u) {
         lc_cal_params_identity(&cal);
-        start = 1;
     } else {
-        memset(region, 0, sizeof region);
-        memcpy(region, data + 1, size - 1 < sizeof region ? size - 1 : sizeof region);
-        memcpy(&cal, region, sizeof cal);
-        lc_cal_params_seal(&cal);
-        start = 41;
+        start = take_params(data, size, start, &cal);
+    }
+    if ((data[0] & 2u) != 0u) {
+        uint8_t st;
+        start = take_params(data, size, start, &accel_cal);
+        st = lc_compass_set_accel_cal(&state, &accel_cal);
+        FUZZ_CHECK(st == lc_frame_check(&accel_cal, LC_FRAME_ACCEL), "set_accel_cal status %u", st);
+        FUZZ_CHECK(lc_compass_set_accel_cal(&state2, &accel_cal) == st, "set_accel_cal not deterministic");
+        accel_installed = st == LC_CAL_OK;
+    }
+    if ((data[0] & 4u) != 0u) {
+        uint8_t st;
+        start = take_params(data, size, start, &alignment);
+        st = lc_compass_set_alignment(&state, &alignment);
+        FUZZ_CHECK(st == lc_frame_check(&alignment, LC_FRAME_ALIGNMENT), "set_alignment status %u", st);
+        FUZZ_CHECK(lc_compass_set_alignment(&state2, &alignment) == st, "set_alignment not deterministic");
+        alignment_installed = st == LC_CAL_OK;
+        if (alignment_installed) {
+            lc_frame_alignment_sensor(&alignment, LC_FRAME_MAG, &mag_al);
+            lc_frame_alignment_sensor(&alignment, LC_FRAME_ACCEL, &acc_al);
+        }
     }
     n = size > start ? (size - start) / 12 : 0;
     if (n > MAX_SAMPLES) n = MAX_SAMPLES;
@@ -43,15 +74,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
     }
 
-    lc_compass_init(&state);
-    lc_compass_init(&state2);
     for (j = 0; j < 3; j++) {
         lc_median_average_init(&mf[j]);
         lc_median_average_init(&af[j]);
     }
     for (i = 0; i < n; i++) {
         lc_compass_output_t o;
-        int16_t mfilt[3], afilt[3], corr[3];
+        int16_t mfilt[3], afilt[3], corr[3], acorr[3];
         lc_heading_t h;
         uint8_t st = lc_compass_step(&state, &cal, &mag[3 * i], &acc[3 * i], &o);
         uint8_t hst;
@@ -64,8 +93,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(memcmp(mfilt, o.mag_filtered, sizeof mfilt) == 0, "mag filter stage differs at %zu", i);
         FUZZ_CHECK(memcmp(afilt, o.accel_filtered, sizeof afilt) == 0, "accel filter stage differs at %zu", i);
         lc_cal_correct(&cal, mfilt, corr);
-        FUZZ_CHECK(memcmp(corr, o.mag_corrected, sizeof corr) == 0, "calibration stage differs at %zu", i);
-        hst = lc_heading(corr, afilt, &h);
+        memcpy(acorr, afilt, sizeof acorr);
+        if (accel_installed) lc_cal_correct(&accel_cal, afilt, acorr);
+        if (alignment_installed) {
+            lc_cal_correct(&mag_al, corr, corr);
+            lc_cal_correct(&acc_al, acorr, acorr);
+        }
+        FUZZ_CHECK(memcmp(corr, o.mag_corrected, sizeof corr) == 0, "magnetometer stage differs at %zu", i);
+        FUZZ_CHECK(memcmp(acorr, o.accel_corrected, sizeof acorr) == 0, "accelerometer stage differs at %zu", i);
+        hst = lc_heading(corr, acorr, &h);
         FUZZ_CHECK(hst == st && h.magnetic == o.heading.magnetic && h.true_heading == o.heading.true_heading &&
                        h.pitch == o.heading.pitch && h.roll == o.heading.roll,
                    "heading stage differs at %zu", i);
@@ -78,6 +114,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_CHECK(memcmp(outs2[i].mag_filtered, outs[i].mag_filtered, sizeof outs[i].mag_filtered) == 0 &&
                            memcmp(outs2[i].mag_corrected, outs[i].mag_corrected, sizeof outs[i].mag_corrected) == 0 &&
                            memcmp(outs2[i].accel_filtered, outs[i].accel_filtered, sizeof outs[i].accel_filtered) == 0 &&
+                           memcmp(outs2[i].accel_corrected, outs[i].accel_corrected, sizeof outs[i].accel_corrected) == 0 &&
                            outs2[i].heading.magnetic == outs[i].heading.magnetic &&
                            outs2[i].heading.status == outs[i].heading.status,
                        "process != step at %zu", i);

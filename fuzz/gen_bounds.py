@@ -30,10 +30,22 @@ def render(manifest: dict) -> str:
         f"#define FB_MEAN_N {sm['mean']['window']}",
         f"#define FB_MEDIAN_AVERAGE_N {sm['median_average']['window']}",
         f"#define FB_MOVING_AVERAGE_N {sm['moving_average']['window']}",
+        *frame_bounds(k.get("frame")),
         "#endif",
         "",
     ]
     return "\n".join(lines)
+
+
+def frame_bounds(frame: dict | None) -> list[str]:
+    """The accelerometer and alignment limits lc_frame_check applies (fuzz_frame.c)."""
+    if frame is None:
+        return []
+    acc, rot = frame["accelerometer_limits"], frame["alignment_limits"]
+    return [f"#define FB_FRAME_NOMINAL_GAIN {acc['nominal_gain']!r}",
+            f"#define FB_FRAME_MAX_GAIN_ERROR {acc['max_gain_error']!r}",
+            f"#define FB_FRAME_MAX_CROSS_AXIS {acc['max_cross_axis']!r}",
+            f"#define FB_FRAME_MAX_ALIGNMENT_DEG {rot['max_alignment_deg']!r}"]
 
 
 def main(argv=None) -> int:

@@ -35,9 +35,25 @@ def seeds() -> dict[str, dict[str, bytes]]:
            "shifted": params(shift=3, method=2, offset=(256, -512, 1 << 23)) + tail + i16(np.ravel(ring[:20]))}
     walk = np.ravel(np.c_[np.round(20000 * np.cos(t / 8)), np.round(20000 * np.sin(t / 8)), np.full(64, 15000),
                           np.zeros(64), np.zeros(64), np.full(64, -16384)])
+    # an accelerometer calibration (256 -> 8192 counts/g, shift 6) and a 3-degree alignment (Q14)
+    accel = params(shift=6, method=5, offset=(256 * 4, -256 * 3, 256 * 10),
+                   matrix=(16384, 60, -40, 60, 16200, 20, -40, 20, 16500))
+    c, s = round(16384 * np.cos(np.radians(3))), round(16384 * np.sin(np.radians(3)))
+    alignment = params(shift=1, method=7, matrix=(c, 0, s, 0, 16384, 0, -s, 0, c))
     compass = {"identity_turn": b"\x00" + i16(walk[:12 * 24]),
-               "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24])}
-    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass}
+               "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24]),
+               "front_end_turn": b"\x07" + params(shift=1)[:40] + accel[:40] + alignment[:40] + i16(walk[:12 * 24])}
+    frame = {"rotation": bytes([0x04, 20, 30, 251]), "accel": bytes([0x09, 10, 246, 3, 5, 250, 2, 1, 255, 4]),
+             "alignment_image": bytes([0x12]) + alignment[:40] + i16([100, -200, 300]),
+             "accel_image": bytes([0x11]) + accel[:40]}
+    ramp = np.arange(16)
+    pairs = [bytes([0]) + i16([5000 + 3 * k, -2000, 7000]) + i16([-3000 + 3 * k, 2500, -500]) for k in ramp]
+    samples = [bytes([3]) + i16([4000, -1000, 3000, 0, 0, 0]) for _ in range(4)]
+    setreset = {"pairs_and_samples": b"\x00" + b"".join(pairs + samples),
+                "corrupted_state": b"\x01" + np.asarray([2**30, -2**31, 7, 3], dtype="<i4").tobytes()
+                + b"".join(samples + pairs[:3])}
+    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass, "frame": frame,
+            "setreset": setreset}
 
 
 def main() -> int:

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 e24d6e184567997fd96e336f515051838356a18a9c697c836e33791efd07b842). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -21,12 +21,14 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
     $(LC_DIR)/src/lc_fir.c \
+    $(LC_DIR)/src/lc_frame.c \
     $(LC_DIR)/src/lc_heading.c \
     $(LC_DIR)/src/lc_iir.c \
     $(LC_DIR)/src/lc_limit.c \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
-    $(LC_DIR)/src/lc_moving_average.c
+    $(LC_DIR)/src/lc_moving_average.c \
+    $(LC_DIR)/src/lc_setreset.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

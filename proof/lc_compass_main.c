@@ -1,6 +1,7 @@
-/* Eva driver for lc_compass: init, a run of steps (bounded: RUN; unbounded: any number)
-   with arbitrary int16 sensor triples and arbitrary calibration parameters, one
-   lc_compass_process call, then one step from a state whose every byte is arbitrary. */
+/* Eva driver for lc_compass: init, the accelerometer calibration and the alignment set
+   from arbitrary structs (accepted or refused), a run of steps (bounded: RUN; unbounded:
+   any number) with arbitrary int16 sensor triples and arbitrary calibration parameters,
+   one lc_compass_process call, then one step from a state whose every byte is arbitrary. */
 #include "__fc_builtin.h"
 #include "any_params.h"
 #include "lc_compass.h"
@@ -20,6 +21,7 @@ int main(void)
 {
     lc_compass_state_t st;
     lc_cal_params_t cal;
+    lc_cal_params_t front;
     lc_compass_output_t out[2];
     int16_t mag[6];
     int16_t acc[6];
@@ -29,6 +31,10 @@ int main(void)
     uint32_t n;
     any_params(&cal);
     lc_compass_init(&st);
+    any_params(&front);
+    (void)lc_compass_set_accel_cal(&st, &front);
+    any_params(&front);
+    (void)lc_compass_set_alignment(&st, &front);
 #if defined(LC_PROOF_UNBOUNDED)
     /* any number of steps: Eva widens the state (loop invariant) */
     while (Frama_C_interval(0, 1) != 0) {

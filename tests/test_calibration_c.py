@@ -25,7 +25,7 @@ from hypothesis import strategies as st
 from calibration_synth import (THESIS_ELLIPSES, heading_error_deg, level_field, level_turn_clean, readings, rms)
 from compassgen.bindings.api import cal_params_struct
 from compassgen.design.calibration import CalibrationError, fit_ellipse, fit_minmax
-from compassgen.design.calibration.kernel import (ELLIPSE_MAX_SAMPLES, ELLIPSE_SPAN, STATUS, CalParams,
+from compassgen.design.calibration.kernel import (ELLIPSE_MAX_SAMPLES, ELLIPSE_SPAN, METHOD_COUNT, STATUS, CalParams,
                                                   EllipseState, ModelError, correct_model, correction_error_bound,
                                                   ellipse_accumulate, ellipse_finish_model, identity_params,
                                                   minmax_finish_model, quantize)
@@ -133,7 +133,7 @@ def test_checksum_is_crc32_of_the_fields(cal, p):
     ({}, "OK"),
     ({"version": 2}, "ERR_VERSION"),
     ({"shift": 16}, "ERR_PARAMS"),
-    ({"method": 5}, "ERR_PARAMS"),
+    ({"method": METHOD_COUNT}, "ERR_PARAMS"),      # the first unknown method code
     ({"reserved": 1}, "ERR_PARAMS"),
     ({"offset": (2**23 + 1, 0, 0)}, "ERR_PARAMS"),
     ({"offset": (0, 0, -2**23 - 1)}, "ERR_PARAMS"),

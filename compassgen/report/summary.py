@@ -31,3 +31,13 @@ def calibration_summary(name: str, d) -> str:
 def compass_summary(name: str, d) -> str:
     return (f"{name}: mag {' -> '.join(d.mag_filters) or '(none)'}, "
             f"accel {' -> '.join(d.accel_filters) or '(none)'}")
+
+
+def setreset_summary(name: str, d) -> str:
+    return (f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; "
+            f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)")
+
+
+def frame_summary(name: str, d) -> str:
+    return (f"{name}: accelerometer gains within {100 * d.accel.max_gain_error:.3g} % of {d.nominal_gain:.6g}, "
+            f"cross-axis <= {100 * d.accel.max_cross_axis:.3g} %, mounting rotation <= {d.accel.max_alignment_deg:g} deg")

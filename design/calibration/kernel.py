@@ -64,7 +64,11 @@ MATRIX_BITS = 16
 MAX_SHIFT = 15
 PARAMS_FORMAT = "<HBB3i9hH"          # the checksummed fields, little-endian
 PARAMS_CHECKED_BYTES = struct.calcsize(PARAMS_FORMAT)
-METHOD_CODES = {"identity": 0, "minmax": 1, "ellipse": 2, "ellipsoid": 3, "sphere": 4}
+# The same struct holds the magnetometer calibration (1..4), the accelerometer
+# calibration (5, 6) and the mounting alignment (7, a rotation): <prefix>_frame_check
+# tells which kinds a use accepts (design/frame.py).
+METHOD_CODES = {"identity": 0, "minmax": 1, "ellipse": 2, "ellipsoid": 3, "sphere": 4,
+                "accel_six_position": 5, "accel_tumble": 6, "alignment": 7}
 METHOD_COUNT = len(METHOD_CODES)
 # Valid offsets: the whole int16 range of raw counts, in Q8.
 OFFSET_LIMIT = 32768 << OFFSET_FRAC_BITS

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 # --- thresholds of the verdict (documented in docs/calibration.md) ---------------------
-MIN_POINTS = {"minmax": 4, "ellipse": 6, "sphere": 6, "ellipsoid": 12}
+MIN_POINTS = {"minmax": 4, "ellipse": 6, "sphere": 6, "ellipsoid": 12, "six-position": 6}
 SECTORS_2D = 24                 # the thesis's 15-degree sampling
 MAX_GAP_DEG_2D = 60.0           # largest angular hole a 2-D fit may bridge
 MAX_RESIDUAL_RMS = 0.05         # radial residual (relative): above it the data are no ellipse

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * e24d6e184567997fd96e336f515051838356a18a9c697c836e33791efd07b842). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: magnetometer calibration (thesis section 5.2). Correction of raw samples with
@@ -29,7 +29,9 @@
  * <= 15, |offset| <= 2^23, reserved == 0, known method). lc_cal_params_identity gives
  * the thesis's default when never calibrated: zero offset, unit matrix. Method codes: 0
  * identity, 1 min/max, 2 ellipse (on-device or design-time), 3 ellipsoid and 4 sphere
- * (design-time).
+ * (design-time); the same struct holds the accelerometer calibration (5 six-position, 6
+ * tumble) and the mounting alignment (7, a rotation), for which lc_frame_check
+ * (lc_frame.h) checks the kind and the limits.
  *
  * On-device calibration, level turn (x = raw[0], y = raw[1]; z is passed through with
  * offset 0 and the geometric-mean gain sqrt(det M_xy)):
@@ -83,7 +85,14 @@
 #define LC_CAL_METHOD_IDENTITY 0u
 #define LC_CAL_METHOD_MINMAX 1u
 #define LC_CAL_METHOD_ELLIPSE 2u
-#define LC_CAL_METHOD_COUNT 5u
+#define LC_CAL_METHOD_ELLIPSOID 3u
+#define LC_CAL_METHOD_SPHERE 4u
+/* The same struct holds the accelerometer calibration and the mounting alignment
+   (lc_frame.h: lc_frame_check tells the kinds apart). */
+#define LC_CAL_METHOD_ACCEL_SIX_POSITION 5u
+#define LC_CAL_METHOD_ACCEL_TUMBLE 6u
+#define LC_CAL_METHOD_ALIGNMENT 7u
+#define LC_CAL_METHOD_COUNT 8u
 
 /* Limits of the on-device fits. */
 #define LC_CAL_MAX_RADIUS 16384u
@@ -96,7 +105,7 @@ typedef uint8_t lc_cal_status_t;
 typedef struct {
     uint16_t version;      /* LC_CAL_PARAMS_VERSION */
     uint8_t shift;         /* matrix entries are Q(15 - shift), 0..15 */
-    uint8_t method;        /* LC_CAL_METHOD_* (0..4) */
+    uint8_t method;        /* LC_CAL_METHOD_* (0..7) */
     int32_t offset[3];     /* hard-iron offset, raw counts in Q8, |offset| <= 2^23 */
     int16_t matrix[9];     /* M row-major, Q(15 - shift) */
     uint16_t reserved;     /* 0 */
