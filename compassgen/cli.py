@@ -5,7 +5,7 @@
     compassgen design      design the kernels and print their figures
     compassgen generate    write libcompass/ (C sources, headers, manifest.json, build files)
     compassgen report      report (Markdown + self-contained HTML) for an existing library
-    compassgen calibrate   fit a magnetometer calibration to a CSV log, for a library's prefix
+    compassgen calibrate   fit a magnetometer (or --sensor accel: accelerometer) calibration to a CSV log
     compassgen bench       Cortex-M3/M4 cycle counts and code size vs CMSIS-DSP
     compassgen sweep       exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks
 
@@ -131,6 +131,10 @@ def cmd_sweep(args) -> int:
 
 
 def cmd_calibrate(args) -> int:
+    if args.sensor == "accel":
+        from .calibrate.accel import main_accel
+
+        return main_accel(args)
     from .calibrate.command import main_from_args
 
     return main_from_args(args)
@@ -175,13 +179,16 @@ def build_parser() -> argparse.ArgumentParser:
             library_spec)
     library_option(p)
     p.add_argument("--report", type=Path, default=DEFAULT_REPORT_DIR, help="report directory; default: %(default)s")
-    p = add("calibrate", cmd_calibrate, "fit a magnetometer calibration to a CSV log and write its parameters "
+    p = add("calibrate", cmd_calibrate, "fit a magnetometer (--sensor accel: accelerometer) calibration to a CSV log "
+            "and write its parameters "
             "and a C header for the library's prefix", "take the prefix from this spec instead of --library")
     library_option(p, "the generated library the header is for (its manifest.json gives the prefix); "
                       "default: %(default)s")
+    from .calibrate.accel import configure_parser as configure_accel
     from .calibrate.command import configure_parser
 
     configure_parser(p)
+    configure_accel(p)
     p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4 model) and code size vs CMSIS-DSP", library_spec)
     library_option(p, "generated library to measure; default: %(default)s")
     from .benchmarks.run import configure_parser as configure_bench

@@ -152,7 +152,10 @@ def _design_setreset(spec: Spec, designed: Mapping[str, Any]):
 
 def _design_frame(spec: Spec, designed: Mapping[str, Any]):
     # The compass step checks and applies the accelerometer calibration and the alignment.
-    return design_frame(designed["heading"], spec.accelerometer) if spec.compass is not None else None
+    if spec.compass is None:
+        return None
+    heading = designed["heading"]
+    return design_frame(heading.mag_map, heading.accel_map, spec.accelerometer)
 
 
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):

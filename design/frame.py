@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .calibration.kernel import METHOD_CODES, CalParams, check_model, correct_model
-from .heading import AxisMap, HeadingDesign
+from .heading import AxisMap
 from .spec import AccelerometerSpec
 
 KINDS = {"MAG": 0, "ACCEL": 1, "ALIGNMENT": 2}           # C macros <PREFIX>_FRAME_*
@@ -90,7 +90,8 @@ class FrameDesign:
         }
 
 
-def design_frame(heading: HeadingDesign, accel: AccelerometerSpec) -> FrameDesign:
+def design_frame(mag_map: AxisMap, accel_map: AxisMap, accel: AccelerometerSpec) -> FrameDesign:
+    """The frame kernel for the spec's axis maps ([heading]) and [accelerometer] limits."""
     g = accel.corrected_counts_per_g / accel.counts_per_g
     lo = math.ceil((1.0 - accel.max_gain_error) * g * 2**15)
     hi = math.floor((1.0 + accel.max_gain_error) * g * 2**15)
@@ -98,7 +99,7 @@ def design_frame(heading: HeadingDesign, accel: AccelerometerSpec) -> FrameDesig
     # Accept every rounded rotation of at most max_alignment_deg: each diagonal entry moves by
     # <= 1/2 LSB, so the integer trace is >= the exact one - 3/2 (and so >= its ceiling).
     trace_min = math.ceil((1.0 + 2.0 * math.cos(math.radians(accel.max_alignment_deg))) * ROT_ONE - 1.5)
-    return FrameDesign(mag_map=heading.mag_map, accel_map=heading.accel_map, accel=accel,
+    return FrameDesign(mag_map=mag_map, accel_map=accel_map, accel=accel,
                        gain_lo=min(max(lo, 0), UINT32_MAX), gain_hi=min(max(hi, 0), UINT32_MAX),
                        cross_q=cross_q, trace_min=trace_min)
 
@@ -136,6 +137,23 @@ def frame_check_model(design: FrameDesign, params: CalParams, kind: str, checksu
         if determinant(m) <= 0 or m[0] + m[4] + m[8] < design.trace_min:
             return "ERR_RANGE"
     return "OK"
+
+
+def accel_limit_violations(design: FrameDesign, matrix) -> list[str]:
+    """What the ACCEL check refuses in a float calibration matrix, in words."""
+    M = np.asarray(matrix, float)
+    a = design.accel
+    out = []
+    for i in range(3):
+        rel = M[i, i] / design.nominal_gain - 1.0
+        if abs(rel) > a.max_gain_error:
+            out.append(f"gain of {'xyz'[i]} is {100 * rel:+.2f} % off the nominal {design.nominal_gain:.6g} "
+                       f"(at most {100 * a.max_gain_error:.3g} %: [accelerometer] counts_per_g or the sensor's range?)")
+        for j in range(3):
+            if j != i and abs(M[i, j]) > a.max_cross_axis * abs(M[i, i]):
+                out.append(f"cross-axis term {'xyz'[i]}{'xyz'[j]} is {100 * M[i, j] / M[i, i]:+.2f} % of the gain "
+                           f"(at most {100 * a.max_cross_axis:.3g} %)")
+    return out
 
 
 def determinant(m) -> int:

@@ -35,7 +35,7 @@ THESIS = SpecTemplate(
         "heading": {"mag_axes": ["+x", "+y", "+z"], "accel_axes": ["+x", "+y", "+z"],
                     "max_error_deg_by_tilt": [[60.0, 0.05], [85.0, 0.2]]},
         "declination": {"degrees": -1.0},
-        "setreset": {"pulse_interval": 20, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
+        "setreset": {"pulse_interval": 5, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
         "accelerometer": {"counts_per_g": 256.0, "corrected_counts_per_g": 8192, "max_gain_error": 0.15,
                           "max_cross_axis": 0.05, "max_alignment_deg": 10.0},
         "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"]},
@@ -63,8 +63,10 @@ THESIS = SpecTemplate(
                                "-2.1 deg for Chengdu in mid-2017: latitude_deg = 30.67, longitude_deg = "
                                "104.06, date = 2017-06-01.)",
         "setreset": "The thesis pulses the HMC1021/HMC1022 set/reset straps at power-up and periodically; "
-                    "a pair every 20 samples (10 Hz at 200 Hz) is our choice, as is k = 2 (the pair noise "
-                    "averaged over about 4 pairs).",
+                    "the rate is ours: a pair every 5 samples (40 Hz at 200 Hz), and k = 2 (the pair noise "
+                    "averaged over about 4 pairs). Each pair's offset noise is held until the next pair: "
+                    "with sparser pairs (20 samples) it dominates the heading noise at high inclination "
+                    "(tests/test_end_to_end.py, docs/frames.md).",
         "setreset.max_drift_counts_per_s": "A bridge offset drifting 2 % of full scale per deg C (pessimistic) "
                                            "while the device warms by 0.01 deg C/s: 0.02 x 32768 x 0.01.",
         "accelerometer.counts_per_g": "ADXL345 at full resolution: 3.9 mg per LSB, 256 LSB/g.",

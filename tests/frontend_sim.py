@@ -80,16 +80,19 @@ class Bridge:
         return to_int16(value)
 
 
-def setreset_loop(setreset, bridge: Bridge, field, temperature, interval: int, rng) -> np.ndarray:
+def setreset_loop(setreset, bridge: Bridge, field, temperature, interval: int, rng, start: int = 0,
+                  reset: bool = True) -> np.ndarray:
     """The firmware loop through the C kernel: every `interval` samples a set pulse, a
     reading, a reset pulse, a reading (the estimate updated, the pair's field used); the
     samples in between are read in reset polarity (the last pulse) and corrected. Returns
-    the (N, 3) fields the loop outputs."""
+    the (N, 3) fields the loop outputs. `start` is the first sample's number (the pulse
+    schedule continues across calls when reset is False)."""
     field = np.atleast_2d(np.asarray(field, float))
     out = np.empty(field.shape, np.int16)
-    setreset.reset()
+    if reset:
+        setreset.reset()
     for t in range(len(field)):
-        if t % interval == 0:
+        if (start + t) % interval == 0:
             s = bridge.read(field[t], temperature[t], +1, rng)[0]
             r = bridge.read(field[t], temperature[t], -1, rng)[0]
             out[t] = setreset.update(s, r)
@@ -101,7 +104,12 @@ def setreset_loop(setreset, bridge: Bridge, field, temperature, interval: int, r
 @dataclass
 class Accelerometer:
     """raw = W a_sensor + offset + noise, rounded: W = gain and cross-axis distortion (its
-    inverse is what a calibration must find), a in g scaled by counts_per_g."""
+    inverse is what a calibration must find), a in g scaled by counts_per_g.
+
+    W is symmetric: a rotation part of W (the accelerometer's axes turned against the
+    magnetometer's) cannot be seen in gravity readings, so no calibration from them can
+    remove it (docs/frames.md: it turns the heading by about tan(inclination) times its
+    angle); `rotated` adds one to show that."""
 
     W: np.ndarray
     offset: np.ndarray
@@ -114,9 +122,13 @@ class Accelerometer:
         """ADXL345-like errors: gains within +-gain_error, cross-axis terms within
         +-cross_axis, offsets within +-offset_g."""
         W = np.diag(1.0 + rng.uniform(-gain_error, gain_error, 3))
-        W = W + (1.0 - np.eye(3)) * rng.uniform(-cross_axis, cross_axis, (3, 3))
+        cross = np.triu(rng.uniform(-cross_axis, cross_axis, (3, 3)), 1)
+        W = W + cross + cross.T
         return Accelerometer(W=W, offset=rng.uniform(-offset_g, offset_g, 3) * counts_per_g,
                              counts_per_g=counts_per_g, noise=noise)
+
+    def rotated(self, R) -> "Accelerometer":
+        return Accelerometer(W=self.W @ R, offset=self.offset, counts_per_g=self.counts_per_g, noise=self.noise)
 
     def read(self, specific_force_g, rng) -> np.ndarray:
         a = np.atleast_2d(np.asarray(specific_force_g, float)) * self.counts_per_g
@@ -137,3 +149,81 @@ def random_mount(rng, max_tilt_deg: float) -> np.ndarray:
 def random_orientations(rng, n: int) -> np.ndarray:
     """n rotations uniform on SO(3)."""
     return Rotation.random(n, random_state=rng.integers(1 << 31)).as_matrix()
+
+
+def heading_of(rotations: np.ndarray) -> np.ndarray:
+    """The true heading (degrees) of the body x axis for body -> NED rotations."""
+    x = rotations[:, :, 0]
+    return np.mod(np.degrees(np.arctan2(x[:, 1], x[:, 0])), 360.0)
+
+
+def random_tilted(rng, n: int, max_tilt_deg: float) -> np.ndarray:
+    """n attitudes: uniform yaw, then a tilt of up to max_tilt_deg about a random horizontal axis."""
+    yaw = Rotation.from_euler("Z", rng.uniform(0, 360, n)[:, None], degrees=True)
+    phi = rng.uniform(0, 2 * math.pi, n)
+    tilt = np.radians(rng.uniform(0, max_tilt_deg, n))
+    axes = np.column_stack([np.cos(phi), np.sin(phi), np.zeros(n)])
+    return (Rotation.from_rotvec(axes * tilt[:, None]) * yaw).as_matrix()
+
+
+@dataclass
+class Device:
+    """One simulated compass: HMC1021/1022 bridges with set/reset behind an ADC (field
+    `field_counts` at the sensor, hard iron and symmetric soft iron of the carrier,
+    bridge offsets drifting with temperature), an ADXL345-style accelerometer, both on a
+    board mounted in the body with a small tilt; the Earth's field at `inclination`.
+    Temperature rises at `warming` deg C per second of samples at `rate_hz`."""
+
+    inclination: float
+    field_counts: float
+    soft: np.ndarray
+    hard: np.ndarray
+    bridge: Bridge
+    accel: Accelerometer
+    mount: np.ndarray                 # sensor -> body
+    warming: float
+    rate_hz: float
+    clock: int = 0                    # samples read so far (the temperature's time)
+
+    @staticmethod
+    def random(rng, inclination: float, field_counts: float = 6000.0, mag_noise_fraction: float = 0.0033,
+               accel_noise: float = 1.0, max_mount_tilt: float = 3.0, warming: float = 0.01, rate_hz: float = 200.0):
+        w, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        soft = w @ np.diag(rng.uniform(0.85, 1.15, 3)) @ w.T
+        hard = rng.uniform(-0.5, 0.5, 3) * field_counts
+        bridge = Bridge.hmc102x(rng, noise=mag_noise_fraction * field_counts)
+        return Device(inclination, field_counts, soft, hard, bridge, Accelerometer.adxl345(rng, noise=accel_noise),
+                      random_mount(rng, max_mount_tilt), warming, rate_hz)
+
+    def sensor_vectors(self, rotations: np.ndarray):
+        """(field at the bridges in counts, specific force in g), sensor axes, for body -> NED rotations."""
+        b_mag, b_acc = body_vectors(rotations, self.inclination, 1.0, 1.0)
+        s_mag, s_acc = b_mag @ self.mount, b_acc @ self.mount            # mount^T b
+        return (s_mag * self.field_counts) @ self.soft.T + self.hard, s_acc
+
+    def temperatures(self, n: int) -> np.ndarray:
+        t = (self.clock + np.arange(n)) / self.rate_hz
+        self.clock += n
+        return self.warming * t
+
+    def readings(self, rotations: np.ndarray, rng, setreset=None, interval: int = 20):
+        """(magnetometer, accelerometer) int16 readings, one per rotation: through the
+        set/reset loop when `setreset` is given, else the bridge's set-polarity readings."""
+        field, force = self.sensor_vectors(rotations)
+        start = self.clock
+        temp = self.temperatures(len(rotations))
+        if setreset is not None:
+            mag = setreset_loop(setreset, self.bridge, field, temp, interval, rng, start=start, reset=start == 0)
+        else:
+            mag = self.bridge.read(field, temp, +1, rng)
+        return mag, self.accel.read(force, rng)
+
+
+def orientations_up_along(directions, rng) -> np.ndarray:
+    """Body -> NED rotations that put each body direction up (a random turn about it): the
+    evenly spread static positions a user is asked for."""
+    out = []
+    for d in np.asarray(directions, float):
+        align, _ = Rotation.align_vectors([[0.0, 0.0, -1.0]], [d / np.linalg.norm(d)])
+        out.append((Rotation.from_euler("Z", rng.uniform(0, 360), degrees=True) * align).as_matrix())
+    return np.array(out)

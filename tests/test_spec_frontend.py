@@ -24,7 +24,7 @@ def spec_with(**tables):
 
 def test_thesis_values():
     spec = load_spec()
-    assert spec.setreset == SetResetSpec(pulse_interval=20, estimate_shift=2, max_drift_counts_per_s=6.5536)
+    assert spec.setreset == SetResetSpec(pulse_interval=5, estimate_shift=2, max_drift_counts_per_s=6.5536)
     assert spec.accelerometer == AccelerometerSpec(counts_per_g=256.0, corrected_counts_per_g=8192,
                                                    max_gain_error=0.15, max_cross_axis=0.05, max_alignment_deg=10.0)
 
@@ -58,15 +58,16 @@ def test_bad_values_name_the_field(table, key, value, words):
 
 def test_designs_follow_the_spec(designs):
     sr = designs["setreset"]
-    assert sr.estimate_shift == 2 and sr.pulse_interval == 20
-    # D = 6.5536 counts/s x 20 samples / 200 Hz
-    assert sr.drift_per_pair_counts == pytest.approx(0.65536)
-    assert sr.tracking_bound_counts == pytest.approx(0.65536 * 4)
+    assert sr.estimate_shift == 2 and sr.pulse_interval == 5
+    # D = 6.5536 counts/s x 5 samples / 200 Hz
+    assert sr.drift_per_pair_counts == pytest.approx(0.16384)
+    assert sr.tracking_bound_counts == pytest.approx(0.16384 * 4)
     fast = design_setreset(SetResetSpec(1, 0, 100.0), 200.0)
     assert fast.tracking_bound_counts == pytest.approx(0.5) and fast.rounding_bound_counts == 0.0
     frame = designs["frame"]
     assert frame.nominal_gain == 32.0
     # gain limits in d 2^shift: (1 -+ 0.15) x 32 x 2^15
     assert frame.gain_lo == 891290 and frame.gain_hi == 1205862
-    loose = design_frame(designs["heading"], AccelerometerSpec(8192.0, 8192, 0.5, 0.1, 45.0))
+    loose = design_frame(designs["heading"].mag_map, designs["heading"].accel_map,
+                         AccelerometerSpec(8192.0, 8192, 0.5, 0.1, 45.0))
     assert loose.gain_lo == 16384 and loose.cross_q == 6554     # (1 - 0.5) x 1 x 2^15; round(0.1 x 2^16)

@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..design.calibration import CalibrationError, fit_ellipse, fit_ellipsoid, fit_minmax, fit_sphere
+from ..design.calibration.accel import METHODS as ACCEL_METHODS
 from ..design.calibration.kernel import correction_error_bound, quantize
 from ..design.spec import SpecError
 from ..outputs import OutputError, check_name, write_atomic
@@ -134,7 +135,10 @@ def build_document(cal, params, source: dict, bound: float, input_range: float) 
 
 
 def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: str, prefix: str,
-                  fmt: str, points: np.ndarray, plot: bool = True) -> dict:
+                  fmt: str, points: np.ndarray, plot: bool = True, label: str = "Magnetometer",
+                  extra_tables: dict | None = None, extra_headers: dict | None = None) -> dict:
+    """The parameter file, the C header and the plot (extra_tables: more tables of the
+    parameter file; extra_headers: kind -> (path, text) of more headers)."""
     from ..codegen.calibration_c import emit_params_header
 
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -143,6 +147,7 @@ def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: st
     input_range = float(2.0 * np.max(np.abs(points - np.asarray(cal.offset)[:points.shape[1]])))
     bound = correction_error_bound(params, cal, input_range)
     doc = build_document(cal, params, source, bound, input_range)
+    doc.update(extra_tables or {})
     stem = out_dir / f"{name}_calibration"
     # Everything is rendered first and written afterwards, each file atomically: a run
     # that fails leaves the previous outputs as they were.
@@ -150,7 +155,7 @@ def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: st
         params_file = (stem.with_suffix(".json"), json.dumps(doc, indent=2, allow_nan=True) + "\n")
     else:
         params_file = (stem.with_suffix(".toml"), to_toml(
-            doc, f"Magnetometer calibration written by compassgen calibrate\n"
+            doc, f"{label} calibration written by compassgen calibrate\n"
                  f"from {source.get('file', '?')}: {cal.method}, verdict {cal.verdict.summary}"))
     note = (f"Calibration parameters from compassgen calibrate ({cal.method}, {cal.algorithm}), "
             f"source {source.get('file', '?')}. Verdict: {cal.verdict.summary}"
@@ -158,7 +163,7 @@ def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: st
             + f". Correction error <= {bound:.3g} LSB against the float calibration for |raw - offset| <= "
               f"{input_range:.0f} counts, unsaturated.")
     header_file = (out_dir / f"{prefix}_cal_{name}_params.h", emit_params_header(params, prefix, name, note))
-    files = {"params": params_file, "header": header_file}
+    files = {"params": params_file, "header": header_file, **(extra_headers or {})}
     if plot:
         from ..report.calibration_plots import render_calibration_png
 
@@ -170,9 +175,13 @@ def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: st
 # --- the command -----------------------------------------------------------------------
 
 def configure_parser(p: argparse.ArgumentParser) -> None:
-    p.add_argument("log", type=Path, help="CSV log with magnetometer columns")
-    p.add_argument("--method", choices=sorted(METHODS), default="ellipse",
-                   help="; ".join(f"{k}: {v[1]}" for k, v in METHODS.items()) + " (default: %(default)s)")
+    p.add_argument("log", type=Path, help="CSV log with magnetometer (or accelerometer) columns")
+    p.add_argument("--sensor", choices=("mag", "accel"), default="mag",
+                   help="mag: a magnetometer calibration; accel: an accelerometer calibration (and optionally the "
+                        "mounting alignment), see the accelerometer options; default: %(default)s")
+    p.add_argument("--method", choices=sorted(METHODS) + list(ACCEL_METHODS),
+                   help="; ".join(f"{k}: {v[1]}" for k, v in METHODS.items()) + " (default: ellipse); "
+                        "--sensor accel: six-position or tumble (default: tumble)")
     p.add_argument("--columns", help="column map x=NAME,y=NAME[,z=NAME] (header text or 1-based number)")
     p.add_argument("--delimiter", help="field separator (default: sniffed from the first line)")
     p.add_argument("--header-rows", type=int, help="number of header rows (default: detected)")
@@ -208,7 +217,11 @@ def main_from_args(args) -> int:
     def err(message: str) -> None:
         print(f"error: {message}", file=sys.stderr)
 
-    dims, _ = METHODS[args.method]
+    method = args.method or "ellipse"
+    if method not in METHODS:
+        err(f"--method {method} is an accelerometer method: add --sensor accel")
+        return EXIT_ERROR
+    dims, _ = METHODS[method]
     try:
         name = check_name(args.name if args.name is not None else args.log.stem,
                           "--name" if args.name is not None else "the log's file name (use --name)")
@@ -249,7 +262,7 @@ def main_from_args(args) -> int:
           f"{len({b.line for b in log.bad})} bad line(s) skipped, {log.blank_lines} blank line(s), "
           f"{repeats} consecutive repeats collapsed)")
     try:
-        cal = run_fit(points, args.method, radius)
+        cal = run_fit(points, method, radius)
     except CalibrationError as exc:
         err(str(exc))
         return EXIT_ERROR

@@ -1,4 +1,5 @@
-"""Reading magnetometer logs (CSV) for `compassgen calibrate` and the report.
+"""Reading magnetometer (or accelerometer: `sensor="accel"`) logs (CSV) for `compassgen
+calibrate` and the report.
 
 The delimiter (`,` `;` or tab) is sniffed from the first line; header rows are the
 leading rows with a non-numeric cell (several header rows are joined column by column, a
@@ -94,7 +95,7 @@ def parse_column_map(text: str) -> dict:
     return out
 
 
-def _resolve_columns(names: list[str], column_map: dict | None, axes, path) -> dict:
+def _resolve_columns(names: list[str], column_map: dict | None, axes, path, sensor: str = "mag") -> dict:
     resolved = {}
     if column_map:
         for axis in axes:
@@ -116,11 +117,12 @@ def _resolve_columns(names: list[str], column_map: dict | None, axes, path) -> d
             resolved[axis] = (idx + 1, names[idx] or f"column {idx + 1}")
         return resolved
     for axis in axes:
-        hits = axis_columns(names, axis)
+        hits = axis_columns(names, axis, sensor)
         if len(hits) != 1:
             shown = ", ".join(repr(n) for n in names if n)
             found = "no candidate" if not hits else f"{len(hits)} candidates: " + ", ".join(repr(names[i]) for i in hits)
-            raise LogError(f"{path}: cannot tell which column is the magnetometer {axis} ({found}; headers: {shown}); "
+            raise LogError(f"{path}: cannot tell which column is the {SENSOR_NAMES[sensor]} {axis} ({found}; "
+                           f"headers: {shown}); "
                            "name them with --columns x=...,y=...,z=...")
         resolved[axis] = (hits[0] + 1, names[hits[0]])
     return resolved
@@ -130,6 +132,10 @@ def _resolve_columns(names: list[str], column_map: dict | None, axes, path) -> d
 # (uT)", "IMU Magnetometer X", "compass_x"; plain "x" / "y" / "z" count when no column
 # names the magnetometer.
 _MAG_WORDS = ("m", "mag", "magn", "magnetometer", "magnetic", "compass")
+# ... and the accelerometer: "ax", "acc_x", "AccelX", "Accelerometer X (g)", "IMU Accelerometer X".
+_ACCEL_WORDS = ("a", "acc", "accel", "accelerometer", "acceleration")
+SENSOR_WORDS = {"mag": (_MAG_WORDS, "mag"), "accel": (_ACCEL_WORDS, "acc")}
+SENSOR_NAMES = {"mag": "magnetometer", "accel": "accelerometer"}
 
 
 def header_words(name: str) -> list[str]:
@@ -140,21 +146,23 @@ def header_words(name: str) -> list[str]:
     return [w for w in re.split(r"[^a-z0-9]+", name.lower()) if w]
 
 
-def axis_columns(names: list[str], axis: str) -> list[int]:
-    """Indices of the columns that name the magnetometer's `axis`."""
-    def names_mag_axis(words: list[str]) -> bool:
-        if "".join(words) in {w + axis for w in _MAG_WORDS}:
+def axis_columns(names: list[str], axis: str, sensor: str = "mag") -> list[int]:
+    """Indices of the columns that name the sensor's `axis`."""
+    sensor_words, stem = SENSOR_WORDS[sensor]
+
+    def names_sensor_axis(words: list[str]) -> bool:
+        if "".join(words) in {w + axis for w in sensor_words}:
             return True
-        return axis in words and any(w.startswith("mag") for w in words)
+        return axis in words and any(w.startswith(stem) for w in words)
 
     words = [header_words(n) for n in names]
-    hits = [i for i, w in enumerate(words) if names_mag_axis(w)]
+    hits = [i for i, w in enumerate(words) if names_sensor_axis(w)]
     return hits or [i for i, w in enumerate(words) if w == [axis]]
 
 
 def read_log(path, column_map: dict | None = None, axes=("x", "y", "z"), delimiter: str | None = None,
-             header_rows: int | None = None, skip_bad: bool = False) -> MagLog:
-    """Read the magnetometer columns of a CSV log (see the module doc), streaming: the file
+             header_rows: int | None = None, skip_bad: bool = False, sensor: str = "mag") -> MagLog:
+    """Read the sensor's columns of a CSV log (see the module doc), streaming: the file
     is read a line at a time and only the used columns are kept (8 bytes a value and 8 a
     line number), so memory does not grow with the file's other columns or its text."""
     path = Path(path)
@@ -173,7 +181,7 @@ def read_log(path, column_map: dict | None = None, axes=("x", "y", "z"), delimit
         names = _header_names(header, width) if header else [""] * width
         if not header and not column_map:
             raise LogError(f"{path}: no header row: name the columns by number with --columns x=1,y=2,z=3")
-        columns = _resolve_columns(names, column_map, axes, path)
+        columns = _resolve_columns(names, column_map, axes, path, sensor)
         used = [columns[axis] for axis in axes]
         values, line_numbers, bad, blank = array("d"), array("q"), [], 0
         for number, line in enumerate(itertools.chain([delim.join(cells)], lines), start=number):

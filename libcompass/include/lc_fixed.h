@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e24d6e184567997fd96e336f515051838356a18a9c697c836e33791efd07b842). Do not edit:
+ * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -20,7 +20,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "e24d6e184567997fd96e336f515051838356a18a9c697c836e33791efd07b842"
+#define LC_SPEC_SHA256 "e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

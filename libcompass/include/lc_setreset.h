@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e24d6e184567997fd96e336f515051838356a18a9c697c836e33791efd07b842). Do not edit:
+ * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
  * change the spec and regenerate.
  *
  * lc_setreset: set/reset of AMR bridges (HMC1021/1022 and the like). An AMR bridge
@@ -32,13 +32,13 @@
  * estimate's variance is 0.142857143 x the pair offset's (a pair offset's is half a
  * reading's). Tracking: an offset moving by at most D counts from one pair to the next
  * is followed within D (2^k - 1) at a pulse and D 2^k up to the next pulse; for the
- * spec's 6.5536 counts/s and a pair every 20 samples at 200 Hz, D = 0.65536 counts:
- * within 2.62144 counts.
+ * spec's 6.5536 counts/s and a pair every 5 samples at 200 Hz, D = 0.16384 counts:
+ * within 0.65536 counts.
  *
  * lc_setreset_correct: a sample read after the last pulse, polarity LC_SETRESET_SET
  * (field = raw - estimate) or LC_SETRESET_RESET (field = estimate - raw): raw 2^14 -
  * estimate (|.| <= 2^30), rounded to counts (half up) and saturated to int16_t. Error
- * against the true field, no noise: <= 1/2 + 0.000122070312 + 2.62144 = 3.12156207
+ * against the true field, no noise: <= 1/2 + 0.000122070312 + 0.65536 = 1.15548207
  * counts. Before the first pair the estimate is 0.
  *
  * State: lc_setreset_state_t (16 bytes), lc_setreset_init() first. A corrupted estimate
@@ -59,7 +59,7 @@
 #define LC_SETRESET_FRAC_BITS 14u
 #define LC_SETRESET_SHIFT 2u
 /* Samples between pulse pairs the bounds above are stated for (spec pulse_interval). */
-#define LC_SETRESET_PULSE_INTERVAL 20u
+#define LC_SETRESET_PULSE_INTERVAL 5u
 
 typedef struct {
     int32_t offset[3];     /* running offset estimate per axis, counts in Q14 */
