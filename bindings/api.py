@@ -265,7 +265,7 @@ class SetReset:
         return np.array(list(out), np.int16)
 
     def correct(self, raw, polarity: int) -> np.ndarray:
-        """(N, 3) samples read with `polarity` (0 set, else reset), one C call a sample."""
+        """(N, 3) samples read with `polarity` (bit 0: 0 set, 1 reset), one C call a sample."""
         vectors = _int16_vectors(np.atleast_2d(raw))
         out = np.empty_like(vectors)
         field = self._ffi.new("int16_t[3]")

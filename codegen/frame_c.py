@@ -4,7 +4,6 @@ design.frame.FrameDesign. The C is templates/frame.*.in; the design supplies the
 the spec's limits and the conjugation by the axis maps."""
 from __future__ import annotations
 
-from ..design.calibration.kernel import METHOD_CODES
 from ..design.frame import (ALIGNMENT_SHIFT, CROSS_BITS, KIND_METHODS, ORTHO_ONE, ORTHO_TOL, ROT_ENTRY_MAX,
                             conjugation)
 from . import cfmt
@@ -23,15 +22,10 @@ def frame_signatures(prefix: str) -> dict:
     }
 
 
-def _method_table(design) -> list[str]:
-    """Rows of the [kind][method] table, one per kind, each with its name and methods."""
-    names = sorted(METHOD_CODES, key=METHOD_CODES.get)
-    rows = []
-    for kind in design.kinds:
-        flags = ", ".join("1u" if name in KIND_METHODS[kind] else "0u" for name in names)
-        rows.append(f"{{ {flags} }},   /* {kind}: {', '.join(KIND_METHODS[kind])} */")
-    rows[-1] = rows[-1].replace("},", "} ", 1)
-    return rows
+def _methods(prefix: str, kind: str) -> list[str]:
+    """`mask = ` the bits of a kind's methods, one line per method."""
+    bits = [f"((uint32_t)1u << {prefix.upper()}_CAL_METHOD_{m.upper()})" for m in KIND_METHODS[kind]]
+    return [f"mask = {bits[0]}"] + [f"       | {b}" for b in bits[1:-1]] + [f"       | {bits[-1]};"]
 
 
 def _conjugation(axis_map, prefix: str) -> list[str]:
@@ -62,7 +56,8 @@ No state; reentrant."""
                          kind_alignment=design.kinds["ALIGNMENT"])
     header = cfmt.header("frame", prefix, spec_name, doc, ["<stdint.h>", f'"{prefix}_cal.h"'], header_body)
     source_body = render(
-        "frame.c.in", prefix, kind_count=len(design.kinds), method_table=_method_table(design), gain_lo=design.gain_lo, gain_hi=design.gain_hi,
+        "frame.c.in", prefix, mag_methods=_methods(prefix, "MAG"), accel_methods=_methods(prefix, "ACCEL"),
+        alignment_methods=_methods(prefix, "ALIGNMENT"), gain_lo=design.gain_lo, gain_hi=design.gain_hi,
         cross_q=design.cross_q, cross_bits=CROSS_BITS, entry_max=ROT_ENTRY_MAX, ortho_one=ORTHO_ONE,
         ortho_tol=ORTHO_TOL, trace_min=design.trace_min, alignment_shift=ALIGNMENT_SHIFT,
         mag_axes=", ".join(design.mag_map.axes), accel_axes=", ".join(design.accel_map.axes),

@@ -23,7 +23,8 @@ Integer arithmetic (the C; the *_model functions below are its bit-exact models)
           the pair's offset in Q14, exact (|U| <= 2^29). O stays between the smallest and
           the largest U seen (|round_shift(e, k)| <= |e| for k >= 1), so |U - O| <= 2^30:
           int32 throughout. k = 0 keeps the last pair's offset.
-  correct a sample read between pulses, after a set (+) or a reset (-) pulse:
+  correct a sample read between pulses, after a set (+) or a reset (-) pulse (bit 0 of
+          the polarity argument):
           field = sat16(round_shift(+-(raw 2^14 - O), 14)) (|raw 2^14 - O| <= 2^30).
 
 Bounds (stated in the header and the manifest, tested):
@@ -154,11 +155,11 @@ def offset_model(state: SetResetState) -> np.ndarray:
 
 
 def correct_model(state: SetResetState, raw, polarity: int) -> np.ndarray:
-    """<prefix>_setreset_correct of (N, 3) or (3,) samples read with `polarity` (0 set, else reset)."""
+    """<prefix>_setreset_correct of (N, 3) or (3,) samples read with `polarity` (bit 0: 0 set, 1 reset)."""
     raw = np.asarray(raw, dtype=np.int64)
     o = np.array([_clamped(v) for v in state.offset_q], dtype=np.int64)
     d = raw * (1 << FRAC_BITS) - o
-    if polarity != POLARITY["SET"]:
+    if polarity & POLARITY["RESET"]:
         d = -d
     return fx.saturate16(fx.round_shift(d, FRAC_BITS)).astype(np.int16)
 

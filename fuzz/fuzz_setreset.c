@@ -79,7 +79,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                 long e = st.offset[j] > LIMIT ? LIMIT : (st.offset[j] < -LIMIT ? -LIMIT : st.offset[j]);
                 double exact = ((double)a[j] * 16384.0 - (double)e) / 16384.0;
                 double want;
-                if (polarity != LC_SETRESET_SET) exact = -exact;
+                if ((polarity & 1u) != 0u) exact = -exact;     /* bit 0: LC_SETRESET_RESET */
                 want = floor(exact + 0.5);
                 if (want > 32767.0) want = 32767.0;
                 if (want < -32768.0) want = -32768.0;

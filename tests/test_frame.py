@@ -160,13 +160,17 @@ def test_is_identity_equals_the_model_and_means_it(frame, shift, perturb, offset
 # --- the compass step with the front end ---------------------------------------------------
 
 def remapped_library(tmp_path_factory):
+    """The thesis spec with remapped sensors, a set/reset that keeps the last pair alone
+    (k = 0) and other accelerometer limits: the other branches of the generated C."""
     data = copy.deepcopy(THESIS.values)
     data["heading"].update(mag_axes=MAG_AXES, accel_axes=ACC_AXES)
+    data["setreset"] = {"pulse_interval": 1, "estimate_shift": 0}
+    data["accelerometer"] = {"counts_per_g": 4096.0, "max_gain_error": 0.3, "max_alignment_deg": 20.0}
     spec = parse_spec(data, source="<remapped>")
     designs = design_library(spec)
     out = tmp_path_factory.mktemp("remapped") / "libcompass"
     write_library(emit_library(designs, spec_to_dict(spec), "remapped"), out)
-    return designs, load_library(out, build_dir=out.parent / "cffi")
+    return designs, load_library(out, build_dir=out.parent / "cffi"), out
 
 
 @pytest.fixture(scope="module")
@@ -204,7 +208,7 @@ def test_alignment_turns_the_sensors_into_the_body_frame(which, designs, library
     without the alignment the heading is off by about tan(inclination) x tilt error;
     with it installed, within the int16 rounding of the readings. The median-average
     filters settle on each held attitude."""
-    des, lib = (designs, library) if which == "thesis" else remapped
+    des, lib = (designs, library) if which == "thesis" else remapped[:2]
     maps = (des.heading.mag_map.axes, des.heading.accel_map.axes)
     R = alignment_from_angles(0.3, 3.0)
     mag, acc, yaw = mounted_readings(R, *maps)
@@ -293,3 +297,43 @@ def test_sizes_and_manifest(library):
     assert ffi.sizeof("lc_compass_output_t") == 2 * 12 + ffi.sizeof("lc_heading_t")
     assert m["frame"]["kinds"]["ACCEL"]["methods"] == ["identity", "accel_six_position", "accel_tumble"]
     assert math.isclose(m["frame"]["accelerometer_limits"]["nominal_gain"], 8192 / 256)
+
+
+def test_variant_front_end_is_strict_and_misra_clean(remapped, tmp_path):
+    """The remapped variant's frame, set/reset (k = 0) and compass C: warning-free, MISRA-clean."""
+    import subprocess
+
+    import ctools
+
+    _, _, out = remapped
+    cc = ctools.require_tool("gcc")
+    for name in ("frame", "setreset", "compass"):
+        source = out / "src" / f"lc_{name}.c"
+        proc = subprocess.run([cc, "-std=c99", *ctools.WARN_FLAGS, "-O2", f"-I{out / 'include'}", "-c", str(source),
+                               "-o", "/dev/null"], capture_output=True, text=True)
+        assert proc.returncode == 0, proc.stderr
+    cppcheck = ctools.require_tool("cppcheck")
+    addon = ctools.write_misra_addon(tmp_path / "misra")
+    stub = ctools.write_header_stub(tmp_path / "stub", sorted((out / "include").glob("*.h")))
+    run = ctools.run_cppcheck(cppcheck, addon, out / "include", [out / "src", stub], cwd=tmp_path)
+    assert not run.findings and not run.other and run.returncode == 0, run.report()
+
+
+@given(st.lists(st.tuples(st.lists(INT16, min_size=3, max_size=3), st.lists(INT16, min_size=3, max_size=3),
+                          st.lists(INT16, min_size=3, max_size=3)), min_size=1, max_size=12))
+def test_variant_setreset_keeps_the_last_pair(remapped, steps):
+    from compassgen.design.setreset import setreset_oracle
+
+    designs, lib, _ = remapped
+    events = [e for s, r, x in steps for e in (("pair", s, r), ("sample", x, 1), ("offset",))]
+    sr = lib["setreset"]
+    sr.reset()
+    got = []
+    for event in events:
+        got.append(sr.update(event[1], event[2]) if event[0] == "pair" else
+                   sr.correct(event[1], event[2])[0] if event[0] == "sample" else sr.offset())
+    want = setreset_oracle(designs["setreset"], events)
+    assert all(np.array_equal(g, w) for g, w in zip(got, want))
+    # k = 0: the estimate is the last pair's offset exactly (in Q14)
+    s, r, _ = steps[-1]
+    assert list(sr.state.offset) == [(a + b) * 8192 for a, b in zip(s, r)]

@@ -173,7 +173,9 @@ def main_accel(args) -> int:
     params = quantize(cal)
     status = frame_check_model(frame, params, "ACCEL")
     if status != "OK":
-        err(f"the C would refuse this calibration ({status}): " + "; ".join(cal.verdict.reasons))
+        err(f"the C would refuse this calibration ({status}), nothing written; the fit's verdict:")
+        for reason in cal.verdict.reasons:
+            print(f"  - {reason}", file=sys.stderr)
         return EXIT_ERROR
     aligned = _alignment(args, cal, spec, err)
     if aligned is False:

@@ -35,11 +35,11 @@
  * spec's 6.5536 counts/s and a pair every 5 samples at 200 Hz, D = 0.16384 counts:
  * within 0.65536 counts.
  *
- * lc_setreset_correct: a sample read after the last pulse, polarity LC_SETRESET_SET
- * (field = raw - estimate) or LC_SETRESET_RESET (field = estimate - raw): raw 2^14 -
- * estimate (|.| <= 2^30), rounded to counts (half up) and saturated to int16_t. Error
- * against the true field, no noise: <= 1/2 + 0.000122070312 + 0.65536 = 1.15548207
- * counts. Before the first pair the estimate is 0.
+ * lc_setreset_correct: a sample read after the last pulse, polarity (its bit 0)
+ * LC_SETRESET_SET (field = raw - estimate) or LC_SETRESET_RESET (field = estimate -
+ * raw): raw 2^14 - estimate (|.| <= 2^30), rounded to counts (half up) and saturated to
+ * int16_t. Error against the true field, no noise: <= 1/2 + 0.000122070312 + 0.65536 =
+ * 1.15548207 counts. Before the first pair the estimate is 0.
  *
  * State: lc_setreset_state_t (16 bytes), lc_setreset_init() first. A corrupted estimate
  * (outside +-2^29) restarts from the next pair and is clamped by lc_setreset_correct
@@ -51,15 +51,15 @@
 
 #include <stdint.h>
 
-/* Polarity of a reading: after a set pulse (+field + offset) or a reset pulse (-field + offset). */
+/* Polarity of a reading (bit 0; the other bits are ignored): after a set pulse (+field +
+   offset) or a reset pulse (-field + offset). */
 #define LC_SETRESET_SET 0u
 #define LC_SETRESET_RESET 1u
 
-/* The running estimate's format (counts in Q14) and its shift k (spec estimate_shift). */
+/* The running estimate's format: counts in Q14. */
 #define LC_SETRESET_FRAC_BITS 14u
+/* The running estimate's shift k (spec estimate_shift): each pair moves it by 2^-k. */
 #define LC_SETRESET_SHIFT 2u
-/* Samples between pulse pairs the bounds above are stated for (spec pulse_interval). */
-#define LC_SETRESET_PULSE_INTERVAL 5u
 
 typedef struct {
     int32_t offset[3];     /* running offset estimate per axis, counts in Q14 */
@@ -79,9 +79,8 @@ void lc_setreset_update(lc_setreset_state_t *state, const int16_t set[3], const 
 /* The running offset estimate, rounded to counts. */
 void lc_setreset_offset(const lc_setreset_state_t *state, int16_t offset[3]);
 
-/* A sample read after the last pulse: field = raw - offset (LC_SETRESET_SET) or
-   offset - raw (any other polarity, LC_SETRESET_RESET), rounded, saturated. raw and
-   field may be the same array. */
+/* A sample read after the last pulse: field = raw - offset (polarity LC_SETRESET_SET) or
+   offset - raw (LC_SETRESET_RESET), rounded, saturated. raw and field may be the same array. */
 void lc_setreset_correct(const lc_setreset_state_t *state, const int16_t raw[3], uint8_t polarity,
                          int16_t field[3]);
 

@@ -9,12 +9,28 @@
 #include "lc_frame.h"
 #include "lc_fixed.h"
 
-/* Which methods each kind accepts: [kind][method], 1 = accepted. */
-static const uint8_t lc_frame_methods[3][LC_CAL_METHOD_COUNT] = {
-    { 1u, 1u, 1u, 1u, 1u, 0u, 0u, 0u },   /* MAG: identity, minmax, ellipse, ellipsoid, sphere */
-    { 1u, 0u, 0u, 0u, 0u, 1u, 1u, 0u },   /* ACCEL: identity, accel_six_position, accel_tumble */
-    { 1u, 0u, 0u, 0u, 0u, 0u, 0u, 1u }    /* ALIGNMENT: identity, alignment */
-};
+/* The methods a kind accepts, one bit per method code (none for an unknown kind). */
+static uint32_t lc_frame_methods(uint8_t kind)
+{
+    uint32_t mask;
+    if (kind == LC_FRAME_MAG) {
+        mask = ((uint32_t)1u << LC_CAL_METHOD_IDENTITY)
+               | ((uint32_t)1u << LC_CAL_METHOD_MINMAX)
+               | ((uint32_t)1u << LC_CAL_METHOD_ELLIPSE)
+               | ((uint32_t)1u << LC_CAL_METHOD_ELLIPSOID)
+               | ((uint32_t)1u << LC_CAL_METHOD_SPHERE);
+    } else if (kind == LC_FRAME_ACCEL) {
+        mask = ((uint32_t)1u << LC_CAL_METHOD_IDENTITY)
+               | ((uint32_t)1u << LC_CAL_METHOD_ACCEL_SIX_POSITION)
+               | ((uint32_t)1u << LC_CAL_METHOD_ACCEL_TUMBLE);
+    } else if (kind == LC_FRAME_ALIGNMENT) {
+        mask = ((uint32_t)1u << LC_CAL_METHOD_IDENTITY)
+               | ((uint32_t)1u << LC_CAL_METHOD_ALIGNMENT);
+    } else {
+        mask = 0u;
+    }
+    return mask;
+}
 
 /* Gains d / 2^(15 - shift) within the spec's limits (d 2^shift in [891290, 1205862]),
    cross-axis terms |m| <= 3277 / 2^16 of their row's d. shift <= 15 (checked). */
@@ -95,8 +111,8 @@ lc_cal_status_t lc_frame_check(const lc_cal_params_t *params, uint8_t kind)
     lc_cal_status_t status = lc_cal_params_check(params);
     if (status == LC_CAL_OK) {
         /* method < LC_CAL_METHOD_COUNT after the check: the test states it for analysers */
-        if ((kind >= 3u) || (params->method >= LC_CAL_METHOD_COUNT)
-            || (lc_frame_methods[kind][params->method] == 0u)) {
+        if ((params->method >= LC_CAL_METHOD_COUNT)
+            || (((lc_frame_methods(kind) >> params->method) & 1u) == 0u)) {
             status = LC_CAL_ERR_PARAMS;
         } else if (kind == LC_FRAME_ACCEL) {
             if (params->method != LC_CAL_METHOD_IDENTITY) {
@@ -167,7 +183,8 @@ uint8_t lc_frame_is_identity(const lc_cal_params_t *params)
     uint8_t identity = 0u;
     if ((params->shift >= 1u) && (params->shift <= 15u) && (params->offset[0] == 0) && (params->offset[1] == 0)
         && (params->offset[2] == 0)) {
-        const int16_t one = (int16_t)((uint32_t)1u << (15u - (uint32_t)params->shift));   /* 1..16384 */
+        const uint32_t unit_bits = (uint32_t)1u << (15u - (uint32_t)params->shift);   /* 1..16384 */
+        const int16_t one = (int16_t)unit_bits;
         uint32_t i;
         identity = 1u;
         for (i = 0u; i < 9u; i++) {

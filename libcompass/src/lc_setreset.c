@@ -59,7 +59,7 @@ void lc_setreset_update(lc_setreset_state_t *state, const int16_t set[3], const 
         if ((state->pairs == 0u) || (estimate > 536870912) || (estimate < -536870912)) {
             state->offset[i] = pair;       /* first pair, or a corrupted estimate: restart */
         } else {
-            state->offset[i] = estimate + lc_round_shift(pair - estimate, 2u);
+            state->offset[i] = estimate + lc_round_shift(pair - estimate, LC_SETRESET_SHIFT);
         }
         field[i] = (int16_t)((s - r) / 2);     /* as lc_setreset_split */
     }
@@ -72,7 +72,7 @@ void lc_setreset_offset(const lc_setreset_state_t *state, int16_t offset[3])
 {
     uint32_t i;
     for (i = 0u; i < 3u; i++) {
-        offset[i] = lc_sat16(lc_round_shift(lc_setreset_clamp(state->offset[i]), 14u));
+        offset[i] = lc_sat16(lc_round_shift(lc_setreset_clamp(state->offset[i]), LC_SETRESET_FRAC_BITS));
     }
 }
 
@@ -84,11 +84,11 @@ void lc_setreset_correct(const lc_setreset_state_t *state, const int16_t raw[3],
         const int32_t estimate = lc_setreset_clamp(state->offset[i]);
         const int32_t sample = (int32_t)raw[i] * 16384;   /* |sample| <= 2^29 */
         int32_t difference;                                 /* |difference| <= 2^30 */
-        if (polarity == LC_SETRESET_SET) {
+        if ((polarity & LC_SETRESET_RESET) == LC_SETRESET_SET) {
             difference = sample - estimate;
         } else {
             difference = estimate - sample;
         }
-        field[i] = lc_sat16(lc_round_shift(difference, 14u));
+        field[i] = lc_sat16(lc_round_shift(difference, LC_SETRESET_FRAC_BITS));
     }
 }
