@@ -15,7 +15,17 @@ from .render import render
 KERNEL_NAME = "calibration"
 
 
-def _header_values(design) -> dict:
+def _kind_method_defines(design, prefix: str) -> list[str]:
+    """The other method codes, named when <prefix>_frame.c checks struct kinds (and uses them)."""
+    if not design.kind_methods:
+        return []
+    names = [k for k, _ in design.method_codes if k not in ("identity", "minmax", "ellipse")]
+    lines = [f"#define {prefix.upper()}_CAL_METHOD_{k.upper()} {v}u" for k, v in design.method_codes if k in names]
+    return lines[:2] + [f"/* The same struct holds the accelerometer calibration and the mounting alignment",
+                        f"   ({prefix}_frame.h: {prefix}_frame_check tells the kinds apart). */"] + lines[2:]
+
+
+def _header_values(design, prefix: str) -> dict:
     """The numbers of <prefix>_cal.h: limits, status and method codes."""
     status = dict(design.status_codes)
     methods = dict(design.method_codes)
@@ -26,7 +36,8 @@ def _header_values(design) -> dict:
         "ellipse_max_samples": design.ellipse_max_samples,
         "method_count": len(methods),
         "method_last": len(methods) - 1,
-        **{f"method_{k}": v for k, v in methods.items()},
+        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse")},
+        "kind_methods": _kind_method_defines(design, prefix),
         **{f"status_{k.lower()}": v for k, v in status.items()},
     }
 
@@ -53,7 +64,7 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     doc = "\n".join(textwrap.fill(line, 84, subsequent_indent="  ") if line.startswith("- ") else line
                     for line in doc_text.split("\n"))
     header = cfmt.header("cal", prefix, spec_name, doc, ["<stdint.h>"],
-                         render("cal.h.in", prefix, **_header_values(design)))
+                         render("cal.h.in", prefix, **_header_values(design, prefix)))
     includes = [f'"{header_name}"', f'"{fixed_header_name(prefix)}"']
     correct = cfmt.source(spec_name, f"{base}: parameter struct and correction; see {header_name}.",
                           includes, render("cal.c.in", prefix, offset_limit=32768 << design.offset_frac_bits))

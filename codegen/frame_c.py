@@ -42,13 +42,13 @@ def emit_frame(design, prefix: str, spec_name: str) -> EmittedKernel:
     doc = f"""\
 {base}: from sensor axes to the body frame (docs/frames.md). The magnetometer calibration, the accelerometer calibration and the mounting alignment are all a {prefix}_cal_params_t (version, CRC-32, ranges: {prefix}_cal.h), told apart by the method code; {base}_check accepts a struct for one use only, and {base}_alignment_sensor gives the mounting rotation in each sensor's axes.
 
-  sensor axes -> per-sensor calibration -> axis map P and mounting rotation R -> body frame -> heading
+  sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading
 
 Per-sensor calibration (sensor axes): corrected = M (raw - offset), {prefix}_cal_correct. Magnetometer: hard and soft iron (methods identity, min/max, ellipse, ellipsoid, sphere). Accelerometer: offset, gain and cross-axis per axis, M symmetric (identity, six-position, tumble; compassgen calibrate --sensor accel).
 
-Axis map (compile time, the spec's [heading]): body axis i = sign * sensor axis; magnetometer {', '.join(design.mag_map.axes)}, accelerometer {', '.join(design.accel_map.axes)}. Mounting rotation (run time): body = R (P v), R in Q14 (method alignment, shift 1, offset 0), one R for both sensors: the step applies P^T R P to each sensor before the heading's axis map, which is R after it.
+Axis map P (compile time, the spec's [heading]): body axis i = sign * sensor axis; magnetometer {', '.join(design.mag_map.axes)}, accelerometer {', '.join(design.accel_map.axes)}. Mounting rotation R (run time): body = R (P v), R in Q14 (method alignment, shift 1, offset 0), one R for both sensors: the step applies P^T R P to each sensor before the heading's axis map, which is R after it.
 
-{P}_FRAME_ACCEL limits (spec [accelerometer]): every gain within {n(100 * a.max_gain_error)} % of {a.corrected_counts_per_g} / {n(a.counts_per_g)} = {n(design.nominal_gain)} (corrected counts per raw count), every cross-axis term at most {n(100 * a.max_cross_axis)} % of its row's gain; an identity struct (never calibrated) is accepted as it is. {P}_FRAME_ALIGNMENT: a rotation within the rounding of Q14 entries (columns orthonormal within 2^-13, det > 0), at most {n(a.max_alignment_deg)} deg. Integer arithmetic only, every intermediate bounded: uint32 gains and cross-axis products (< 2^31), int32 dot products (< 2^31), int64 determinant.
+{P}_FRAME_ACCEL limits (spec [accelerometer]): every gain within {n(100 * a.max_gain_error)} % of {a.corrected_counts_per_g} / {n(a.counts_per_g)} = {n(design.nominal_gain)} (corrected counts per raw count), every cross-axis term at most {n(100 * a.max_cross_axis)} % of its row's gain; an identity struct (never calibrated) is accepted as it is. {P}_FRAME_ALIGNMENT: a rotation within the rounding of Q14 entries (columns orthonormal within 2^-13, det > 0), at most {n(a.max_alignment_deg)} deg (plus the rounding of the Q14 trace: 1.5 LSB). Integer arithmetic only, every intermediate bounded: uint32 gains and cross-axis products (< 2^31), int32 dot products (< 2^31), int64 determinant.
 
 No state; reentrant."""
     sig = frame_signatures(prefix)

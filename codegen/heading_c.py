@@ -63,7 +63,7 @@ def emit_heading(design, prefix: str, spec_name: str, name: str = "heading") -> 
 
 Axes and signs: body x forward, y right, z down. Heading is the direction of the body x axis projected on the horizontal plane, clockwise from magnetic north seen from above: 0 = north, 16384 = east (90 deg), 32768 = south, 49152 = west. The spec maps the sensors to body axes: magnetometer {_axis_text(design.mag_map.axes)}; accelerometer {_axis_text(design.accel_map.axes)}. The accelerometer value is the specific force a MEMS accelerometer reports: at rest it points up, so a level device reads about (0, 0, -1 g) in body axes. Down = -accelerometer.
 
-Inputs: mag[3] and acc[3], int16_t raw sensor counts, any scale (only directions matter; each vector is scaled by a power of two internally), -32768 included. Calibrate (offset, scale) before calling.
+Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3] and acc[3] are in sensor axes, calibrated (in {prefix}_compass_step also turned by the mounting rotation), int16_t counts, any scale (only directions matter; each vector is scaled by a power of two internally), -32768 included.
 
 Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross products are exact (int32 products, int64 sums) on the normalised vectors (largest |component| in [2^14, 2^15]); |down| is a rounded integer square root; the final pair is reduced to 16 bits and goes to {atan2_32}.
 

@@ -43,7 +43,7 @@ def emit_setreset(design, prefix: str, spec_name: str) -> EmittedKernel:
 
 Sign convention: the set reading is the one whose sign is the sensor axis [heading] mag_axes was written for (set = +field + offset). A strap driver wired the other way round negates every field (heading 180 deg off): swap the two arguments. Bench check: +x pointing north, level: after a set pulse x reads above the offset.
 
-Inputs: int16_t bridge readings in counts, any value, per axis x, y, z (all three straps pulsed together).
+Inputs: int16_t bridge readings in counts, any value, per axis x, y, z in sensor axes (all three straps pulsed together); the outputs are the magnetometer's raw sensor-axis field, the first stage of the frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading.
 
 {base}_split: field = trunc((set - reset) / 2) (C division, toward zero), offset = set - field. Exact integer arithmetic: field + offset == set, |field - (set - reset)/2| <= 1/2 and |offset - (set + reset)/2| <= 1/2 (both 0 when set - reset is even), offset lies between set and reset, both always fit int16_t.
 

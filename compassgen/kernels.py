@@ -142,8 +142,9 @@ def _design_heading(spec: Spec, designed: Mapping[str, Any]):
 
 
 def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
-    # Magnetometer correction and on-device fits: always generated (thesis firmware).
-    return design_calibration_kernel()
+    # Magnetometer correction and on-device fits: always generated (thesis firmware); the
+    # compass step's frame checks (frame family) name every method code.
+    return design_calibration_kernel(kind_methods=spec.compass is not None)
 
 
 def _design_setreset(spec: Spec, designed: Mapping[str, Any]):

@@ -147,15 +147,7 @@ def summary(errors) -> dict:
 @pytest.mark.parametrize("mag_fit_name", list(MAG_FITS))
 def test_calibrated_compass_meets_the_issue(library, mag_fit_name, accel_method):
     mag_fit = MAG_FITS[mag_fit_name]
-    errors, by_inclination = [], {}
-    for k, inclination in enumerate(INCLINATIONS):
-        rng = np.random.default_rng(1000 + k)
-        device = Device.random(rng, inclination)
-        plain = copy.deepcopy(device)
-        structs = calibrate(device, library, rng, mag_fit, accel_method, use_setreset=True)
-        raw_structs = calibrate(plain, library, rng, mag_fit, accel_method, use_setreset=False)
-        errors.append(measure(device, plain, library, rng, structs, raw_structs))
-        by_inclination[inclination] = errors[-1]["all"][0]
+    errors, by_inclination = run_protocol(library, mag_fit, accel_method, 1000)
     rows = summary(errors)
     print(f"\n{mag_fit_name}, accelerometer {accel_method}: heading error, deg "
           f"(reading = mean of {AVERAGE} samples: rms, max | single sample: rms, max)")
@@ -169,3 +161,37 @@ def test_calibrated_compass_meets_the_issue(library, mag_fit_name, accel_method)
     # the comparison is not vacuous: each stage removes an error that is there without it
     assert rows["raw"][0] > 10 * rms and rows["set/reset"][0] > 5 * rms
     assert rows["set/reset + mag"][0] > rows["set/reset + mag + accel"][0] > rms
+
+
+def run_protocol(library, mag_fit, accel_method: str, seed_base: int, **device_options) -> tuple[list, dict]:
+    """Every compass of INCLINATIONS through the protocol: (errors per compass, by inclination)."""
+    errors = []
+    for k, inclination in enumerate(INCLINATIONS):
+        rng = np.random.default_rng(seed_base + k)
+        device = Device.random(rng, inclination, **device_options)
+        plain = copy.deepcopy(device)
+        structs = calibrate(device, library, rng, mag_fit, accel_method, use_setreset=True)
+        raw_structs = calibrate(plain, library, rng, mag_fit, accel_method, use_setreset=False)
+        errors.append(measure(device, plain, library, rng, structs, raw_structs))
+    return errors, {inc: e["all"][0] for inc, e in zip(INCLINATIONS, errors)}
+
+
+def seed_study(library, bases=(2000, 3000, 4000, 5000, 6000, 7000)) -> None:
+    """The same protocol with other seeds (docs/frames.md): `python tests/test_end_to_end.py`
+    from the repository (about 4 minutes)."""
+    fit = MAG_FITS["ellipsoid (design time)"]
+    for method in ("tumble", "six-position"):
+        for base in bases:
+            for label, options in (("", {}), (", no magnetometer noise", {"mag_noise_fraction": 0.0})):
+                errors, by_inclination = run_protocol(library, fit, method, base, **options)
+                rms, worst = summary(errors)["all"][:2]
+                low = max(np.abs(e).max() for inc, e in by_inclination.items() if inc < 85.0)
+                print(f"{method:12s} seeds {base}{label}: rms {rms:.3f}, max {worst:.3f}; max below 85 deg "
+                      f"{low:.3f}, at 85 deg {np.abs(by_inclination[85.0]).max():.3f}", flush=True)
+
+
+if __name__ == "__main__":
+    from compassgen.paths import DEFAULT_LIBRARY_DIR
+    from compassgen.pipeline import load_library
+
+    seed_study(load_library(DEFAULT_LIBRARY_DIR))

@@ -337,3 +337,22 @@ def test_variant_setreset_keeps_the_last_pair(remapped, steps):
     # k = 0: the estimate is the last pair's offset exactly (in Q14)
     s, r, _ = steps[-1]
     assert list(sr.state.offset) == [(a + b) * 8192 for a, b in zip(s, r)]
+
+
+def test_one_frame_story_in_every_header_and_doc(library):
+    """docs/frames.md's sentence, word for word, in every header that takes vectors and in
+    the firmware guide (the issue: lc_compass.h said "sensor axes", firmware.md "body frame")."""
+    import re
+
+    import ctools
+
+    story = "sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading"
+
+    def flat(text: str) -> str:
+        return re.sub(r"\s+", " ", re.sub(r"^\s*\*", " ", text, flags=re.M)).replace("→", "->")
+
+    for name in ("compass", "frame", "cal", "heading", "setreset"):
+        assert story in flat((ctools.INCLUDE / f"lc_{name}.h").read_text()), name
+    for doc in ("frames.md", "firmware.md"):
+        assert story in flat((ctools.REPO / "docs" / doc).read_text()), doc
+    assert "in the body frame: x forward" not in flat((ctools.REPO / "docs" / "firmware.md").read_text())

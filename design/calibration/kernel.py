@@ -500,6 +500,9 @@ class CalibrationKernelDesign:
     e_limit: int = E_LIMIT
     coverage_num: int = COVERAGE_NUM
     coverage_den: int = COVERAGE_DEN
+    # The library checks struct kinds (<prefix>_frame.c, with [compass]): the header then
+    # names every method code, each used there.
+    kind_methods: bool = False
 
     @property
     def correction_acc_max_abs(self) -> int:
@@ -532,7 +535,7 @@ class CalibrationKernelDesign:
         }
 
 
-def design_calibration_kernel() -> CalibrationKernelDesign:
-    d = CalibrationKernelDesign()
+def design_calibration_kernel(kind_methods: bool = False) -> CalibrationKernelDesign:
+    d = CalibrationKernelDesign(kind_methods=kind_methods)
     d.proofs()
     return d

@@ -8,7 +8,9 @@
  * tracking and an incremental least-squares ellipse fit. Integer arithmetic only (no
  * float, no division in the correction).
  *
- * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor counts:
+ * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor axes (the per-
+ * sensor calibration of the frames: sensor axes -> per-sensor calibration -> axis map
+ * and mounting rotation -> body frame -> heading, docs/frames.md):
  *
  *   out = sat16(round(M (raw - offset)))        M = matrix / 2^(15 - shift), offset = offset_q8 / 256
  *

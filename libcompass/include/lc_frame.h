@@ -9,26 +9,26 @@
  * lc_frame_check accepts a struct for one use only, and lc_frame_alignment_sensor gives
  * the mounting rotation in each sensor's axes.
  *
- *   sensor axes -> per-sensor calibration -> axis map P and mounting rotation R -> body frame -> heading
+ *   sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading
  *
  * Per-sensor calibration (sensor axes): corrected = M (raw - offset), lc_cal_correct.
  * Magnetometer: hard and soft iron (methods identity, min/max, ellipse, ellipsoid,
  * sphere). Accelerometer: offset, gain and cross-axis per axis, M symmetric (identity,
  * six-position, tumble; compassgen calibrate --sensor accel).
  *
- * Axis map (compile time, the spec's [heading]): body axis i = sign * sensor axis;
- * magnetometer +x, +y, +z, accelerometer +x, +y, +z. Mounting rotation (run time): body
- * = R (P v), R in Q14 (method alignment, shift 1, offset 0), one R for both sensors:
- * the step applies P^T R P to each sensor before the heading's axis map, which is R
- * after it.
+ * Axis map P (compile time, the spec's [heading]): body axis i = sign * sensor axis;
+ * magnetometer +x, +y, +z, accelerometer +x, +y, +z. Mounting rotation R (run time):
+ * body = R (P v), R in Q14 (method alignment, shift 1, offset 0), one R for both
+ * sensors: the step applies P^T R P to each sensor before the heading's axis map, which
+ * is R after it.
  *
  * LC_FRAME_ACCEL limits (spec [accelerometer]): every gain within 15 % of 8192 / 256 =
  * 32 (corrected counts per raw count), every cross-axis term at most 5 % of its row's
  * gain; an identity struct (never calibrated) is accepted as it is. LC_FRAME_ALIGNMENT:
  * a rotation within the rounding of Q14 entries (columns orthonormal within 2^-13, det
- * > 0), at most 10 deg. Integer arithmetic only, every intermediate bounded: uint32
- * gains and cross-axis products (< 2^31), int32 dot products (< 2^31), int64
- * determinant.
+ * > 0), at most 10 deg (plus the rounding of the Q14 trace: 1.5 LSB). Integer
+ * arithmetic only, every intermediate bounded: uint32 gains and cross-axis products (<
+ * 2^31), int32 dot products (< 2^31), int64 determinant.
  *
  * No state; reentrant.
  */

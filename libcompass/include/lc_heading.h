@@ -15,9 +15,11 @@
  * rest it points up, so a level device reads about (0, 0, -1 g) in body axes. Down =
  * -accelerometer.
  *
- * Inputs: mag[3] and acc[3], int16_t raw sensor counts, any scale (only directions
- * matter; each vector is scaled by a power of two internally), -32768 included.
- * Calibrate (offset, scale) before calling.
+ * Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and
+ * mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3]
+ * and acc[3] are in sensor axes, calibrated (in lc_compass_step also turned by the
+ * mounting rotation), int16_t counts, any scale (only directions matter; each vector is
+ * scaled by a power of two internally), -32768 included.
  *
  * Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x
  * mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross

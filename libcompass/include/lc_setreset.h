@@ -15,8 +15,10 @@
  * round negates every field (heading 180 deg off): swap the two arguments. Bench check:
  * +x pointing north, level: after a set pulse x reads above the offset.
  *
- * Inputs: int16_t bridge readings in counts, any value, per axis x, y, z (all three
- * straps pulsed together).
+ * Inputs: int16_t bridge readings in counts, any value, per axis x, y, z in sensor axes
+ * (all three straps pulsed together); the outputs are the magnetometer's raw sensor-
+ * axis field, the first stage of the frames (docs/frames.md): sensor axes -> per-sensor
+ * calibration -> axis map and mounting rotation -> body frame -> heading.
  *
  * lc_setreset_split: field = trunc((set - reset) / 2) (C division, toward zero), offset
  * = set - field. Exact integer arithmetic: field + offset == set, |field - (set -
