@@ -27,6 +27,16 @@ static size_t take_params(const uint8_t *data, size_t size, size_t start, lc_cal
     return start + sizeof region;
 }
 
+/* A setter on both states: its status is lc_frame_check's for the kind; 1 when installed. */
+static int install(uint8_t (*set)(lc_compass_state_t *, const lc_cal_params_t *), uint8_t kind,
+                   const lc_cal_params_t *p, lc_compass_state_t *a, lc_compass_state_t *b)
+{
+    const uint8_t st = set(a, p);
+    FUZZ_CHECK(st == lc_frame_check(p, kind), "setter status %u for kind %u", st, kind);
+    FUZZ_CHECK(set(b, p) == st, "setter not deterministic");
+    return st == LC_CAL_OK;
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     lc_cal_params_t cal, accel_cal, alignment, mag_al, acc_al;
@@ -46,20 +56,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         start = take_params(data, size, start, &cal);
     }
     if ((data[0] & 2u) != 0u) {
-        uint8_t st;
         start = take_params(data, size, start, &accel_cal);
-        st = lc_compass_set_accel_cal(&state, &accel_cal);
-        FUZZ_CHECK(st == lc_frame_check(&accel_cal, LC_FRAME_ACCEL), "set_accel_cal status %u", st);
-        FUZZ_CHECK(lc_compass_set_accel_cal(&state2, &accel_cal) == st, "set_accel_cal not deterministic");
-        accel_installed = st == LC_CAL_OK;
+        accel_installed = install(lc_compass_set_accel_cal, LC_FRAME_ACCEL, &accel_cal, &state, &state2);
     }
     if ((data[0] & 4u) != 0u) {
-        uint8_t st;
         start = take_params(data, size, start, &alignment);
-        st = lc_compass_set_alignment(&state, &alignment);
-        FUZZ_CHECK(st == lc_frame_check(&alignment, LC_FRAME_ALIGNMENT), "set_alignment status %u", st);
-        FUZZ_CHECK(lc_compass_set_alignment(&state2, &alignment) == st, "set_alignment not deterministic");
-        alignment_installed = st == LC_CAL_OK;
+        alignment_installed = install(lc_compass_set_alignment, LC_FRAME_ALIGNMENT, &alignment, &state, &state2);
         if (alignment_installed) {
             lc_frame_alignment_sensor(&alignment, LC_FRAME_MAG, &mag_al);
             lc_frame_alignment_sensor(&alignment, LC_FRAME_ACCEL, &acc_al);

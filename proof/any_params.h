@@ -1,5 +1,5 @@
-/* Shared by the Eva drivers that take calibration parameters: every field of
-   lc_cal_params_t any value of its type (sealed or not, any version, method, shift). */
+/* Shared by the Eva drivers: every field of lc_cal_params_t any value of its type
+   (sealed or not, any version, method, shift), and every int16 sensor triple. */
 #ifndef LC_PROOF_ANY_PARAMS_H
 #define LC_PROOF_ANY_PARAMS_H
 
@@ -22,5 +22,13 @@ static inline void any_params(lc_cal_params_t *p)
     p->checksum = Frama_C_unsigned_int_interval(0u, 4294967295u);
 }
 
+/* Every int16 value on each axis of a sensor triple. */
+static inline void any_triple(int16_t v[3])
+{
+    uint32_t i;
+    for (i = 0u; i < 3u; i++) {
+        v[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
+    }
+}
 
 #endif

@@ -4,17 +4,10 @@
    run and once on states whose every field holds any value of its type (a corrupted
    RAM image: finish must stay defined for it too). */
 #include "__fc_builtin.h"
+#include "any_params.h"
 #include "lc_cal.h"
 
 #define RUN 8u
-
-static void any_sample(int16_t raw[3])
-{
-    uint32_t i;
-    for (i = 0u; i < 3u; i++) {
-        raw[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-}
 
 static void any_minmax(lc_cal_minmax_t *mm)
 {
@@ -62,7 +55,7 @@ int main(void)
 #if defined(LC_PROOF_UNBOUNDED)
     /* any number of samples: Eva widens the states (loop invariant) */
     while (Frama_C_interval(0, 1) != 0) {
-        any_sample(raw);
+        any_triple(raw);
         lc_cal_minmax_add(&mm, raw);
         sink = lc_cal_ellipse_add(&el, raw);
     }
@@ -70,7 +63,7 @@ int main(void)
     {
         uint32_t k;
         for (k = 0u; k < RUN; k++) {
-            any_sample(raw);
+            any_triple(raw);
             lc_cal_minmax_add(&mm, raw);
             sink = lc_cal_ellipse_add(&el, raw);
         }
@@ -80,7 +73,7 @@ int main(void)
     /* arbitrary state contents: one more add, then finish */
     any_minmax(&mm);
     any_ellipse(&el);
-    any_sample(raw);
+    any_triple(raw);
     lc_cal_minmax_add(&mm, raw);
     sink = lc_cal_ellipse_add(&el, raw);
     finish_both(&mm, &el);

@@ -3,17 +3,10 @@
    followed by corrections of arbitrary samples in either polarity (any uint8 value);
    then every call again on a state whose every byte is arbitrary (corrupted RAM). */
 #include "__fc_builtin.h"
+#include "any_params.h"
 #include "lc_setreset.h"
 
 #define RUN 8u
-
-static void any_triple(int16_t v[3])
-{
-    uint32_t i;
-    for (i = 0u; i < 3u; i++) {
-        v[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-}
 
 static void pair_and_samples(lc_setreset_state_t *st)
 {

@@ -328,5 +328,15 @@ def write_header_stub(directory: Path, hdrs: list[Path]) -> Path:
     return stub
 
 
+def build_and_run(cc: str, main: Path, sources, includes, exe: Path) -> str:
+    """Compile a test program (main.c, the strict warnings but missing-prototypes) with
+    library sources, run it, return its stdout; a compile error fails with the log."""
+    flags = [f for f in WARN_FLAGS if f != "-Wmissing-prototypes"]
+    proc = subprocess.run([cc, *flags, "-O2", *(f"-I{d}" for d in includes), str(main), *map(str, sources),
+                           "-o", str(exe)], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    return subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout
+
+
 def python() -> str:
     return sys.executable

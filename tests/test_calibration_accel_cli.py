@@ -6,7 +6,6 @@ real x-io recording, whose static parts do not cover the sphere."""
 from __future__ import annotations
 
 import json
-import subprocess
 import tomllib
 
 import numpy as np
@@ -104,13 +103,8 @@ def test_tumble_log_to_headers_that_the_step_installs(tumble_log, device, tmp_pa
         "           (unsigned)lc_frame_check(&alignment, LC_FRAME_ALIGNMENT),\n"
         "           (unsigned)lc_compass_set_accel_cal(&state, &accel), (unsigned)lc_compass_set_alignment(&state, "
         "&alignment));\n    return 0;\n}\n")
-    exe = tmp_path / "dev"
-    flags = [f for f in ctools.WARN_FLAGS if f != "-Wmissing-prototypes"]
-    sources = [str(p) for p in sorted(ctools.SRC.glob("*.c"))]
-    proc = subprocess.run([cc, *flags, "-O2", f"-I{ctools.INCLUDE}", f"-I{tmp_path}", str(main), *sources, "-o",
-                           str(exe)], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    assert subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split() == ["0"] * 4
+    stdout = ctools.build_and_run(cc, main, sorted(ctools.SRC.glob("*.c")), [ctools.INCLUDE, tmp_path], tmp_path / "dev")
+    assert stdout.split() == ["0"] * 4
 
 
 def test_six_position_log_and_level_angles(device, tmp_path, capsys):

@@ -166,12 +166,8 @@ def test_compiled_in_header_builds_and_checks(thesis_csv, tmp_path, capsys):
         "    lc_cal_correct(&cal, raw, out);\n"
         '    printf("%u %d %d %d\\n", (unsigned)lc_cal_params_check(&cal), out[0], out[1], out[2]);\n'
         "    return 0;\n}\n")
-    exe = tmp_path / "bench"
-    flags = [f for f in ctools.WARN_FLAGS if f != "-Wmissing-prototypes"]
-    proc = subprocess.run([cc, *flags, "-O2", f"-I{ctools.INCLUDE}", f"-I{tmp_path}", str(main),
-                           str(ctools.SRC / "lc_cal.c"), "-o", str(exe)], capture_output=True, text=True)
-    assert proc.returncode == 0, proc.stderr
-    status, *out = map(int, subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout.split())
+    stdout = ctools.build_and_run(cc, main, [ctools.SRC / "lc_cal.c"], [ctools.INCLUDE, tmp_path], tmp_path / "bench")
+    status, *out = map(int, stdout.split())
     assert status == 0
     assert out == p.correct(np.array([-120, 180, 7])).tolist()
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -31,9 +32,8 @@ from ..design.calibration.kernel import quantize
 from ..design.frame import accel_limit_violations, design_frame, frame_check_model
 from ..design.heading import AxisMap
 from ..design.spec import SpecError, load_spec, parse_spec
-from ..outputs import OutputError, check_name
-from .command import EXIT_ERROR, EXIT_OK, EXIT_POOR, write_outputs
-from .logs import LogError, parse_column_map, read_log
+from ..outputs import OutputError
+from .command import EXIT_ERROR, output_name, read_sensor_log, report_written, write_outputs
 
 DEFAULT_METHOD = "tumble"
 STATIC_WINDOW = 20
@@ -96,15 +96,12 @@ def library_spec(args):
 
 
 def _read(args, path: Path, err) -> np.ndarray | None:
-    try:
-        column_map = parse_column_map(args.columns) if args.columns else None
-        log = read_log(path, column_map, ("x", "y", "z"), args.delimiter, args.header_rows, args.skip_bad_lines,
-                       sensor="accel")
-    except (LogError, OSError) as exc:
-        err(str(exc))
+    if not (math.isfinite(args.scale) and args.scale > 0):
+        err(f"--scale {args.scale}: must be a positive number")
         return None
-    for b in log.bad:
-        print(f"warning: skipped {b.format(log.path)}", file=sys.stderr)
+    log = read_sensor_log(args, path, ("x", "y", "z"), err, sensor="accel")
+    if log is None:
+        return None
     data = log.data * args.scale
     if data.size and np.max(np.abs(data)) > 32767:
         err(f"{path}: samples reach {np.max(np.abs(data)):.0f} counts after --scale {args.scale}: beyond int16")
@@ -141,15 +138,13 @@ def main_accel(args) -> int:
         print(f"error: {message}", file=sys.stderr)
 
     method = args.method or DEFAULT_METHOD
-    try:
-        name = check_name(args.name if args.name is not None else args.log.stem,
-                          "--name" if args.name is not None else "the log's file name (use --name)")
-        spec = library_spec(args)
-    except (OutputError, FileNotFoundError, SpecError) as exc:
-        err(str(exc))
-        return EXIT_ERROR
     if method not in ("six-position", "tumble"):
         err(f"--method {method} is a magnetometer method (accelerometer: six-position, tumble)")
+        return EXIT_ERROR
+    try:
+        name, spec = output_name(args), library_spec(args)
+    except (OutputError, FileNotFoundError, SpecError) as exc:
+        err(str(exc))
         return EXIT_ERROR
     if spec.accelerometer is None or spec.heading is None:
         err("the library has no compass step ([compass]): nothing installs an accelerometer calibration")
@@ -218,12 +213,4 @@ def main_accel(args) -> int:
              if "fixture_rotation_deg" in cal.geometry else ""))
     if aligned is not None:
         print(f"alignment: roll {aligned[1]:.4g} deg, pitch {aligned[2]:.4g} deg, yaw {args.yaw_deg:.4g} deg")
-    for kind, path in written.items():
-        print(f"wrote {kind}: {path}")
-    if cal.verdict.ok:
-        print("verdict: good")
-        return EXIT_OK
-    print(f"verdict: {cal.verdict.summary}", file=sys.stderr)
-    for reason in cal.verdict.reasons:
-        print(f"  - {reason}", file=sys.stderr)
-    return EXIT_POOR
+    return report_written(written, cal.verdict)

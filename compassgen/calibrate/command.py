@@ -213,6 +213,26 @@ def library_prefix(args) -> str:
     return json.loads(manifest.read_text())["prefix"]
 
 
+def read_sensor_log(args, path: Path, axes, err, sensor: str = "mag") -> MagLog | None:
+    """The log with the command's column and line options; None (after err) if unreadable.
+    Skipped bad lines are listed on stderr."""
+    try:
+        column_map = parse_column_map(args.columns) if args.columns else None
+        log = read_log(path, column_map, axes, args.delimiter, args.header_rows, args.skip_bad_lines, sensor)
+    except (LogError, OSError) as exc:
+        err(str(exc))
+        return None
+    for b in log.bad:
+        print(f"warning: skipped {b.format(log.path)}", file=sys.stderr)
+    return log
+
+
+def output_name(args) -> str:
+    """--name, or the log's file stem, checked as a file name (OutputError)."""
+    return check_name(args.name if args.name is not None else args.log.stem,
+                      "--name" if args.name is not None else "the log's file name (use --name)")
+
+
 def main_from_args(args) -> int:
     def err(message: str) -> None:
         print(f"error: {message}", file=sys.stderr)
@@ -223,8 +243,7 @@ def main_from_args(args) -> int:
         return EXIT_ERROR
     dims, _ = METHODS[method]
     try:
-        name = check_name(args.name if args.name is not None else args.log.stem,
-                          "--name" if args.name is not None else "the log's file name (use --name)")
+        name = output_name(args)
         prefix = library_prefix(args)
     except (OutputError, FileNotFoundError, SpecError) as exc:
         err(str(exc))
@@ -240,14 +259,9 @@ def main_from_args(args) -> int:
     if not (math.isfinite(args.scale) and args.scale > 0):
         err(f"--scale {args.scale}: must be a positive number")
         return EXIT_ERROR
-    try:
-        column_map = parse_column_map(args.columns) if args.columns else None
-        log = read_log(args.log, column_map, axes, args.delimiter, args.header_rows, args.skip_bad_lines)
-    except (LogError, OSError) as exc:
-        err(str(exc))
+    log = read_sensor_log(args, args.log, axes, err)
+    if log is None:
         return EXIT_ERROR
-    for b in log.bad:
-        print(f"warning: skipped {b.format(log.path)}", file=sys.stderr)
     points = log.data * args.scale
     repeats = 0
     if not args.keep_repeats:
@@ -282,12 +296,17 @@ def main_from_args(args) -> int:
           f"{100 * q.residual_rms:.3g} % rms, magnitude spread {100 * q.magnitude_spread_before:.3g} % -> "
           f"{100 * q.magnitude_spread_after:.3g} %, coverage {100 * q.coverage:.0f} %, largest gap "
           f"{q.largest_gap_deg:.0f} deg" + (f", condition {q.condition:.3g}" if q.condition is not None else ""))
+    return report_written(written, cal.verdict)
+
+
+def report_written(written: dict, verdict) -> int:
+    """Print what was written and the verdict (its reasons on stderr); the exit code."""
     for kind, path in written.items():
         print(f"wrote {kind}: {path}")
-    if cal.verdict.ok:
+    if verdict.ok:
         print("verdict: good")
         return EXIT_OK
-    print(f"verdict: {cal.verdict.summary}", file=sys.stderr)
-    for reason in cal.verdict.reasons:
+    print(f"verdict: {verdict.summary}", file=sys.stderr)
+    for reason in verdict.reasons:
         print(f"  - {reason}", file=sys.stderr)
     return EXIT_POOR

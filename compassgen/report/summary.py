@@ -34,10 +34,12 @@ def compass_summary(name: str, d) -> str:
 
 
 def setreset_summary(name: str, d) -> str:
-    return (f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; "
-            f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)")
+    bound = f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)"
+    return f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; {bound}"
 
 
 def frame_summary(name: str, d) -> str:
-    return (f"{name}: accelerometer gains within {100 * d.accel.max_gain_error:.3g} % of {d.nominal_gain:.6g}, "
-            f"cross-axis <= {100 * d.accel.max_cross_axis:.3g} %, mounting rotation <= {d.accel.max_alignment_deg:g} deg")
+    a = d.accel
+    limits = [f"accelerometer gains within {100 * a.max_gain_error:.3g} % of {d.nominal_gain:.6g}",
+              f"cross-axis <= {100 * a.max_cross_axis:.3g} %", f"mounting rotation <= {a.max_alignment_deg:g} deg"]
+    return f"{name}: " + ", ".join(limits)
