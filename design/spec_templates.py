@@ -66,7 +66,7 @@ THESIS = SpecTemplate(
                     "the rate is ours: a pair every 5 samples (40 Hz at 200 Hz), and k = 2 (the pair noise "
                     "averaged over about 4 pairs). Each pair's offset noise is held until the next pair: "
                     "with sparser pairs (20 samples) it dominates the heading noise at high inclination "
-                    "(tests/test_end_to_end.py, docs/frames.md).",
+                    "(tests/design/test_end_to_end.py, docs/frames.md).",
         "setreset.max_drift_counts_per_s": "A bridge offset drifting 2 % of full scale per deg C (pessimistic) "
                                            "while the device warms by 0.01 deg C/s: 0.02 x 32768 x 0.01.",
         "accelerometer.counts_per_g": "ADXL345 at full resolution: 3.9 mg per LSB, 256 LSB/g.",
