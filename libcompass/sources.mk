@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -21,12 +21,14 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
     $(LC_DIR)/src/lc_fir.c \
+    $(LC_DIR)/src/lc_frame.c \
     $(LC_DIR)/src/lc_heading.c \
     $(LC_DIR)/src/lc_iir.c \
     $(LC_DIR)/src/lc_limit.c \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
-    $(LC_DIR)/src/lc_moving_average.c
+    $(LC_DIR)/src/lc_moving_average.c \
+    $(LC_DIR)/src/lc_setreset.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

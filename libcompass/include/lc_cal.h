@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit:
+ * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: magnetometer calibration (thesis section 5.2). Correction of raw samples with
@@ -8,7 +8,9 @@
  * tracking and an incremental least-squares ellipse fit. Integer arithmetic only (no
  * float, no division in the correction).
  *
- * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor counts:
+ * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor axes (the per-
+ * sensor calibration of the frames: sensor axes -> per-sensor calibration -> axis map
+ * and mounting rotation -> body frame -> heading, docs/frames.md):
  *
  *   out = sat16(round(M (raw - offset)))        M = matrix / 2^(15 - shift), offset = offset_q8 / 256
  *
@@ -29,7 +31,9 @@
  * <= 15, |offset| <= 2^23, reserved == 0, known method). lc_cal_params_identity gives
  * the thesis's default when never calibrated: zero offset, unit matrix. Method codes: 0
  * identity, 1 min/max, 2 ellipse (on-device or design-time), 3 ellipsoid and 4 sphere
- * (design-time).
+ * (design-time); the same struct holds the accelerometer calibration (5 six-position, 6
+ * tumble) and the mounting alignment (7, a rotation), for which lc_frame_check
+ * (lc_frame.h) checks the kind and the limits.
  *
  * On-device calibration, level turn (x = raw[0], y = raw[1]; z is passed through with
  * offset 0 and the geometric-mean gain sqrt(det M_xy)):
@@ -73,10 +77,29 @@
 #define LC_CAL_ERR_VERSION 1u        /* params: unknown version */
 #define LC_CAL_ERR_CHECKSUM 2u       /* params: checksum mismatch */
 #define LC_CAL_ERR_PARAMS 3u         /* params field or argument out of range */
+#define LC_CAL_ERR_TOO_FEW 4u        /* fit: too few samples */
+#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
+#define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
+#define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
+#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
 
 /* Method codes (informative field of the struct). */
 #define LC_CAL_METHOD_IDENTITY 0u
-#define LC_CAL_METHOD_COUNT 5u
+#define LC_CAL_METHOD_MINMAX 1u
+#define LC_CAL_METHOD_ELLIPSE 2u
+#define LC_CAL_METHOD_ELLIPSOID 3u
+#define LC_CAL_METHOD_SPHERE 4u
+/* The same struct holds the accelerometer calibration and the mounting alignment
+   (lc_frame.h: lc_frame_check tells the kinds apart). */
+#define LC_CAL_METHOD_ACCEL_SIX_POSITION 5u
+#define LC_CAL_METHOD_ACCEL_TUMBLE 6u
+#define LC_CAL_METHOD_ALIGNMENT 7u
+#define LC_CAL_METHOD_COUNT 8u
+
+/* Limits of the on-device fits. */
+#define LC_CAL_MAX_RADIUS 16384u
+#define LC_CAL_ELLIPSE_SPAN 4095
+#define LC_CAL_ELLIPSE_MAX_SAMPLES 16384u
 
 typedef uint8_t lc_cal_status_t;
 
@@ -84,43 +107,12 @@ typedef uint8_t lc_cal_status_t;
 typedef struct {
     uint16_t version;      /* LC_CAL_PARAMS_VERSION */
     uint8_t shift;         /* matrix entries are Q(15 - shift), 0..15 */
-    uint8_t method;        /* LC_CAL_METHOD_* (0..4) */
+    uint8_t method;        /* LC_CAL_METHOD_* (0..7) */
     int32_t offset[3];     /* hard-iron offset, raw counts in Q8, |offset| <= 2^23 */
     int16_t matrix[9];     /* M row-major, Q(15 - shift) */
     uint16_t reserved;     /* 0 */
     uint32_t checksum;     /* CRC-32 of the fields above (see lc_cal_params_checksum) */
 } lc_cal_params_t;
-
-/* CRC-32 of the parameter fields (not of the struct's memory). */
-uint32_t lc_cal_params_checksum(const lc_cal_params_t *params);
-
-/* Store lc_cal_params_checksum(params) in params->checksum. */
-void lc_cal_params_seal(lc_cal_params_t *params);
-
-/* The default when never calibrated: zero offset, unit matrix, sealed. */
-void lc_cal_params_identity(lc_cal_params_t *params);
-
-/* LC_CAL_OK, or why the parameters must not be used (version, checksum, ranges). */
-lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params);
-
-/* out = sat16(round(M (raw - offset))); raw and out may be the same array. */
-void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3]);
-
-/* The on-device fits (lc_cal_fit.c; spec target.on_device_fit): the status codes only
-   they return, the method codes they write, their limits, states and functions. */
-#define LC_CAL_ERR_TOO_FEW 4u        /* fit: too few samples */
-#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
-#define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
-#define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
-#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
-
-#define LC_CAL_METHOD_MINMAX 1u
-#define LC_CAL_METHOD_ELLIPSE 2u
-
-/* Limits of the on-device fits. */
-#define LC_CAL_MAX_RADIUS 16384u
-#define LC_CAL_ELLIPSE_SPAN 4095
-#define LC_CAL_ELLIPSE_MAX_SAMPLES 16384u
 
 /* Running min/max of each axis. */
 typedef struct {
@@ -138,6 +130,21 @@ typedef struct {
     uint16_t count;        /* accepted samples */
     uint32_t rejected;     /* samples refused by lc_cal_ellipse_add (saturating) */
 } lc_cal_ellipse_t;
+
+/* CRC-32 of the parameter fields (not of the struct's memory). */
+uint32_t lc_cal_params_checksum(const lc_cal_params_t *params);
+
+/* Store lc_cal_params_checksum(params) in params->checksum. */
+void lc_cal_params_seal(lc_cal_params_t *params);
+
+/* The default when never calibrated: zero offset, unit matrix, sealed. */
+void lc_cal_params_identity(lc_cal_params_t *params);
+
+/* LC_CAL_OK, or why the parameters must not be used (version, checksum, ranges). */
+lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params);
+
+/* out = sat16(round(M (raw - offset))); raw and out may be the same array. */
+void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3]);
 
 /* Min/max calibration: init, add every sample of the turn, finish once. */
 void lc_cal_minmax_init(lc_cal_minmax_t *state);

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1d3885b51f08c3896fcd32bc8f3ca422d133b3ab405092c27b3db815e1c7474c). Do not edit:
+ * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
  * change the spec and regenerate.
  *
  * lc_mean: see lc_mean.h.
