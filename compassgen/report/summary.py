@@ -31,3 +31,15 @@ def calibration_summary(name: str, d) -> str:
 def compass_summary(name: str, d) -> str:
     return (f"{name}: mag {' -> '.join(d.mag_filters) or '(none)'}, "
             f"accel {' -> '.join(d.accel_filters) or '(none)'}")
+
+
+def setreset_summary(name: str, d) -> str:
+    bound = f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)"
+    return f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; {bound}"
+
+
+def frame_summary(name: str, d) -> str:
+    a = d.accel
+    limits = [f"accelerometer gains within {100 * a.max_gain_error:.3g} % of {d.nominal_gain:.6g}",
+              f"cross-axis <= {100 * a.max_cross_axis:.3g} %", f"mounting rotation <= {a.max_alignment_deg:g} deg"]
+    return f"{name}: " + ", ".join(limits)

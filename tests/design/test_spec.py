@@ -93,6 +93,8 @@ def test_default_spec_has_thesis_values():
         heading=spec.heading,
         declination=spec.declination,
         target=spec.target,
+        setreset=spec.setreset,
+        accelerometer=spec.accelerometer,
     )
 
 
