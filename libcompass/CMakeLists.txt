@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -8,9 +8,10 @@
 #   target_link_libraries(your_firmware PRIVATE lc::compass)
 #
 # The target is named after the prefix (lc_compass), so libraries generated with
-# different prefixes build side by side in one firmware. C99 applies to this library's
-# own sources only (a target property); no optimisation, warning or target flags are set
-# here: yours apply.
+# different prefixes build side by side in one firmware. The C standard below (C99; GNU99
+# for AVR, whose __flash keeps the tables in program memory) applies to this library's own
+# sources only (a target property); no optimisation, warning or target flags are set here:
+# yours apply.
 cmake_minimum_required(VERSION 3.13)
 project(lc_compass LANGUAGES C)
 

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
+ * dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: magnetometer calibration (thesis section 5.2). Correction of raw samples with
@@ -77,16 +77,9 @@
 #define LC_CAL_ERR_VERSION 1u        /* params: unknown version */
 #define LC_CAL_ERR_CHECKSUM 2u       /* params: checksum mismatch */
 #define LC_CAL_ERR_PARAMS 3u         /* params field or argument out of range */
-#define LC_CAL_ERR_TOO_FEW 4u        /* fit: too few samples */
-#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
-#define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
-#define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
-#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
 
 /* Method codes (informative field of the struct). */
 #define LC_CAL_METHOD_IDENTITY 0u
-#define LC_CAL_METHOD_MINMAX 1u
-#define LC_CAL_METHOD_ELLIPSE 2u
 #define LC_CAL_METHOD_ELLIPSOID 3u
 #define LC_CAL_METHOD_SPHERE 4u
 /* The same struct holds the accelerometer calibration and the mounting alignment
@@ -95,11 +88,6 @@
 #define LC_CAL_METHOD_ACCEL_TUMBLE 6u
 #define LC_CAL_METHOD_ALIGNMENT 7u
 #define LC_CAL_METHOD_COUNT 8u
-
-/* Limits of the on-device fits. */
-#define LC_CAL_MAX_RADIUS 16384u
-#define LC_CAL_ELLIPSE_SPAN 4095
-#define LC_CAL_ELLIPSE_MAX_SAMPLES 16384u
 
 typedef uint8_t lc_cal_status_t;
 
@@ -113,6 +101,37 @@ typedef struct {
     uint16_t reserved;     /* 0 */
     uint32_t checksum;     /* CRC-32 of the fields above (see lc_cal_params_checksum) */
 } lc_cal_params_t;
+
+/* CRC-32 of the parameter fields (not of the struct's memory). */
+uint32_t lc_cal_params_checksum(const lc_cal_params_t *params);
+
+/* Store lc_cal_params_checksum(params) in params->checksum. */
+void lc_cal_params_seal(lc_cal_params_t *params);
+
+/* The default when never calibrated: zero offset, unit matrix, sealed. */
+void lc_cal_params_identity(lc_cal_params_t *params);
+
+/* LC_CAL_OK, or why the parameters must not be used (version, checksum, ranges). */
+lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params);
+
+/* out = sat16(round(M (raw - offset))); raw and out may be the same array. */
+void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3]);
+
+/* The on-device fits (lc_cal_fit.c; spec target.on_device_fit): the status codes only
+   they return, the method codes they write, their limits, states and functions. */
+#define LC_CAL_ERR_TOO_FEW 4u        /* fit: too few samples */
+#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
+#define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
+#define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
+#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
+
+#define LC_CAL_METHOD_MINMAX 1u
+#define LC_CAL_METHOD_ELLIPSE 2u
+
+/* Limits of the on-device fits. */
+#define LC_CAL_MAX_RADIUS 16384u
+#define LC_CAL_ELLIPSE_SPAN 4095
+#define LC_CAL_ELLIPSE_MAX_SAMPLES 16384u
 
 /* Running min/max of each axis. */
 typedef struct {
@@ -130,21 +149,6 @@ typedef struct {
     uint16_t count;        /* accepted samples */
     uint32_t rejected;     /* samples refused by lc_cal_ellipse_add (saturating) */
 } lc_cal_ellipse_t;
-
-/* CRC-32 of the parameter fields (not of the struct's memory). */
-uint32_t lc_cal_params_checksum(const lc_cal_params_t *params);
-
-/* Store lc_cal_params_checksum(params) in params->checksum. */
-void lc_cal_params_seal(lc_cal_params_t *params);
-
-/* The default when never calibrated: zero offset, unit matrix, sealed. */
-void lc_cal_params_identity(lc_cal_params_t *params);
-
-/* LC_CAL_OK, or why the parameters must not be used (version, checksum, ranges). */
-lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params);
-
-/* out = sat16(round(M (raw - offset))); raw and out may be the same array. */
-void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3]);
 
 /* Min/max calibration: init, add every sample of the turn, finish once. */
 void lc_cal_minmax_init(lc_cal_minmax_t *state);

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
+ * dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -25,7 +25,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74"
+#define LC_SPEC_SHA256 "dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)
@@ -201,8 +201,9 @@ static inline uint32_t lc_bit_length64(uint64_t v)
  * Newton's iteration from x0 = 2^e (u + 1) / 2 >= sqrt(v) (v = u 4^e, 1 <= u < 4: within
  * 25 %), three steps rounding up (so x never reaches 0: no division by zero), then one
  * correction to floor(sqrt(v)) and the rounding. Equal to round(sqrt(v)) for all 2^32
- * inputs (compassgen sweep sqrt; a slice in the test suite). Three UDIVs instead
- * of a 16-step bit-by-bit loop.
+ * inputs (compassgen sweep sqrt; a slice in the test suite). This version is for cores
+ * with a hardware divide (spec target.hardware_divide): there three UDIVs cost less than
+ * the 16-step bit-by-bit loop the generator emits for cores without one.
  */
 static inline uint32_t lc_sqrt_round32(uint32_t v)
 {

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
+ * dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -56,7 +56,9 @@
  * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
- * No state; reentrant; no division except inside lc_atan2_32.
+ * No state; reentrant; divisions only inside lc_atan2_32 and, for a target with a
+ * hardware divide, lc_sqrt_round32 (lc_fixed.h says which square root this library
+ * has).
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H

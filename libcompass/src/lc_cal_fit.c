@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * e7239dc21f4c58c151aa89c121839ad08a4bf2bf155f21e190078ad52bcb9c74). Do not edit:
+ * dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: on-device min/max and ellipse calibration; see lc_cal.h.
