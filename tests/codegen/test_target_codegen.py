@@ -49,7 +49,9 @@ def test_build_files_take_the_targets_dialect(standard, flag, extensions):
     assert "C_STANDARD 99\n" in files["CMakeLists.txt"] and f"C_EXTENSIONS {extensions}\n" in files["CMakeLists.txt"]
 
 
-FIT_NAMES = ("_minmax_", "_ellipse_", "CAL_ERR_TOO_FEW", "CAL_ERR_COVERAGE", "CAL_METHOD_ELLIPSE", "CAL_MAX_RADIUS")
+# (the method codes MINMAX/ELLIPSE and ERR_RANGE stay: lc_frame_check uses them to tell a
+# magnetometer struct from an accelerometer one, fit or no fit)
+FIT_NAMES = ("_minmax_", "_ellipse_", "CAL_ERR_TOO_FEW", "CAL_ERR_COVERAGE", "CAL_ERR_DEGENERATE", "CAL_MAX_RADIUS")
 
 
 def test_without_the_fits_nothing_of_them_is_declared(designs):

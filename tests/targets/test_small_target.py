@@ -150,4 +150,6 @@ def test_avr_tables_in_program_memory_with_the_generated_flags(tmp_path):
                            check=True).stdout.split("\n")
     table_bytes = sum(int(parts[1], 16) for parts in (line.split() for line in sizes) if len(parts) == 4
                       and any(parts[3] == t or parts[3].startswith(t + ".") for t in tables))
-    assert _section(avr, images["avr"], ".data") - _section(flash, images["avr-flash"], ".data") >= table_bytes
+    # avr-ld pads .data to a multiple of 2 bytes: an odd total of table bytes can come out one short
+    assert _section(avr, images["avr"], ".data") - _section(flash, images["avr-flash"], ".data") \
+        >= table_bytes - table_bytes % 2
