@@ -19,6 +19,9 @@ SUMMARIES = {
     "median_average": ("median-average (anti-pulse) filter: of the last {n} samples, drop the "
                        "largest and the smallest and average the other {n2} (sliding window)"),
     "moving_average": "recursive moving average of the last {n} samples (running sum)",
+    "block_median_average": ("block median-average (the thesis's form): of each block of {n} samples, "
+                             "drop the largest and the smallest and average the other {n2}; the output "
+                             "changes when a block completes and holds in between"),
 }
 
 
@@ -57,6 +60,8 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
     helpers = ""
     if design.variant.sorted_window:
         helpers = _sorted_window(design, api, macro) + "\n"
+    if design.variant.keeps_extremes:
+        helpers = render("median_average_means.c.in", prefix, macro=macro, **_means(design)) + "\n"
     kind_code = render(f"{design.kind}.c.in", prefix, sample_fn=sample_fn, state_type=api.state_type,
                        init=api.init, **values)
     source_body = helpers + kind_code + "\n" + step_and_process(api, sample_fn)
@@ -114,9 +119,22 @@ def _median(design, macro):
 
 
 def _median_average(design, macro):
+    # No sorted window: the output needs only the window's sum and its two extremes.
     members = [("int32_t", "sum", 4), ("int16_t", f"ring[{macro}]", 2 * design.window),
-               ("int16_t", f"sorted[{macro}]", 2 * design.window), ("uint16_t", "head", 2), ("uint16_t", "count", 2)]
-    return members, {"push": f"{design.name}_push", "ring_init": _ring_init(macro, sorted_too=True)}
+               ("int16_t", "low", 2), ("int16_t", "high", 2), ("uint16_t", "head", 2), ("uint16_t", "count", 2)]
+    return _pad(members), {"macro": macro, "extreme": f"{design.name}_extreme", **_means(design),
+                           "corrupt_sum": _corrupt_sum(design.window), "ring_init": _ring_init(macro)}
+
+
+def _block_median_average(design, macro):
+    members = [("int32_t", "sum", 4), ("int16_t", "low", 2), ("int16_t", "high", 2), ("int16_t", "held", 2),
+               ("uint16_t", "count", 2), ("uint16_t", "first_done", 2)]
+    return _pad(members), {"macro": macro, **_means(design), "corrupt_sum": _corrupt_sum(design.window)}
+
+
+def _means(design) -> dict:
+    """The names of the median-average forms' two means (templates/median_average_means.c.in)."""
+    return {"full_mean": f"{design.name}_full_mean", "warm_mean": f"{design.name}_warm_mean"}
 
 
 def _corrupt_sum(n: int) -> str:
@@ -126,7 +144,8 @@ def _corrupt_sum(n: int) -> str:
 
 
 _KIND_CODE = {"limit": _limit, "mean": _mean, "moving_average": _moving_average,
-              "median": _median, "median_average": _median_average}
+              "median": _median, "median_average": _median_average,
+              "block_median_average": _block_median_average}
 
 
 def _pad(members):
@@ -141,13 +160,6 @@ def _ring_init(macro: str, sorted_too: bool = False) -> str:
 
 
 def _sorted_window(design, api, macro: str) -> str:
-    """The sliding sorted window shared by median and median-average: the ring keeps arrival
-    order, `sorted` the same samples in ascending order; a new sample replaces the oldest.
-    The median-average also keeps the window's sum."""
-    keeps_sum = design.variant.keeps_window_sum
-    return render("sorted_window.c.in", push=f"{design.name}_push", state_type=api.state_type, macro=macro,
-                  sum_check=f" || {_corrupt_sum(design.window)}" if keeps_sum else "",
-                  sum_reset=["state->sum = 0;"] if keeps_sum else [],
-                  # "" (not []): the median's C has always kept these two blank lines
-                  sum_remove="state->sum -= (int32_t)oldest;" if keeps_sum else "",
-                  sum_add="state->sum += (int32_t)x;" if keeps_sum else "")
+    """The median's sliding sorted window: the ring keeps arrival order, `sorted` the same
+    samples in ascending order; a new sample replaces the oldest."""
+    return render("sorted_window.c.in", push=f"{design.name}_push", state_type=api.state_type, macro=macro)

@@ -1,6 +1,6 @@
 """The thesis's software filters (section 4.2.5) as exact integer kernels.
 
-All five work on int16 samples and round to nearest (ties toward +inf) where they
+All six work on int16 samples and round to nearest (ties toward +inf) where they
 divide, so each is within 0.5 LSB of its exact (rational) result; the limit filter is
 exact, and so is the median of an odd window once the window is full. Until a window has seen N samples it works on the
 samples seen so far (no zero-filled start-up transient: a compass must not read 0
@@ -16,6 +16,10 @@ after power-up).
 - median_average: drop the largest and the smallest of the last N samples, average
   the other N - 2 (sliding; the thesis's final choice).
 - moving_average: the recursive mean of the last N samples (running sum).
+- block_median_average: the thesis's form of the median-average, one output per block of
+  N: at a block's last sample the output becomes the median-average of that block (the
+  sliding form's output there) and holds until the next block completes; during the
+  first block, the median-average of the samples so far (as the sliding form).
 """
 from __future__ import annotations
 
@@ -96,6 +100,19 @@ def _median_average_output(window: list[int]) -> int:
     return fx.mean_round(sum(window[1:-1]), m - 2)
 
 
+def _block_median_average_oracle(design: SmoothingDesign, x: list[int]) -> list[int]:
+    n = design.window
+    out, block, held, first_done = [], [], 0, False
+    for v in x:
+        block.append(v)
+        if len(block) == n or not first_done:
+            held = _median_average_output(sorted(block))
+        if len(block) == n:
+            block, first_done = [], True
+        out.append(held)
+    return out
+
+
 def _limit_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
     # The definition written out with the accepted value as state.
     out = np.empty(len(x))
@@ -125,6 +142,19 @@ def _mean_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
     return out
 
 
+def _block_median_average_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
+    n = design.window
+    out = np.empty(len(x))
+    for i in range(len(x)):
+        start = (i // n) * n
+        if i % n == n - 1 or i < n:
+            block = np.sort(x[start: i + 1])          # a block completes, or the first one grows
+        else:
+            block = np.sort(x[start - n: start])      # hold the last block's output
+        out[i] = block.mean() if len(block) < 3 else block[1:-1].mean()
+    return out
+
+
 def _window_reference(output):
     def reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
         n = design.window
@@ -140,8 +170,9 @@ class Variant:
     name: str
     min_window: int            # smallest N (the limit filter has no window: N = 1)
     windowed: bool             # has a window of N samples
-    sorted_window: bool        # keeps its window sorted (median, median-average)
-    keeps_window_sum: bool     # the sorted window also keeps the sum of its samples
+    sorted_window: bool        # keeps its window sorted (the median)
+    keeps_extremes: bool       # keeps its window's (block's) sum, smallest and largest
+                               # sample: all the median-average forms need
     exact_always: bool         # exact whatever N (else only for N = 1)
     oracle: Callable[[SmoothingDesign, list[int]], list[int]]
     reference: Callable[[SmoothingDesign, np.ndarray], np.ndarray]
@@ -152,10 +183,12 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
     Variant("median", 1, True, True, False, False, _window_oracle(_median_output),
             _window_reference(lambda w: float(np.median(w)))),
     Variant("mean", 1, True, False, False, False, _mean_oracle, _mean_reference),
-    Variant("median_average", 3, True, True, True, False, _window_oracle(_median_average_output),
+    Variant("median_average", 3, True, False, True, False, _window_oracle(_median_average_output),
             _window_reference(lambda w: float(w.mean() if len(w) < 3 else w[1:-1].mean()))),
     Variant("moving_average", 1, True, False, False, False, _window_oracle(_moving_average_output),
             _window_reference(lambda w: float(w.mean()))),
+    Variant("block_median_average", 3, True, False, True, False, _block_median_average_oracle,
+            _block_median_average_reference),
 )}
 KINDS = tuple(VARIANTS)
 

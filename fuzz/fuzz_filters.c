@@ -1,6 +1,6 @@
-/* libFuzzer harness: the seven filter kernels.
+/* libFuzzer harness: the eight filter kernels.
 
-   Input: byte 0 picks the kernel (% 7, order of KERNELS below, the same as
+   Input: byte 0 picks the kernel (% 8, order of KERNELS below, the same as
    tests/fuzz/test_fuzz.py), bytes 1..84 are an arbitrary state image (zero-padded when the
    input is shorter; the first sizeof(state) bytes are used), the rest are int16
    little-endian samples (at most MAX_SAMPLES).
@@ -21,10 +21,11 @@
 #include "lc_median.h"
 #include "lc_median_average.h"
 #include "lc_moving_average.h"
+#include "lc_block_median_average.h"
 
 #define STATE_REGION 84u
 #define MAX_SAMPLES 512u
-#define NKERNELS 7u
+#define NKERNELS 8u
 
 typedef void (*init_fn)(void *);
 typedef int16_t (*step_fn)(void *, int16_t);
@@ -41,6 +42,7 @@ typedef struct {
 #define K(n) {#n, sizeof(lc_##n##_state_t), (init_fn)lc_##n##_init, (step_fn)lc_##n##_step, (process_fn)lc_##n##_process}
 static const kernel_t KERNELS[NKERNELS] = {
     K(fir), K(iir), K(limit), K(median), K(mean), K(median_average), K(moving_average),
+    K(block_median_average),
 };
 
 /* ---- C references of the headers' definitions (from the initial state) ---- */
@@ -90,6 +92,22 @@ static void reference(unsigned k, const int16_t *x, int16_t *y, size_t n)
                 held = div_round(total, FB_MEAN_N); total = 0; count = 0; first_done = 1;
             } else if (!first_done) {
                 held = div_round(total, count);
+            }
+            y[i] = held;
+        }
+    } else if (k == 7u) {
+        /* block median-average: at each block's end (and through the first block) the
+           median-average of the block so far; held in between */
+        int16_t win[64];
+        int16_t held = 0;
+        for (i = 0; i < n; i++) {
+            size_t start = i - i % FB_BLOCK_MEDIAN_AVERAGE_N, m = i + 1 - start, j;
+            int64_t s = 0;
+            if (i < FB_BLOCK_MEDIAN_AVERAGE_N || m == FB_BLOCK_MEDIAN_AVERAGE_N) {
+                memcpy(win, &x[start], m * sizeof(int16_t));
+                qsort(win, m, sizeof(int16_t), cmp16);
+                for (j = 0; j < m; j++) s += win[j];
+                held = (m < 3) ? div_round(s, (int64_t)m) : div_round(s - win[0] - win[m - 1], (int64_t)m - 2);
             }
             y[i] = held;
         }

@@ -23,7 +23,7 @@ def seeds() -> dict[str, dict[str, bytes]]:
     t = np.arange(64)
     sine = np.round(30000 * np.sin(t / 5)).astype(int)
     zero_state = bytes(84)
-    filters = {f"k{k}_sine": bytes([k]) + zero_state + i16(sine) for k in range(7)}
+    filters = {f"k{k}_sine": bytes([k]) + zero_state + i16(sine) for k in range(8)}
     filters["k3_extremes"] = bytes([3]) + zero_state + i16([32767, -32768] * 16)
     atan2 = {"edges": i16([0, 0, 0, 1, 1, 0, 0, -1, -1, 0, -32768, -32768, 32767, -32768, -32768, 32767, 12345, 12346]),
              "sine": i16(np.ravel(np.c_[sine, np.round(30000 * np.cos(t / 5)).astype(int)]))}

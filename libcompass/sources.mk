@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -17,6 +17,7 @@ LC_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 endif
 LC_SOURCES := \
     $(LC_DIR)/src/lc_atan2.c \
+    $(LC_DIR)/src/lc_block_median_average.c \
     $(LC_DIR)/src/lc_cal.c \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \

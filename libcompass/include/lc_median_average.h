@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average: median-average (anti-pulse) filter: of the last 10 samples, drop
@@ -15,7 +15,7 @@
  * 32768 < 2^31); no saturation can occur. Error: means are rounded to nearest (ties
  * toward +inf): within 0.5 LSB of the exact value.
  *
- * State: 48 bytes (lc_median_average_state_t). Call lc_median_average_init() before
+ * State: 32 bytes (lc_median_average_state_t). Call lc_median_average_init() before
  * first use.
  */
 #ifndef LC_MEDIAN_AVERAGE_H
@@ -28,7 +28,8 @@
 typedef struct {
     int32_t sum;
     int16_t ring[LC_MEDIAN_AVERAGE_N];
-    int16_t sorted[LC_MEDIAN_AVERAGE_N];
+    int16_t low;
+    int16_t high;
     uint16_t head;
     uint16_t count;
 } lc_median_average_state_t;

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: see lc_heading.h.

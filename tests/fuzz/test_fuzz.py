@@ -23,8 +23,9 @@ from tests.helpers import ctools
 SECONDS = 15
 MIN_EXECUTIONS = 1000
 REPLAY_SAMPLE = 300
-# The kernel order of fuzz_filters.c (byte 0 % 7) and its state region.
-FILTER_KERNELS = ["fir", "iir", "limit", "median", "mean", "median_average", "moving_average"]
+# The kernel order of fuzz_filters.c (byte 0 % 8) and its state region.
+FILTER_KERNELS = ["fir", "iir", "limit", "median", "mean", "median_average", "moving_average",
+                  "block_median_average"]
 STATE_REGION = 84
 MAX_SAMPLES = 512
 

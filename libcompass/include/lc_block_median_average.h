@@ -1,0 +1,47 @@
+/*
+ * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
+ * ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit:
+ * change the spec and regenerate.
+ *
+ * lc_block_median_average: block median-average (the thesis's form): of each block of
+ * 10 samples, drop the largest and the smallest and average the other 8; the output
+ * changes when a block completes and holds in between. Until N samples have arrived the
+ * filter works on the samples so far (no zero-filled start-up).
+ *
+ * Formats: input and output int16_t (any Q format: the filter is scale-free); every
+ * int16 value accepted.
+ *
+ * Scaling and overflow behaviour: sums of at most 10 samples are int32_t (|sum| <= 10 *
+ * 32768 < 2^31); no saturation can occur. Error: means are rounded to nearest (ties
+ * toward +inf): within 0.5 LSB of the exact value.
+ *
+ * State: 16 bytes (lc_block_median_average_state_t). Call
+ * lc_block_median_average_init() before first use.
+ */
+#ifndef LC_BLOCK_MEDIAN_AVERAGE_H
+#define LC_BLOCK_MEDIAN_AVERAGE_H
+
+#include <stdint.h>
+
+#define LC_BLOCK_MEDIAN_AVERAGE_N 10u
+
+typedef struct {
+    int32_t sum;
+    int16_t low;
+    int16_t high;
+    int16_t held;
+    uint16_t count;
+    uint16_t first_done;
+    uint16_t reserved;
+} lc_block_median_average_state_t;
+
+/* Reset to the initial (empty) state. */
+void lc_block_median_average_init(lc_block_median_average_state_t *state);
+
+/* Filter one sample. */
+int16_t lc_block_median_average_step(lc_block_median_average_state_t *state, int16_t x);
+
+/* Filter count samples: out[i] = step(in[i]); in and out may be the same array. */
+void lc_block_median_average_process(lc_block_median_average_state_t *state, const int16_t *in, int16_t *out, uint32_t count);
+
+#endif /* LC_BLOCK_MEDIAN_AVERAGE_H */
