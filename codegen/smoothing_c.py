@@ -19,7 +19,7 @@ SUMMARIES = {
     "median_average": ("median-average (anti-pulse) filter: of the last {n} samples, drop the "
                        "largest and the smallest and average the other {n2} (sliding window)"),
     "moving_average": "recursive moving average of the last {n} samples (running sum)",
-    "block_median_average": ("block median-average (the thesis's form): of each block of {n} samples, "
+    "median_average_block": ("block median-average (the thesis's form): of each block of {n} samples, "
                              "drop the largest and the smallest and average the other {n2}; the output "
                              "changes when a block completes and holds in between"),
 }
@@ -126,7 +126,7 @@ def _median_average(design, macro):
                            "corrupt_sum": _corrupt_sum(design.window), "ring_init": _ring_init(macro)}
 
 
-def _block_median_average(design, macro):
+def _median_average_block(design, macro):
     members = [("int32_t", "sum", 4), ("int16_t", "low", 2), ("int16_t", "high", 2), ("int16_t", "held", 2),
                ("uint16_t", "count", 2), ("uint16_t", "first_done", 2)]
     return _pad(members), {"macro": macro, **_means(design), "corrupt_sum": _corrupt_sum(design.window)}
@@ -145,7 +145,7 @@ def _corrupt_sum(n: int) -> str:
 
 _KIND_CODE = {"limit": _limit, "mean": _mean, "moving_average": _moving_average,
               "median": _median, "median_average": _median_average,
-              "block_median_average": _block_median_average}
+              "median_average_block": _median_average_block}
 
 
 def _pad(members):

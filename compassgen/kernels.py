@@ -188,7 +188,7 @@ REGISTRY: tuple[KernelFamily, ...] = (
     _smoothing_family("mean", "4u*{P}_MEAN_N"),
     _smoothing_family("median_average", "4u*{P}_MEDIAN_AVERAGE_N"),
     _smoothing_family("moving_average", "4u*{P}_MOVING_AVERAGE_N"),
-    _smoothing_family("block_median_average", "4u*{P}_BLOCK_MEDIAN_AVERAGE_N"),
+    _smoothing_family("median_average_block", "4u*{P}_MEDIAN_AVERAGE_BLOCK_N"),
     KernelFamily(
         name="atan2", spec_table="atan2", design=_design_atan2, emit=emit_atan2, oracle=atan2_oracle,
         binding=Atan2, summary=atan2_summary, proof=(ProofAnalysis("atan2", ("atan2",), "lc_atan2_main.c"),),

@@ -173,7 +173,7 @@ SCHEMA: tuple[Table, ...] = (
         _window("median_average", 3, "Median-average (anti-pulse) filter, the thesis's final choice: of the "
                 "last N samples drop the largest and the smallest, average the rest."),
         _window("moving_average", 1, "Recursive (moving) average over the last N samples."),
-        _window("block_median_average", 3, "The thesis's block form of the median-average: one output per "
+        _window("median_average_block", 3, "The thesis's block form of the median-average: one output per "
                 "block of N samples (drop the block's largest and smallest, average the rest), held until the "
                 "next block completes."),
     )),

@@ -16,7 +16,7 @@ after power-up).
 - median_average: drop the largest and the smallest of the last N samples, average
   the other N - 2 (sliding; the thesis's final choice).
 - moving_average: the recursive mean of the last N samples (running sum).
-- block_median_average: the thesis's form of the median-average, one output per block of
+- median_average_block: the thesis's form of the median-average, one output per block of
   N: at a block's last sample the output becomes the median-average of that block (the
   sliding form's output there) and holds until the next block completes; during the
   first block, the median-average of the samples so far (as the sliding form).
@@ -100,7 +100,7 @@ def _median_average_output(window: list[int]) -> int:
     return fx.mean_round(sum(window[1:-1]), m - 2)
 
 
-def _block_median_average_oracle(design: SmoothingDesign, x: list[int]) -> list[int]:
+def _median_average_block_oracle(design: SmoothingDesign, x: list[int]) -> list[int]:
     n = design.window
     out, block, held, first_done = [], [], 0, False
     for v in x:
@@ -142,7 +142,7 @@ def _mean_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
     return out
 
 
-def _block_median_average_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
+def _median_average_block_reference(design: SmoothingDesign, x: np.ndarray) -> np.ndarray:
     n = design.window
     out = np.empty(len(x))
     for i in range(len(x)):
@@ -187,8 +187,8 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
             _window_reference(lambda w: float(w.mean() if len(w) < 3 else w[1:-1].mean()))),
     Variant("moving_average", 1, True, False, False, False, _window_oracle(_moving_average_output),
             _window_reference(lambda w: float(w.mean()))),
-    Variant("block_median_average", 3, True, False, True, False, _block_median_average_oracle,
-            _block_median_average_reference),
+    Variant("median_average_block", 3, True, False, True, False, _median_average_block_oracle,
+            _median_average_block_reference),
 )}
 KINDS = tuple(VARIANTS)
 

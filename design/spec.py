@@ -21,7 +21,7 @@ Schema (defaults in brackets; "req" = required):
     [smoothing] optional; one sub-table per thesis filter, each optional:
                 limit = {threshold (req, LSB 0..65535), max_rejects [0]},
                 median / mean / median_average / moving_average /
-                block_median_average = {window (req)}
+                median_average_block = {window (req)}
 
     [atan2]     max_error_deg [0.006], method ["auto"|"table"|"polynomial"],
                 max_table_bytes [512]  (implied with defaults by [heading])
@@ -154,7 +154,7 @@ class IirSpec:
 
 @dataclass(frozen=True)
 class SmoothingSpec:
-    kind: str          # limit, median, mean, median_average, moving_average, block_median_average
+    kind: str          # limit, median, mean, median_average, moving_average, median_average_block
     window: int        # N samples (1 for limit)
     threshold: int     # limit only: largest accepted jump, LSB
     max_rejects: int   # limit only: accept a new level after this many rejections (0 = never)

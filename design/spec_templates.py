@@ -31,7 +31,7 @@ THESIS = SpecTemplate(
                 "max_passband_ripple_db": 1.0, "min_stopband_attenuation_db": 40.0},
         "smoothing": {"limit": {"threshold": 2000, "max_rejects": 5}, "median": {"window": 5},
                       "mean": {"window": 8}, "median_average": {"window": 10}, "moving_average": {"window": 8},
-                      "block_median_average": {"window": 10}},
+                      "median_average_block": {"window": 10}},
         "atan2": {"max_error_deg": 0.006, "method": "auto", "max_table_bytes": 512},
         "heading": {"mag_axes": ["+x", "+y", "+z"], "accel_axes": ["+x", "+y", "+z"],
                     "max_error_deg_by_tilt": [[60.0, 0.05], [85.0, 0.2]]},
@@ -54,7 +54,7 @@ THESIS = SpecTemplate(
                            "200 Hz) accept the new level, so a genuine step is not held forever.",
         "smoothing.median_average": "The thesis's final choice: drop max and min of the last 10, average "
                                     "the other 8.",
-        "smoothing.block_median_average": "What the thesis describes: sort each block of 10, drop max and "
+        "smoothing.median_average_block": "What the thesis describes: sort each block of 10, drop max and "
                                           "min, average the other 8 (one output per block).",
         "atan2.max_error_deg": "About one output LSB (360/65536 deg) over all 2^32 int16 pairs.",
         "heading.mag_axes": "The thesis mounts the HMC1022/HMC1021 bridges and the ADXL345 with their axes "

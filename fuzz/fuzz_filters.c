@@ -21,7 +21,7 @@
 #include "lc_median.h"
 #include "lc_median_average.h"
 #include "lc_moving_average.h"
-#include "lc_block_median_average.h"
+#include "lc_median_average_block.h"
 
 #define STATE_REGION 84u
 #define MAX_SAMPLES 512u
@@ -42,7 +42,7 @@ typedef struct {
 #define K(n) {#n, sizeof(lc_##n##_state_t), (init_fn)lc_##n##_init, (step_fn)lc_##n##_step, (process_fn)lc_##n##_process}
 static const kernel_t KERNELS[NKERNELS] = {
     K(fir), K(iir), K(limit), K(median), K(mean), K(median_average), K(moving_average),
-    K(block_median_average),
+    K(median_average_block),
 };
 
 /* ---- C references of the headers' definitions (from the initial state) ---- */
@@ -101,9 +101,9 @@ static void reference(unsigned k, const int16_t *x, int16_t *y, size_t n)
         int16_t win[64];
         int16_t held = 0;
         for (i = 0; i < n; i++) {
-            size_t start = i - i % FB_BLOCK_MEDIAN_AVERAGE_N, m = i + 1 - start, j;
+            size_t start = i - i % FB_MEDIAN_AVERAGE_BLOCK_N, m = i + 1 - start, j;
             int64_t s = 0;
-            if (i < FB_BLOCK_MEDIAN_AVERAGE_N || m == FB_BLOCK_MEDIAN_AVERAGE_N) {
+            if (i < FB_MEDIAN_AVERAGE_BLOCK_N || m == FB_MEDIAN_AVERAGE_BLOCK_N) {
                 memcpy(win, &x[start], m * sizeof(int16_t));
                 qsort(win, m, sizeof(int16_t), cmp16);
                 for (j = 0; j < m; j++) s += win[j];

@@ -30,7 +30,7 @@ def render(manifest: dict) -> str:
         f"#define FB_MEAN_N {sm['mean']['window']}",
         f"#define FB_MEDIAN_AVERAGE_N {sm['median_average']['window']}",
         f"#define FB_MOVING_AVERAGE_N {sm['moving_average']['window']}",
-        f"#define FB_BLOCK_MEDIAN_AVERAGE_N {sm['block_median_average']['window']}",
+        f"#define FB_MEDIAN_AVERAGE_BLOCK_N {sm['median_average_block']['window']}",
         "#endif",
         "",
     ]

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -16,7 +16,6 @@ project(lc_compass LANGUAGES C)
 
 add_library(lc_compass STATIC
     src/lc_atan2.c
-    src/lc_block_median_average.c
     src/lc_cal.c
     src/lc_cal_fit.c
     src/lc_compass.c
@@ -27,6 +26,7 @@ add_library(lc_compass STATIC
     src/lc_mean.c
     src/lc_median.c
     src/lc_median_average.c
+    src/lc_median_average_block.c
     src/lc_moving_average.c
 )
 add_library(lc::compass ALIAS lc_compass)

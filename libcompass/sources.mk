@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -17,7 +17,6 @@ LC_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
 endif
 LC_SOURCES := \
     $(LC_DIR)/src/lc_atan2.c \
-    $(LC_DIR)/src/lc_block_median_average.c \
     $(LC_DIR)/src/lc_cal.c \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
@@ -28,6 +27,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
+    $(LC_DIR)/src/lc_median_average_block.c \
     $(LC_DIR)/src/lc_moving_average.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

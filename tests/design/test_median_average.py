@@ -14,7 +14,7 @@ from hypothesis.extra.numpy import arrays
 
 from compassgen.design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
 
-FORMS = ("median_average", "block_median_average")
+FORMS = ("median_average", "median_average_block")
 # Few distinct levels: ties between the leaving sample and the extremes are frequent.
 FEW_LEVELS = arrays(np.int16, st.integers(1, 300), elements=st.sampled_from([-32768, -2, -1, 0, 1, 2, 32767]))
 RAMPS = st.builds(lambda start, step, n: np.clip(start + step * np.arange(n), -32768, 32767).astype(np.int16),
@@ -56,10 +56,10 @@ def test_sliding_form_on_a_ramp_rescans_every_sample(designs, library, direction
 
 
 def test_block_form_is_the_sliding_form_at_block_ends_and_held_between(designs, library):
-    n = design_of(designs, "block_median_average").window
+    n = design_of(designs, "median_average_block").window
     assert n == design_of(designs, "median_average").window  # the thesis spec: the same N
     x = np.random.default_rng(18).integers(-32768, 32768, 30 * n).astype(np.int16)
-    block = run(library, "block_median_average", x)
+    block = run(library, "median_average_block", x)
     sliding = run(library, "median_average", x)
     assert np.array_equal(block[:n], sliding[:n])                # first block: the samples so far
     assert np.array_equal(block[n - 1::n], sliding[n - 1::n])    # each block end
@@ -68,9 +68,9 @@ def test_block_form_is_the_sliding_form_at_block_ends_and_held_between(designs, 
 
 
 def test_block_form_against_the_definition_per_block(designs, library):
-    n = design_of(designs, "block_median_average").window
+    n = design_of(designs, "median_average_block").window
     x = np.random.default_rng(7).integers(-32768, 32768, 20 * n).astype(np.int16)
-    y = run(library, "block_median_average", x)
+    y = run(library, "median_average_block", x)
     want = [definition(b) for b in x.reshape(-1, n)]
     assert np.abs(y[n - 1::n] - want).max() <= 0.5
 
@@ -87,16 +87,16 @@ def test_a_spike_per_block_is_removed(designs, library, kind):
 @pytest.mark.parametrize("window", [3, 4, 7, 255])
 @given(x=arrays(np.int16, st.integers(1, 600), elements=st.integers(-32768, 32767)))
 def test_block_oracle_within_half_an_lsb_of_the_definition(window, x):
-    d = design_smoothing("block_median_average", window)
+    d = design_smoothing("median_average_block", window)
     assert d.error_bound_lsb == 0.5
     assert np.abs(smoothing_oracle(d, x) - smoothing_reference(d, x)).max() <= d.error_bound_lsb
 
 
 def test_block_oracle_edge_cases():
-    d = design_smoothing("block_median_average", 3)
+    d = design_smoothing("median_average_block", 3)
     assert list(smoothing_oracle(d, [7])) == [7]
     assert list(smoothing_oracle(d, [1, 2])) == [1, 2]                # mean 1.5, ties toward +inf
     assert list(smoothing_oracle(d, [1, 2, 9, 4, 4, 4, 0])) == [1, 2, 2, 2, 2, 4, 4]
     assert list(smoothing_oracle(d, [-32768] * 4)) == [-32768] * 4
     with pytest.raises(ValueError):
-        design_smoothing("block_median_average", 2)
+        design_smoothing("median_average_block", 2)

@@ -12,7 +12,7 @@ def spec_with(smoothing):
 
 def test_default_spec_has_all_thesis_filters():
     kinds = [f.kind for f in load_spec().smoothing]
-    assert kinds == ["limit", "median", "mean", "median_average", "moving_average", "block_median_average"]
+    assert kinds == ["limit", "median", "mean", "median_average", "moving_average", "median_average_block"]
 
 
 def test_round_trip():

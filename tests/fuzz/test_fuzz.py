@@ -25,7 +25,7 @@ MIN_EXECUTIONS = 1000
 REPLAY_SAMPLE = 300
 # The kernel order of fuzz_filters.c (byte 0 % 8) and its state region.
 FILTER_KERNELS = ["fir", "iir", "limit", "median", "mean", "median_average", "moving_average",
-                  "block_median_average"]
+                  "median_average_block"]
 STATE_REGION = 84
 MAX_SAMPLES = 512
 

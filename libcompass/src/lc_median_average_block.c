@@ -1,26 +1,26 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit:
+ * 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit:
  * change the spec and regenerate.
  *
- * lc_block_median_average: see lc_block_median_average.h.
+ * lc_median_average_block: see lc_median_average_block.h.
  */
 
-#include "lc_block_median_average.h"
+#include "lc_median_average_block.h"
 #include "lc_fixed.h"
 
 /* lc_mean_round(middle, N - 2) written out with its count a constant, for a full
    window: the division is a shift or a multiply even where the compiler does not inline. */
-static inline int16_t block_median_average_full_mean(int32_t middle)
+static inline int16_t median_average_block_full_mean(int32_t middle)
 {
-    const uint32_t offset_sum = (uint32_t)middle + (32768u * (LC_BLOCK_MEDIAN_AVERAGE_N - 2u));
-    const uint32_t quotient = ((2u * offset_sum) + (LC_BLOCK_MEDIAN_AVERAGE_N - 2u)) / (2u * (LC_BLOCK_MEDIAN_AVERAGE_N - 2u));
+    const uint32_t offset_sum = (uint32_t)middle + (32768u * (LC_MEDIAN_AVERAGE_BLOCK_N - 2u));
+    const uint32_t quotient = ((2u * offset_sum) + (LC_MEDIAN_AVERAGE_BLOCK_N - 2u)) / (2u * (LC_MEDIAN_AVERAGE_BLOCK_N - 2u));
     return lc_sat16((int32_t)quotient - 32768);
 }
 
 /* The median-average of the first m (1 <= m < N) samples, of sum `sum` and extremes low
    and high: the mean of all of them while there are fewer than three. */
-static int16_t block_median_average_warm_mean(int32_t sum, int16_t low, int16_t high, uint32_t m)
+static int16_t median_average_block_warm_mean(int32_t sum, int16_t low, int16_t high, uint32_t m)
 {
     int16_t result;
     if (m >= 3u) {
@@ -33,10 +33,10 @@ static int16_t block_median_average_warm_mean(int32_t sum, int16_t low, int16_t 
 
 /* The thesis's block form: the block's sum and extremes; at the block's last sample the
    output becomes its median-average and holds until the next block completes. */
-static inline int16_t block_median_average_sample(lc_block_median_average_state_t *state, int16_t x)
+static inline int16_t median_average_block_sample(lc_median_average_block_state_t *state, int16_t x)
 {
     uint32_t m = (uint32_t)state->count;
-    if ((m >= LC_BLOCK_MEDIAN_AVERAGE_N) || (state->sum > 327670) || (state->sum < -327680)) {
+    if ((m >= LC_MEDIAN_AVERAGE_BLOCK_N) || (state->sum > 327670) || (state->sum < -327680)) {
         /* only a corrupted state gets here: restart the block (defined behaviour) */
         m = 0u;
         state->sum = 0;
@@ -49,14 +49,14 @@ static inline int16_t block_median_average_sample(lc_block_median_average_state_
     }
     state->sum += (int32_t)x;
     m++;
-    if (m == LC_BLOCK_MEDIAN_AVERAGE_N) {
-        state->held = block_median_average_full_mean(state->sum - (int32_t)state->low - (int32_t)state->high);
+    if (m == LC_MEDIAN_AVERAGE_BLOCK_N) {
+        state->held = median_average_block_full_mean(state->sum - (int32_t)state->low - (int32_t)state->high);
         state->first_done = 1u;
         state->sum = 0;
         m = 0u;
     } else if (state->first_done == 0u) {
         /* the first block: the median-average of the samples so far */
-        state->held = block_median_average_warm_mean(state->sum, state->low, state->high, m);
+        state->held = median_average_block_warm_mean(state->sum, state->low, state->high, m);
     } else {
         /* hold the last block's output */
     }
@@ -64,7 +64,7 @@ static inline int16_t block_median_average_sample(lc_block_median_average_state_
     return state->held;
 }
 
-void lc_block_median_average_init(lc_block_median_average_state_t *state)
+void lc_median_average_block_init(lc_median_average_block_state_t *state)
 {
     state->sum = 0;
     state->low = 0;
@@ -74,15 +74,15 @@ void lc_block_median_average_init(lc_block_median_average_state_t *state)
     state->first_done = 0u;
 }
 
-int16_t lc_block_median_average_step(lc_block_median_average_state_t *state, int16_t x)
+int16_t lc_median_average_block_step(lc_median_average_block_state_t *state, int16_t x)
 {
-    return block_median_average_sample(state, x);
+    return median_average_block_sample(state, x);
 }
 
-void lc_block_median_average_process(lc_block_median_average_state_t *state, const int16_t *in, int16_t *out, uint32_t count)
+void lc_median_average_block_process(lc_median_average_block_state_t *state, const int16_t *in, int16_t *out, uint32_t count)
 {
     uint32_t i;
     for (i = 0u; i < count; i++) {
-        out[i] = block_median_average_sample(state, in[i]);
+        out[i] = median_average_block_sample(state, in[i]);
     }
 }

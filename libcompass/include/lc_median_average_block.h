@@ -1,9 +1,9 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * ff2c59eccc73cee5bbf0e247bbaeaa294cabe8452b5e5991f86ca3b1b6cf59d4). Do not edit:
+ * 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit:
  * change the spec and regenerate.
  *
- * lc_block_median_average: block median-average (the thesis's form): of each block of
+ * lc_median_average_block: block median-average (the thesis's form): of each block of
  * 10 samples, drop the largest and the smallest and average the other 8; the output
  * changes when a block completes and holds in between. Until N samples have arrived the
  * filter works on the samples so far (no zero-filled start-up).
@@ -15,15 +15,15 @@
  * 32768 < 2^31); no saturation can occur. Error: means are rounded to nearest (ties
  * toward +inf): within 0.5 LSB of the exact value.
  *
- * State: 16 bytes (lc_block_median_average_state_t). Call
- * lc_block_median_average_init() before first use.
+ * State: 16 bytes (lc_median_average_block_state_t). Call
+ * lc_median_average_block_init() before first use.
  */
-#ifndef LC_BLOCK_MEDIAN_AVERAGE_H
-#define LC_BLOCK_MEDIAN_AVERAGE_H
+#ifndef LC_MEDIAN_AVERAGE_BLOCK_H
+#define LC_MEDIAN_AVERAGE_BLOCK_H
 
 #include <stdint.h>
 
-#define LC_BLOCK_MEDIAN_AVERAGE_N 10u
+#define LC_MEDIAN_AVERAGE_BLOCK_N 10u
 
 typedef struct {
     int32_t sum;
@@ -33,15 +33,15 @@ typedef struct {
     uint16_t count;
     uint16_t first_done;
     uint16_t reserved;
-} lc_block_median_average_state_t;
+} lc_median_average_block_state_t;
 
 /* Reset to the initial (empty) state. */
-void lc_block_median_average_init(lc_block_median_average_state_t *state);
+void lc_median_average_block_init(lc_median_average_block_state_t *state);
 
 /* Filter one sample. */
-int16_t lc_block_median_average_step(lc_block_median_average_state_t *state, int16_t x);
+int16_t lc_median_average_block_step(lc_median_average_block_state_t *state, int16_t x);
 
 /* Filter count samples: out[i] = step(in[i]); in and out may be the same array. */
-void lc_block_median_average_process(lc_block_median_average_state_t *state, const int16_t *in, int16_t *out, uint32_t count);
+void lc_median_average_block_process(lc_median_average_block_state_t *state, const int16_t *in, int16_t *out, uint32_t count);
 
-#endif /* LC_BLOCK_MEDIAN_AVERAGE_H */
+#endif /* LC_MEDIAN_AVERAGE_BLOCK_H */
