@@ -13,8 +13,9 @@
    window: the division is a shift or a multiply even where the compiler does not inline. */
 static inline int16_t median_average_full_mean(int32_t middle)
 {
-    const uint32_t offset_sum = (uint32_t)middle + (32768u * (LC_MEDIAN_AVERAGE_N - 2u));
-    const uint32_t quotient = ((2u * offset_sum) + (LC_MEDIAN_AVERAGE_N - 2u)) / (2u * (LC_MEDIAN_AVERAGE_N - 2u));
+    const uint32_t count = (uint32_t)LC_MEDIAN_AVERAGE_N - 2u;   /* uint32_t: 32768 * count exceeds a 16-bit int */
+    const uint32_t offset_sum = (uint32_t)middle + (32768u * count);
+    const uint32_t quotient = ((2u * offset_sum) + count) / (2u * count);
     return lc_sat16((int32_t)quotient - 32768);
 }
 
