@@ -6,7 +6,7 @@
     compassgen generate    write libcompass/ (C sources, headers, manifest.json, build files)
     compassgen report      report (Markdown + self-contained HTML) for an existing library
     compassgen calibrate   fit a magnetometer calibration to a CSV log, for a library's prefix
-    compassgen bench       Cortex-M3/M4 cycle counts and code size vs CMSIS-DSP
+    compassgen bench       Cortex-M3/M4/M0+ cycle counts and code size vs CMSIS-DSP
     compassgen sweep       exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks
 
 Paths are relative to the current folder: the spec is ./compass.toml, the library
@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -62,15 +63,28 @@ def _generate(spec, designs, spec_path: Path, out_dir: Path) -> None:
     _progress(f"wrote {len(written)} files to {out_dir}")
 
 
+def check_budget(library_dir: Path) -> list[str]:
+    """The library against its [target] flash/RAM budgets, compiled for the target's core
+    (targets/budget.py): prints what was measured (or why nothing was), returns the
+    problems, each naming the spec field."""
+    from .targets.budget import check_budget as measure_budget
+
+    _progress("compiling the library for its target (flash/RAM budget)")
+    with tempfile.TemporaryDirectory(prefix="compassgen-budget-") as work:
+        budget = measure_budget(library_dir, Path(work))
+    print(budget.summary())
+    return budget.problems()
+
+
 def _measure_and_report(designs, library_dir: Path, report_dir: Path) -> int:
     from .pipeline import load_library, measure_errors, write_report
 
+    failures = check_budget(library_dir)
     _progress("compiling the generated C with cffi")
     library = load_library(library_dir)
     _progress("measuring the C against the float design")
     measured = measure_errors(designs, library)
     md, page = write_report(designs, library, report_dir, measured, progress=_progress)
-    failures = []
     for kernel, m in measured.items():
         print(f"{kernel}: max |C - float| = {m['max_abs_error_lsb']:.3f} LSB (bound {m['bound_lsb']:.3f} LSB)")
         if m["max_abs_error_lsb"] > m["bound_lsb"]:
@@ -182,7 +196,7 @@ def build_parser() -> argparse.ArgumentParser:
     from .calibrate.command import configure_parser
 
     configure_parser(p)
-    p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4 model) and code size vs CMSIS-DSP", library_spec)
+    p = add("bench", cmd_bench, "cycle counts (Cortex-M3/M4/M0+ model) and code size vs CMSIS-DSP", library_spec)
     library_option(p, "generated library to measure; default: %(default)s")
     from .benchmarks.run import configure_parser as configure_bench
 

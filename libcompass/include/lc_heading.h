@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit:
+ * a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -54,7 +54,9 @@
  * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
- * No state; reentrant; no division except inside lc_atan2_32.
+ * No state; reentrant; divisions only inside lc_atan2_32 and, for a target with a
+ * hardware divide, lc_sqrt_round32 (lc_fixed.h says which square root this library
+ * has).
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H

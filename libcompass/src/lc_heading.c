@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 088a0a6d5aed4004a12dc908138eae8832ee70ca82956cde12e018bf521d141e). Do not edit:
+ * a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: see lc_heading.h.
