@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -21,6 +21,7 @@ add_library(lc_compass STATIC
     src/lc_cal_fit.c
     src/lc_compass.c
     src/lc_fir.c
+    src/lc_frame.c
     src/lc_heading.c
     src/lc_iir.c
     src/lc_limit.c
@@ -29,6 +30,7 @@ add_library(lc_compass STATIC
     src/lc_median_average.c
     src/lc_median_average_block.c
     src/lc_moving_average.c
+    src/lc_setreset.c
 )
 add_library(lc::compass ALIAS lc_compass)
 target_include_directories(lc_compass PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit:
+ * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: magnetometer calibration (thesis section 5.2). Correction of raw samples with
@@ -8,7 +8,9 @@
  * tracking and an incremental least-squares ellipse fit. Integer arithmetic only (no
  * float, no division in the correction).
  *
- * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor counts:
+ * Correction (lc_cal_correct), for raw int16 samples x, y, z in sensor axes (the per-
+ * sensor calibration of the frames: sensor axes -> per-sensor calibration -> axis map
+ * and mounting rotation -> body frame -> heading, docs/frames.md):
  *
  *   out = sat16(round(M (raw - offset)))        M = matrix / 2^(15 - shift), offset = offset_q8 / 256
  *
@@ -29,7 +31,9 @@
  * <= 15, |offset| <= 2^23, reserved == 0, known method). lc_cal_params_identity gives
  * the thesis's default when never calibrated: zero offset, unit matrix. Method codes: 0
  * identity, 1 min/max, 2 ellipse (on-device or design-time), 3 ellipsoid and 4 sphere
- * (design-time).
+ * (design-time); the same struct holds the accelerometer calibration (5 six-position, 6
+ * tumble) and the mounting alignment (7, a rotation), for which lc_frame_check
+ * (lc_frame.h) checks the kind and the limits.
  *
  * On-device calibration, level turn (x = raw[0], y = raw[1]; z is passed through with
  * offset 0 and the geometric-mean gain sqrt(det M_xy)):
@@ -76,7 +80,14 @@
 
 /* Method codes (informative field of the struct). */
 #define LC_CAL_METHOD_IDENTITY 0u
-#define LC_CAL_METHOD_COUNT 5u
+#define LC_CAL_METHOD_ELLIPSOID 3u
+#define LC_CAL_METHOD_SPHERE 4u
+/* The same struct holds the accelerometer calibration and the mounting alignment
+   (lc_frame.h: lc_frame_check tells the kinds apart). */
+#define LC_CAL_METHOD_ACCEL_SIX_POSITION 5u
+#define LC_CAL_METHOD_ACCEL_TUMBLE 6u
+#define LC_CAL_METHOD_ALIGNMENT 7u
+#define LC_CAL_METHOD_COUNT 8u
 
 typedef uint8_t lc_cal_status_t;
 
@@ -84,7 +95,7 @@ typedef uint8_t lc_cal_status_t;
 typedef struct {
     uint16_t version;      /* LC_CAL_PARAMS_VERSION */
     uint8_t shift;         /* matrix entries are Q(15 - shift), 0..15 */
-    uint8_t method;        /* LC_CAL_METHOD_* (0..4) */
+    uint8_t method;        /* LC_CAL_METHOD_* (0..7) */
     int32_t offset[3];     /* hard-iron offset, raw counts in Q8, |offset| <= 2^23 */
     int16_t matrix[9];     /* M row-major, Q(15 - shift) */
     uint16_t reserved;     /* 0 */

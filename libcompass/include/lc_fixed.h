@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit:
+ * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -25,7 +25,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e"
+#define LC_SPEC_SHA256 "8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a983f90975c2a06bf937018cdf85523ca1d52897d69de582f72f99722c01b94e). Do not edit:
+ * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
  * change the spec and regenerate.
  *
  * lc_limit: see lc_limit.h.
