@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -28,6 +28,7 @@ add_library(lc_compass STATIC
     src/lc_mean.c
     src/lc_median.c
     src/lc_median_average.c
+    src/lc_median_average_block.c
     src/lc_moving_average.c
     src/lc_setreset.c
 )

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * dc515acff3dc06c512c85119a7b350b266eae542606e2b4fedda473556dd9f52). Do not edit:
+ * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
  * change the spec and regenerate.
  *
  * lc_frame: from sensor axes to the body frame (docs/frames.md). The magnetometer
