@@ -125,6 +125,8 @@ class Heading:
         self.result_type = entry["c"]["result_type"]
         self._heading = getattr(self._lib, _c_name(entry["c"]["heading"]))
         self._process = getattr(self._lib, _c_name(entry["c"]["process"]))
+        self._set_declination = getattr(self._lib, _c_name(entry["c"]["set_declination"]))
+        self._get_declination = getattr(self._lib, _c_name(entry["c"]["get_declination"]))
         self.status = {code: getattr(self._lib, item["macro"]) for code, item in entry["c"]["status"].items()}
         ffi, t = self._ffi, self.result_type
         self._dtype = np.dtype({
@@ -133,6 +135,15 @@ class Heading:
             "offsets": [ffi.offsetof(t, f) for f in self.FIELDS],
             "itemsize": ffi.sizeof(t),
         })
+
+    @property
+    def declination(self) -> int:
+        """The declination true_heading adds (int16 binary angle): the spec's until set."""
+        return int(self._get_declination())
+
+    @declination.setter
+    def declination(self, value: int) -> None:
+        self._set_declination(_int16_scalar(value))
 
     def __call__(self, mag, acc) -> dict:
         """One sample: mag, acc are 3 ints each; returns a dict of Python ints."""
@@ -152,9 +163,12 @@ class Heading:
 
 class Compass:
     """<prefix>_compass_process over (N, 3) raw magnetometer and accelerometer arrays:
-    the whole filter -> calibration -> tilt -> heading chain, one C call for N sample
-    sets. The filter states persist across calls (`reset` clears them). `cal` is a
-    design.calibration.kernel.CalParams (None: the identity, as when never calibrated)."""
+    the whole filter -> calibration -> tilt -> heading (-> disturbance) chain, one C call
+    for N sample sets. The states persist across calls (`reset` clears them). `cal` is a
+    design.calibration.kernel.CalParams (None: the identity, as when never calibrated).
+    The result has the output struct's fields by name: the vectors, the heading fields,
+    `step_status` (the status word), and `disturbance_<field>` when the library has the
+    disturbance detector."""
 
     VECTORS = ("mag_filtered", "mag_corrected", "accel_filtered")
 
@@ -166,6 +180,10 @@ class Compass:
         self.prefix = base.removesuffix("_compass")
         self._init = getattr(self._lib, f"{base}_init")
         self._process = getattr(self._lib, f"{base}_process")
+        self._set_reference = getattr(self._lib, f"{base}_set_reference", None)
+        self._learn_reference = getattr(self._lib, f"{base}_learn_reference", None)
+        self.status_bits = {k: getattr(self._lib, item["macro"]) for k, item in entry["c"]["status"].items()}
+        self.settle_samples = int(getattr(self._lib, f"{base.upper()}_SETTLE_SAMPLES"))
         self.output_type = f"{base}_output_t"
         self._state = self._ffi.new(f"{base}_state_t *")
         self.reset()
@@ -173,22 +191,32 @@ class Compass:
     def reset(self) -> None:
         self._init(self._state)
 
-    def cal_struct(self, params=None):
-        """A C lc_cal_params_t holding `params` (sealed with its checksum)."""
+    def set_reference(self, field: int, gravity: int, inclination: int) -> None:
+        """<prefix>_compass_set_reference: the disturbance check's reference."""
+        self._set_reference(self._state, _uint16_scalar(field), _uint16_scalar(gravity), _int16_scalar(inclination))
+
+    def learn_reference(self, samples: int) -> None:
+        self._learn_reference(self._state, _uint16_scalar(samples))
+
+    def cal_struct(self, params=None, checksum: int | None = None):
+        """A C lc_cal_params_t holding `params`: sealed with its checksum, or carrying
+        `checksum` as given (e.g. a wrong one)."""
         if params is None:
             cal = self._ffi.new(f"{self.prefix}_cal_params_t *")
             getattr(self._lib, f"{self.prefix}_cal_params_identity")(cal)
             return cal
-        cal = cal_params_struct(self._ffi, params, checksum=0, prefix=self.prefix)
-        getattr(self._lib, f"{self.prefix}_cal_params_seal")(cal)  # any object with the fields will do
+        cal = cal_params_struct(self._ffi, params, checksum=checksum if checksum is not None else 0,
+                                prefix=self.prefix)
+        if checksum is None:
+            getattr(self._lib, f"{self.prefix}_cal_params_seal")(cal)  # any object with the fields will do
         return cal
 
-    def process(self, mag, acc, cal=None) -> dict:
+    def process(self, mag, acc, cal=None, checksum: int | None = None) -> dict:
         m, a = _vector_pair(mag, acc)
         n = len(m)
         out = self._ffi.new(f"{self.output_type}[]", max(n, 1))
         if n:
-            self._process(self._state, self.cal_struct(cal), self._ffi.from_buffer("int16_t[]", m),
+            self._process(self._state, self.cal_struct(cal, checksum), self._ffi.from_buffer("int16_t[]", m),
                           self._ffi.from_buffer("int16_t[]", a), out, n)
         raw = np.frombuffer(self._ffi.buffer(out), dtype=self._dtype(), count=n)
         return {name: np.array(raw[name]) for name in raw.dtype.names}
@@ -198,11 +226,99 @@ class Compass:
         ffi, t = self._ffi, self.output_type
         heading_t = f"{self.prefix}_heading_t"
         base = ffi.offsetof(t, "heading")
-        names = list(self.VECTORS) + list(Heading.FIELDS)
-        formats = [(np.int16, 3)] * 3 + [np.uint16, np.uint16, np.int16, np.int16, np.uint8]
-        offsets = [ffi.offsetof(t, v) for v in self.VECTORS] + [base + ffi.offsetof(heading_t, f)
-                                                                 for f in Heading.FIELDS]
+        names = list(self.VECTORS) + list(Heading.FIELDS) + ["step_status"]
+        formats = [(np.int16, 3)] * 3 + [np.uint16, np.uint16, np.int16, np.int16, np.uint8, np.uint16]
+        offsets = ([ffi.offsetof(t, v) for v in self.VECTORS]
+                   + [base + ffi.offsetof(heading_t, f) for f in Heading.FIELDS] + [ffi.offsetof(t, "status")])
+        if self._set_reference is not None:
+            inner = ffi.offsetof(t, "disturbance")
+            disturbance_t = f"{self.prefix}_disturbance_t"
+            names += [f"disturbance_{f}" for f in Disturbance.FIELDS]
+            formats += list(Disturbance.FORMATS)
+            offsets += [inner + ffi.offsetof(disturbance_t, f) for f in Disturbance.FIELDS]
         return np.dtype({"names": names, "formats": formats, "offsets": offsets, "itemsize": ffi.sizeof(t)})
+
+
+class Disturbance:
+    """<prefix>_disturbance over (N, 3) int16 magnetometer and accelerometer arrays, with its
+    own C state (`process` continues from the last call): a dict of numpy arrays (field,
+    gravity, inclination, field_deviation, inclination_deviation, flags)."""
+
+    FIELDS = ("field", "gravity", "inclination", "field_deviation", "inclination_deviation", "flags")
+    FORMATS = (np.uint16, np.uint16, np.int16, np.int32, np.int32, np.uint8)
+
+    def __init__(self, module, name: str, entry: dict):
+        self._ffi, self._lib = module.ffi, module.lib
+        self.name = name
+        self.manifest = entry
+        c = entry["c"]
+        self.result_type = c["result_type"]
+        self._init, self._set_reference, self._learn, self._process = (
+            getattr(self._lib, _c_name(c[key])) for key in ("init", "set_reference", "learn", "process"))
+        self.flags = {k: getattr(self._lib, item["macro"]) for k, item in c["flags"].items()}
+        self._state = self._ffi.new(f"{c['state_type']} *")
+        ffi, t = self._ffi, self.result_type
+        self._dtype = np.dtype({"names": list(self.FIELDS), "formats": list(self.FORMATS),
+                                "offsets": [ffi.offsetof(t, f) for f in self.FIELDS], "itemsize": ffi.sizeof(t)})
+        self.reset()
+
+    def reset(self) -> None:
+        self._init(self._state)
+
+    def set_reference(self, field: int, gravity: int, inclination: int) -> None:
+        self._set_reference(self._state, _uint16_scalar(field), _uint16_scalar(gravity), _int16_scalar(inclination))
+
+    def learn(self, samples: int) -> None:
+        self._learn(self._state, _uint16_scalar(samples))
+
+    def process(self, mag, acc) -> dict:
+        m, a = _vector_pair(mag, acc)
+        n = len(m)
+        results = self._ffi.new(f"{self.result_type}[]", max(n, 1))
+        if n:
+            self._process(self._state, self._ffi.from_buffer("int16_t[]", m), self._ffi.from_buffer("int16_t[]", a),
+                          results, n)
+        raw = np.frombuffer(self._ffi.buffer(results), dtype=self._dtype, count=n)
+        return {f: np.array(raw[f]) for f in self.FIELDS}
+
+
+class WmmTable:
+    """<prefix>_wmm_table_lookup over arrays of positions (degrees * 1e7, int32): a dict of
+    numpy arrays (declination, inclination as int16 binary angles, field_nt, error_cdeg,
+    status), one C call for all of them."""
+
+    FIELDS = ("declination", "inclination", "field_nt", "error_cdeg", "status")
+    FORMATS = (np.int16, np.int16, np.uint32, np.uint16, np.uint8)
+
+    def __init__(self, module, name: str, entry: dict):
+        self._ffi, self._lib = module.ffi, module.lib
+        self.name = name
+        self.manifest = entry
+        self.result_type = entry["c"]["result_type"]
+        self._process = getattr(self._lib, _c_name(entry["c"]["process"]))
+        ffi, t = self._ffi, self.result_type
+        self._dtype = np.dtype({"names": list(self.FIELDS), "formats": list(self.FORMATS),
+                                "offsets": [ffi.offsetof(t, f) for f in self.FIELDS], "itemsize": ffi.sizeof(t)})
+
+    def __call__(self, latitude_e7: int, longitude_e7: int) -> dict:
+        out = self.lookup(np.array([latitude_e7]), np.array([longitude_e7]))
+        return {k: int(v[0]) for k, v in out.items()}
+
+    def lookup(self, latitude_e7, longitude_e7) -> dict:
+        lat = np.ascontiguousarray(latitude_e7, dtype=np.int64)
+        lon = np.ascontiguousarray(longitude_e7, dtype=np.int64)
+        if lat.shape != lon.shape or lat.ndim != 1:
+            raise ValueError(f"expected two 1-D arrays of one length, got {lat.shape} and {lon.shape}")
+        if lat.size and (min(lat.min(), lon.min()) < -(2**31) or max(lat.max(), lon.max()) >= 2**31):
+            raise ValueError("positions outside the int32 range")
+        lat32, lon32 = lat.astype(np.int32), lon.astype(np.int32)
+        n = len(lat32)
+        results = self._ffi.new(f"{self.result_type}[]", max(n, 1))
+        if n:
+            self._process(self._ffi.from_buffer("int32_t[]", lat32), self._ffi.from_buffer("int32_t[]", lon32),
+                          results, n)
+        raw = np.frombuffer(self._ffi.buffer(results), dtype=self._dtype, count=n)
+        return {f: np.array(raw[f]) for f in self.FIELDS}
 
 
 def cal_params_struct(ffi, params, checksum: int | None = None, prefix: str = "lc"):
@@ -256,6 +372,13 @@ def _int16_checked(arr: np.ndarray, what: str) -> np.ndarray:
     if arr.size and (arr.min() < -32768 or arr.max() > 32767):
         raise ValueError(f"{what} outside the int16 range [-32768, 32767]")
     return np.ascontiguousarray(arr, dtype=np.int16)
+
+
+def _uint16_scalar(x) -> int:
+    value = int(x)
+    if not 0 <= value <= 65535:
+        raise ValueError(f"value {value} outside the uint16 range [0, 65535]")
+    return value
 
 
 def _int16_scalar(x) -> int:

@@ -20,6 +20,8 @@ def heading_names(prefix: str) -> dict:
         "heading": f"uint8_t {base}(const int16_t mag[3], const int16_t acc[3], {base}_t *out)",
         "process": (f"void {base}_process(const int16_t *mag, const int16_t *acc, {base}_t *out, "
                     f"uint32_t count)"),
+        "set_declination": f"void {base}_set_declination(int16_t declination)",
+        "get_declination": f"int16_t {base}_declination(void)",
     }
 
 
@@ -31,7 +33,9 @@ def _axis_text(axes) -> str:
     return ", ".join(f"body {b} = {a[0]}sensor {a[1]}" for b, a in zip("xyz", axes))
 
 
-def _remap(target: str, source: str, axis_map, negate: bool) -> str:
+def remap_lines(target: str, source: str, axis_map, negate: bool) -> str:
+    """C statements target[i] = (int32_t) +-source[j]: a sensor vector in body axes
+    (negated: down from the accelerometer's specific force)."""
     lines = []
     for i, (j, s) in enumerate(zip(axis_map.index, axis_map.sign)):
         sign = -s if negate else s
@@ -69,7 +73,7 @@ Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down
 
 Outputs ({htype}, binary angles, 65536 = 360 deg, 1 LSB = {cfmt.number(LSB_DEG)} deg):
   magnetic      uint16_t, [0, 65536)
-  true_heading  uint16_t, magnetic + declination, wrapped; declination {decl_text} = {design.declination_lsb} LSB
+  true_heading  uint16_t, magnetic + declination, wrapped; declination {decl_text} = {design.declination_lsb} LSB, until {names['set_declination'].split('(')[0].split()[-1]}() replaces it
   pitch         int16_t, [-16384, 16384] = [-90, 90] deg, > 0 nose up: atan(-d_x / sqrt(d_y^2 + d_z^2))
   roll          int16_t, [-16384, 16384] = [-90, 90] deg, > 0 right side down: atan(d_y / sqrt(d_x^2 + d_z^2))
   status        as returned
@@ -83,21 +87,21 @@ Status (the return value; heading fields are 0 unless OK):
 
 Error against the float64 evaluation of the same algorithm on the same inputs, proven for every input where the status is OK (independent of tilt, inclination and field magnitude, because everything before the final atan2 is exact): magnetic heading <= {cfmt.number(bound)} LSB = {cfmt.number(design.heading_bound_deg)} deg ({cfmt.number(design.atan2.bound32_lsb)} LSB atan2 incl. truncation to 16 bits, {cfmt.number(design.sqrt_term_lsb)} LSB square root); true heading <= {cfmt.number(design.true_heading_bound_deg)} deg (declination rounding {cfmt.number(design.declination_rounding_lsb)} LSB); pitch and roll <= {cfmt.number(design.tilt_bound_lsb)} LSB = {cfmt.number(design.tilt_bound_deg)} deg. Spec targets: {targets}. Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
 
-No state; reentrant; no division except inside {atan2_32}."""
+State: one static variable, the declination ({names['get_declination'].split('(')[0].split()[-1]}() reads it; a 16-bit store, so set it from one context only); otherwise reentrant. No division except inside {atan2_32}."""
 
     status_defines = [f"#define {status[s]} {design.status_codes[s]}u" for s in design.status_codes]
     header_body = render("heading.h.in", status_defines=status_defines, htype=htype, heading=names["heading"],
-                         process=names["process"])
+                         process=names["process"], set_declination=names["set_declination"],
+                         get_declination=names["get_declination"], declination_lsb=design.declination_lsb,
+                         base=base)
     header = cfmt.header(name, prefix, spec_name, doc, ["<stdint.h>"], header_body)
 
-    decl_offset = design.declination_offset
-    true_line = (f"out->true_heading = (uint16_t)(((uint32_t)angle + {decl_offset}u) & 0xFFFFu);"
-                 if decl_offset else "out->true_heading = angle;")
     source_body = render(
         "heading.c.in", prefix, base=base, htype=htype, atan2_32=atan2_32, heading=names["heading"],
-        process=names["process"], true_line=true_line,
-        remap_down=_remap("d", "acc", design.accel_map, negate=True),
-        remap_field=_remap("m", "mag", design.mag_map, negate=False),
+        process=names["process"], declination_offset=design.declination_offset,
+        set_declination=names["set_declination"], get_declination=names["get_declination"],
+        remap_down=remap_lines("d", "acc", design.accel_map, negate=True),
+        remap_field=remap_lines("m", "mag", design.mag_map, negate=False),
         # every status the design defines is set somewhere in the C (else: an unused value)
         **{f"status_{code.lower()}": macro for code, macro in status.items()})
     source = cfmt.source(spec_name, f"{base}: see {header_name}.",
@@ -111,12 +115,15 @@ No state; reentrant; no division except inside {atan2_32}."""
             "result_type": htype,
             "heading": names["heading"],
             "process": names["process"],
+            "set_declination": names["set_declination"],
+            "get_declination": names["get_declination"],
             "status": {s: {"macro": status[s], "value": design.status_codes[s], "meaning": design.status_text[s]}
                        for s in design.status_codes},
             "cdef": ([f"#define {status[s]} ..." for s in design.status_codes]
                      + [f"typedef struct {{ uint16_t magnetic; uint16_t true_heading; int16_t pitch; "
                         f"int16_t roll; uint8_t status; ...; }} {htype};",
-                        f"{names['heading']};", f"{names['process']};"]),
+                        f"{names['heading']};", f"{names['process']};", f"{names['set_declination']};",
+                        f"{names['get_declination']};"]),
         },
         "convention": {
             "body_axes": "x forward, y right, z down",

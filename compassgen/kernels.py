@@ -21,18 +21,22 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .bindings.api import Atan2, Compass, Filter, Heading
+from .bindings.api import Atan2, Compass, Disturbance, Filter, Heading, WmmTable
 from .codegen.atan2_c import emit_atan2
 from .codegen.calibration_c import emit_calibration
 from .codegen.compass_c import emit_compass
+from .codegen.disturbance_c import emit_disturbance
 from .codegen.fir_c import emit_fir
 from .codegen.heading_c import emit_heading
 from .codegen.iir_c import emit_iir
 from .codegen.smoothing_c import emit_smoothing
+from .codegen.wmm_table_c import emit_wmm_table
 from .design.atan2 import atan2_oracle, design_atan2
-from .design.calibration.kernel import correct_model, design_calibration_kernel
-from .design.compass import design_compass
-from .design.declination import design_declination
+from .design.calibration.kernel import check_model, correct_model, design_calibration_kernel
+from .design.compass import design_compass, status_oracle
+from .design.declination import design_declination, design_wmm_table, wmm_table_oracle
+from .design.disturbance import FLAGS as DISTURBANCE_FLAGS
+from .design.disturbance import design_disturbance, disturbance_oracle
 from .design.fir import design_fir, fir_float_reference, fir_oracle
 from .design.heading import design_heading, heading_float64, heading_oracle
 from .design.iir import design_iir, iir_float_reference, iir_oracle
@@ -41,8 +45,8 @@ from .design.spec import Spec
 from .report.calibration_section import calibration_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
-from .report.summary import (atan2_summary, calibration_summary, compass_summary, filter_summary, heading_summary,
-                             smoothing_summary)
+from .report.summary import (atan2_summary, calibration_summary, compass_summary, disturbance_summary, filter_summary,
+                             heading_summary, smoothing_summary, wmm_table_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
 
 
@@ -137,18 +141,31 @@ def _design_heading(spec: Spec, designed: Mapping[str, Any]):
     return design_heading(spec.heading, designed["atan2"], design_declination(spec.declination))
 
 
+def _design_wmm_table(spec: Spec, designed: Mapping[str, Any]):
+    return design_wmm_table(spec.wmm_table) if spec.wmm_table is not None else None
+
+
 def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
     # Magnetometer correction and on-device fits: always generated (thesis firmware).
     return design_calibration_kernel()
 
 
+def _design_disturbance(spec: Spec, designed: Mapping[str, Any]):
+    if spec.disturbance is None:
+        return None
+    return design_disturbance(spec.disturbance, designed["heading"], spec.sample_rate_hz)
+
+
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
-    return design_compass(spec) if spec.compass is not None else None
+    return design_compass(spec, designed) if spec.compass is not None else None
 
 
-def compass_oracle(designs, mag, acc, params) -> dict:
-    """The compass step as the composition of its kernels' oracles: each axis through the
-    chain's filters in order, the calibration correction, then the heading."""
+def compass_oracle(designs, mag, acc, params, checksum: int | None = None, declination_lsb: int | None = None) -> dict:
+    """The compass step from init as the composition of its kernels' oracles: each axis
+    through the chain's filters in order, the calibration correction (refused when
+    check_model fails for `checksum`, default the params' own), the heading (with the
+    declination last set, None: the spec's), the disturbance detector and the status
+    word with the hold (design.compass.status_oracle)."""
     def chain(names, samples):
         out = np.asarray(samples, dtype=np.int64).copy()
         for name in names:
@@ -158,9 +175,20 @@ def compass_oracle(designs, mag, acc, params) -> dict:
 
     mag_f = chain(designs["compass"].mag_filters, mag)
     acc_f = chain(designs["compass"].accel_filters, acc)
-    corrected = correct_model(params, mag_f).astype(np.int64)
-    return {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": corrected,
-            **heading_oracle(designs["heading"], corrected, acc_f)}
+    cal_valid = check_model(params, params.checksum if checksum is None else checksum) == "OK"
+    corrected = correct_model(params, mag_f).astype(np.int64) if cal_valid else mag_f
+    heading = heading_oracle(designs["heading"], corrected, acc_f, declination_lsb)
+    out = {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": corrected, **heading}
+    flags = None
+    if designs.get("disturbance") is not None:
+        disturbance = disturbance_oracle(designs["disturbance"], corrected, acc_f)
+        out["disturbance"] = disturbance
+        flags = disturbance["flags"]
+    offset = designs["heading"].declination_offset if declination_lsb is None else declination_lsb % 65536
+    step = status_oracle(designs["compass"], heading, acc_f, cal_valid, flags, offset,
+                         DISTURBANCE_FLAGS["FIELD"] | DISTURBANCE_FLAGS["INCLINATION"], DISTURBANCE_FLAGS["DISTURBED"])
+    out.update(magnetic=step["magnetic"], true_heading=step["true_heading"], step_status=step["status"])
+    return out
 
 
 def _smoothing_family(kind: str, run: str) -> KernelFamily:
@@ -199,6 +227,17 @@ REGISTRY: tuple[KernelFamily, ...] = (
         proof=(ProofAnalysis("heading", ("heading", "atan2"), "lc_heading_main.c"),),
         fuzz=FuzzHarness("heading", "fuzz_heading.c", 12 * 64)),
     KernelFamily(
+        name="disturbance", spec_table="disturbance", design=_design_disturbance, emit=emit_disturbance,
+        oracle=disturbance_oracle, binding=Disturbance, summary=disturbance_summary,
+        # precision 1: zero alarms as at 3, in a fifth of the time (a clean run at any precision is a proof)
+        proof=(ProofAnalysis("disturbance", ("disturbance", "atan2"), "lc_disturbance_main.c", precision=1),),
+        fuzz=FuzzHarness("disturbance", "fuzz_disturbance.c", 8 + 12 * 256)),
+    KernelFamily(
+        name="wmm_table", spec_table="wmm_table", design=_design_wmm_table, emit=emit_wmm_table,
+        oracle=wmm_table_oracle, binding=WmmTable, summary=wmm_table_summary,
+        proof=(ProofAnalysis("wmm_table", ("wmm_table",), "lc_wmm_table_main.c"),),
+        fuzz=FuzzHarness("wmm_table", "fuzz_wmm_table.c", 8 * 64)),
+    KernelFamily(
         name="calibration", spec_table="(always generated)", design=_design_calibration,
         emit=emit_calibration, oracle=correct_model, summary=calibration_summary,
         report=calibration_section,
@@ -209,8 +248,8 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,
         oracle=compass_oracle, binding=Compass, summary=compass_summary,
-        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "heading", "atan2"),
-                             "lc_compass_main.c"),),
+        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "heading", "atan2", "disturbance"),
+                             "lc_compass_main.c", precision=1),),
         fuzz=FuzzHarness("compass", "fuzz_compass.c", 41 + 12 * 128)),
 )
 

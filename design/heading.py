@@ -220,8 +220,10 @@ def body_vectors(design: HeadingDesign, mag, acc) -> tuple[np.ndarray, np.ndarra
     return design.mag_map.apply(_as_vectors(mag)), -design.accel_map.apply(_as_vectors(acc))
 
 
-def heading_oracle(design: HeadingDesign, mag, acc) -> dict:
-    """Bit-exact model of <prefix>_heading for int16 (N, 3) inputs."""
+def heading_oracle(design: HeadingDesign, mag, acc, declination_lsb: int | None = None) -> dict:
+    """Bit-exact model of <prefix>_heading for int16 (N, 3) inputs; declination_lsb: what
+    <prefix>_heading_set_declination last set (None: the spec's)."""
+    offset = design.declination_offset if declination_lsb is None else int(declination_lsb) % fx.TURN_LSB
     m, d = body_vectors(design, mag, acc)
     n_rows = len(m)
     status = np.full(n_rows, STATUS["OK"], dtype=np.int64)
@@ -253,7 +255,7 @@ def heading_oracle(design: HeadingDesign, mag, acc) -> dict:
     status = np.where(d_zero, STATUS["NO_GRAVITY"], status)
     ok = status == STATUS["OK"]
     magnetic = np.where(ok, magnetic, 0)
-    true = np.where(ok, (magnetic + design.declination_offset) & 0xFFFF, 0)
+    true = np.where(ok, (magnetic + offset) & 0xFFFF, 0)
     pitch = np.where(d_zero, 0, _signed_angle(pitch))
     roll = np.where(d_zero, 0, _signed_angle(roll))
     return {"magnetic": magnetic.astype(np.uint16), "true_heading": true.astype(np.uint16),

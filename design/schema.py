@@ -106,6 +106,8 @@ DECLINATION_MODELS = ("auto", "WMM2010", "WMM2015", "WMM2015v2", "WMM2020", "WMM
 DEFAULT_AXES = ("+x", "+y", "+z")
 DEFAULT_HEADING_TARGETS = ((60.0, 0.05), (85.0, 0.2))
 COMPASS_CHAIN_MAX = 4
+MAGNITUDE_COUNTS_MAX = 56755      # largest |v| of an int16 vector (sqrt(3) * 32767)
+WMM_TABLE_BYTES_MAX = 262144
 
 
 def _edge(table: str, which: str) -> Key:
@@ -216,6 +218,63 @@ SCHEMA: tuple[Table, ...] = (
                  f"{COMPASS_CHAIN_MAX}"),
         Key("accel_filters", "names", "Filters applied in order to each accelerometer axis.", default=[],
             rule="as compass.mag_filters"),
+        Key("max_tilt_deg", "number", "Tilt (the angle between body z and down) above which the step sets the "
+            "TILT bit of its status word (180 = never).", default=60.0, minimum=0, maximum=180,
+            exclusive_minimum=True, unit="deg"),
+    )),
+    Table("disturbance", "Magnetic disturbance detection (needs [heading]; the compass step uses it when both are "
+          "given): per sample the field magnitude |B| and the inclination (angle of the field below the horizontal "
+          "plane, from the accelerometer) against reference values, both deviations smoothed, with hysteresis and a "
+          "minimum duration. Everything runs in integers with proven ranges.", (
+        Key("field_tolerance", "number", "Largest relative deviation of |B| from its reference that is not a "
+            "disturbance (the enter threshold).", default=0.035, minimum=0, maximum=0.5, exclusive_minimum=True),
+        Key("inclination_tolerance_deg", "number", "Largest deviation of the inclination from its reference that "
+            "is not a disturbance (the enter threshold).", default=2.0, minimum=0, maximum=45.0,
+            exclusive_minimum=True, unit="deg"),
+        Key("release_ratio", "number", "Hysteresis: a disturbance ends only while both deviations stay below this "
+            "fraction of their tolerances.", default=0.6, minimum=0, maximum=1.0, exclusive_minimum=True),
+        Key("smoothing_s", "number", "Time constant of the one-pole average of both deviations, rounded to a power "
+            "of two samples (0 = no smoothing).", default=0.08, minimum=0, maximum=2.0, unit="s",
+            rule="at most 1024 samples at sampling.rate_hz"),
+        Key("min_duration_s", "number", "A smoothed deviation beyond its tolerance must last this long to be a "
+            "disturbance (at least one sample).", default=0.05, minimum=0, maximum=10.0, unit="s"),
+        Key("release_s", "number", "Both smoothed deviations must stay below their release thresholds this long "
+            "before a disturbance ends (at least one sample).", default=0.5, minimum=0, maximum=60.0, unit="s"),
+        Key("accel_tolerance", "number", "The inclination is judged only while |accelerometer| is within this "
+            "fraction of the gravity reference (otherwise the accelerometer does not measure gravity alone).",
+            default=0.1, minimum=0, maximum=1.0, exclusive_minimum=True),
+        Key("field_counts", "integer", "Reference |B| after calibration, in counts (the radius of compassgen "
+            "calibrate); the firmware may set or learn another at run time.", default=8192, minimum=1,
+            maximum=MAGNITUDE_COUNTS_MAX, unit="counts"),
+        Key("gravity_counts", "integer", "Reference |accelerometer| at rest (1 g), in counts.", default=8192,
+            minimum=1, maximum=MAGNITUDE_COUNTS_MAX, unit="counts"),
+        Key("inclination_deg", "number", "Reference inclination, down positive; \"auto\": the World Magnetic "
+            "Model's at the [declination] location and date when one is given, else unknown (the inclination check "
+            "is off) until the firmware sets or learns it.", default=AUTO, auto=True, minimum=-90, maximum=90,
+            unit="deg"),
+        Key("hold_s", "number", "While disturbed, the compass step reports the last trusted heading for at most "
+            "this long (0 = never hold).", default=10.0, minimum=0, maximum=600.0, unit="s"),
+    )),
+    Table("wmm_table", "An on-device table of the World Magnetic Model (declination, inclination, total intensity "
+          "and the measured error of each cell) on a latitude/longitude grid, interpolated bilinearly in integers: "
+          "declination anywhere, without regenerating the library.", (
+        Key("date", "date", "The date the table is evaluated at, its epoch (TOML date or \"YYYY-MM-DD\")."),
+        Key("spacing_deg", "number", "Grid spacing in latitude and longitude.", default=5.0, minimum=1.0,
+            maximum=30.0, unit="deg", rule="360 / spacing_deg an integer"),
+        Key("min_latitude_deg", "number", "Southern edge of the table; further south (the polar cap) the lookup "
+            "reports OUTSIDE.", default=-60.0, minimum=-85.0, maximum=0.0, unit="deg",
+            rule="a multiple of spacing_deg"),
+        Key("max_latitude_deg", "number", "Northern edge of the table (as min_latitude_deg).", default=75.0,
+            minimum=0.0, maximum=85.0, unit="deg", rule="a multiple of spacing_deg"),
+        Key("altitude_km", "number", "Altitude above the WGS-84 ellipsoid the table is evaluated at.", default=0.0,
+            minimum=DECLINATION_ALTITUDE_KM[0], maximum=DECLINATION_ALTITUDE_KM[1], unit="km"),
+        Key("model", "choice", "WMM release; \"auto\" takes the one whose 5-year span holds the date.",
+            default=AUTO, choices=DECLINATION_MODELS),
+        Key("max_drift_deg", "number", "Validity: the table is stated valid on the dates of the model's life span "
+            "on which the WMM declination has moved at most this far from its value at the table date, everywhere "
+            "in the table outside the WMM caution zone (H < 6000 nT).", default=0.5, minimum=0, maximum=10.0, exclusive_minimum=True, unit="deg"),
+        Key("max_table_bytes", "integer", "Flash budget of the table.", default=16384, minimum=64,
+            maximum=WMM_TABLE_BYTES_MAX, unit="bytes"),
     )),
 )
 

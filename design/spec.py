@@ -29,6 +29,11 @@ Schema (defaults in brackets; "req" = required):
     [declination] (needs [heading]; absent = 0 deg) either degrees (east positive),
                 or latitude_deg (req), longitude_deg (req), date (req, TOML date or
                 "YYYY-MM-DD"), altitude_km [0.0], model ["auto"] for the WMM
+    [compass]   mag_filters [[]], accel_filters [[]], max_tilt_deg [60.0]
+    [disturbance] (needs [heading]) tolerances, hysteresis, durations, references
+    [wmm_table] date (req), spacing_deg [5.0], min/max_latitude_deg [-60, 75], ...
+
+The full list with every default and range is design/schema.py (docs/spec.md).
 
 At least one of [fir] / [iir] / [smoothing] / [atan2] / [heading] must be present.
 """
@@ -62,6 +67,8 @@ __all__ = [
     "Atan2Spec",
     "HeadingSpec",
     "DeclinationSpec",
+    "DisturbanceSpec",
+    "WmmTableSpec",
     "SpecError",
     "load_spec",
     "parse_spec",
@@ -91,7 +98,7 @@ _C_KEYWORDS = frozenset(
 # Valid keys per table, in canonical (output) order: the schema's.
 _TABLE_KEYS: dict[str, tuple[str, ...]] = {table.name: table.key_names for table in schema.SCHEMA}
 _REQUIRED_TABLES = tuple(table.name for table in schema.SCHEMA if table.required)
-_KERNEL_TABLES = ("fir", "iir", "smoothing", "atan2", "heading")
+_KERNEL_TABLES = ("fir", "iir", "smoothing", "atan2", "heading", "wmm_table")
 _AXIS_RE = re.compile(r"^[+-][xyz]$")
 _LOCATION_KEYS = ("latitude_deg", "longitude_deg", "altitude_km", "date", "model")
 
@@ -186,6 +193,34 @@ class DeclinationSpec:
 class CompassSpec:
     mag_filters: tuple[str, ...]    # filter names, applied in order to each axis
     accel_filters: tuple[str, ...]
+    max_tilt_deg: float = 60.0      # the step's TILT bit above this tilt
+
+
+@dataclass(frozen=True)
+class DisturbanceSpec:
+    field_tolerance: float          # relative |B| deviation (enter threshold)
+    inclination_tolerance_deg: float
+    release_ratio: float            # release thresholds = ratio * tolerances
+    smoothing_s: float
+    min_duration_s: float
+    release_s: float
+    accel_tolerance: float          # inclination judged only while | |a| - g | <= this * g
+    field_counts: int               # default references
+    gravity_counts: int
+    inclination_deg: float | None   # None = "auto" (WMM at the declination's location, else unknown)
+    hold_s: float
+
+
+@dataclass(frozen=True)
+class WmmTableSpec:
+    date: datetime.date
+    spacing_deg: float
+    min_latitude_deg: float
+    max_latitude_deg: float
+    altitude_km: float
+    model: str
+    max_drift_deg: float
+    max_table_bytes: int
 
 
 @dataclass(frozen=True)
@@ -200,6 +235,8 @@ class Spec:
     heading: HeadingSpec | None = None
     declination: DeclinationSpec | None = None
     compass: CompassSpec | None = None
+    disturbance: DisturbanceSpec | None = None
+    wmm_table: WmmTableSpec | None = None
 
 
 # ---------------------------------------------------------------------------
@@ -242,11 +279,12 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     for name in _REQUIRED_TABLES:
         if name not in data:
             raise v.error(name, f"required table [{name}] is missing")
-    if not any(name in data for name in ("fir", "iir", "smoothing", "atan2", "heading")):
+    if not any(name in data for name in _KERNEL_TABLES):
         raise v.error("<root>", "no filter table: at least one of [fir], [iir] or [smoothing] is required "
-                                "(or a kernel table: [atan2], [heading])")
-    if "declination" in data and "heading" not in data:
-        raise v.error("declination", "[declination] is only used by [heading]: add a [heading] table")
+                                "(or a kernel table: [atan2], [heading], [wmm_table])")
+    for name in ("declination", "disturbance"):
+        if name in data and "heading" not in data:
+            raise v.error(name, f"[{name}] is only used with [heading]: add a [heading] table")
 
     # Reject unknown keys in every table before looking at any value, so a typo
     # such as "tapz" is reported as a typo rather than as "taps is missing".
@@ -269,9 +307,11 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     heading = _parse_heading(v, data["heading"]) if has_heading else None
     declination = _parse_declination(v, data.get("declination", {"degrees": 0.0})) if has_heading else None
     compass = _parse_compass(v, data["compass"], data) if "compass" in data else None
+    disturbance = _parse_disturbance(v, data["disturbance"], rate_hz) if "disturbance" in data else None
+    wmm_table = _parse_wmm_table(v, data["wmm_table"]) if "wmm_table" in data else None
     return Spec(library=library, sample_rate_hz=rate_hz, data_format=data_format, fir=fir, iir=iir,
                 smoothing=smoothing, atan2=atan2, heading=heading, declination=declination,
-                compass=compass)
+                compass=compass, disturbance=disturbance, wmm_table=wmm_table)
 
 
 def spec_to_dict(spec: Spec) -> dict:
@@ -333,7 +373,15 @@ def spec_to_dict(spec: Spec) -> dict:
             }
     if spec.compass is not None:
         out["compass"] = {"mag_filters": list(spec.compass.mag_filters),
-                          "accel_filters": list(spec.compass.accel_filters)}
+                          "accel_filters": list(spec.compass.accel_filters),
+                          "max_tilt_deg": spec.compass.max_tilt_deg}
+    if spec.disturbance is not None:
+        out["disturbance"] = {key: getattr(spec.disturbance, key) for key in _TABLE_KEYS["disturbance"]}
+        if spec.disturbance.inclination_deg is None:
+            out["disturbance"]["inclination_deg"] = AUTO
+    if spec.wmm_table is not None:
+        out["wmm_table"] = {key: getattr(spec.wmm_table, key) for key in _TABLE_KEYS["wmm_table"]}
+        out["wmm_table"]["date"] = spec.wmm_table.date.isoformat()
     return out
 
 
@@ -428,7 +476,33 @@ def _parse_compass(v: _Validator, t: dict, data: dict) -> CompassSpec:
         if len(set(chain)) != len(chain):
             raise v.error(field, f"a filter appears twice in {chain}: each has one state per axis")
         chains.append(tuple(chain))
-    return CompassSpec(*chains)
+    return CompassSpec(*chains, max_tilt_deg=v.read(t, "compass", "max_tilt_deg"))
+
+
+def _parse_disturbance(v: _Validator, t: dict, rate_hz: float) -> DisturbanceSpec:
+    values = {key: v.read(t, "disturbance", key) for key in _TABLE_KEYS["disturbance"]}
+    if values["smoothing_s"] * rate_hz > 1024:
+        raise v.error("disturbance.smoothing_s",
+                      f"{values['smoothing_s']} s is {values['smoothing_s'] * rate_hz:.0f} samples at "
+                      f"sampling.rate_hz = {rate_hz}: at most 1024 samples")
+    return DisturbanceSpec(**values)
+
+
+def _parse_wmm_table(v: _Validator, t: dict) -> WmmTableSpec:
+    values = {key: v.read(t, "wmm_table", key) for key in _TABLE_KEYS["wmm_table"] if key != "date"}
+    values["date"] = _parse_date(v, t, "wmm_table")
+    spacing = values["spacing_deg"]
+    if abs(360.0 / spacing - round(360.0 / spacing)) > 1e-9:
+        raise v.error("wmm_table.spacing_deg", f"{spacing} deg does not divide 360 deg into whole cells "
+                                              "(e.g. 2.5, 3, 4, 5, 6, 7.5, 10, 15)")
+    for key in ("min_latitude_deg", "max_latitude_deg"):
+        if abs(values[key] / spacing - round(values[key] / spacing)) > 1e-9:
+            raise v.error(f"wmm_table.{key}", f"{values[key]} deg is not a multiple of wmm_table.spacing_deg "
+                                              f"({spacing} deg)")
+    if values["max_latitude_deg"] - values["min_latitude_deg"] < spacing:
+        raise v.error("wmm_table.max_latitude_deg", "the table needs at least one row of cells: "
+                                                    "max_latitude_deg - min_latitude_deg >= spacing_deg")
+    return WmmTableSpec(**values)
 
 
 def _parse_smoothing(v: _Validator, t: dict) -> tuple[SmoothingSpec, ...]:
@@ -511,13 +585,13 @@ def _parse_declination(v: _Validator, t: dict) -> DeclinationSpec:
     lat = v.read(t, "declination", "latitude_deg", required=True)
     lon = v.read(t, "declination", "longitude_deg", required=True)
     alt = v.read(t, "declination", "altitude_km", what="outside the WMM's range")
-    date = _parse_date(v, t)
+    date = _parse_date(v, t, "declination")
     model = v.read(t, "declination", "model")
     return DeclinationSpec(degrees=None, latitude_deg=lat, longitude_deg=lon, altitude_km=alt, date=date, model=model)
 
 
-def _parse_date(v: _Validator, t: dict) -> datetime.date:
-    value = v._get(t, "declination", "date", _MISSING)
+def _parse_date(v: _Validator, t: dict, table: str) -> datetime.date:
+    value = v._get(t, table, "date", _MISSING)
     # TOML offset/local date-times are datetime.datetime (a date subclass): a day is wanted.
     if isinstance(value, datetime.date) and not isinstance(value, datetime.datetime):
         return value
@@ -526,7 +600,7 @@ def _parse_date(v: _Validator, t: dict) -> datetime.date:
             return datetime.date.fromisoformat(value)
         except ValueError:
             pass
-    raise v.error("declination.date", f"must be a date (TOML 2017-06-01 or \"YYYY-MM-DD\"), got {_describe(value)}")
+    raise v.error(f"{table}.date", f"must be a date (TOML 2017-06-01 or \"YYYY-MM-DD\"), got {_describe(value)}")
 
 
 def _parse_edges(v: _Validator, t: dict, table: str, rate_hz: float) -> tuple[float, float]:

@@ -3,6 +3,7 @@ where each value comes from. The repository's own compass.toml is the thesis tem
 as `compassgen init` writes it (a test keeps them equal)."""
 from __future__ import annotations
 
+import datetime
 from dataclasses import dataclass, field
 
 from . import schema
@@ -35,7 +36,13 @@ THESIS = SpecTemplate(
         "heading": {"mag_axes": ["+x", "+y", "+z"], "accel_axes": ["+x", "+y", "+z"],
                     "max_error_deg_by_tilt": [[60.0, 0.05], [85.0, 0.2]]},
         "declination": {"degrees": -1.0},
-        "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"]},
+        "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"], "max_tilt_deg": 30.0},
+        "disturbance": {"field_tolerance": 0.035, "inclination_tolerance_deg": 2.0, "release_ratio": 0.6,
+                        "smoothing_s": 0.08, "min_duration_s": 0.05, "release_s": 0.5, "accel_tolerance": 0.1,
+                        "field_counts": 8192, "gravity_counts": 8192, "inclination_deg": "auto", "hold_s": 10.0},
+        "wmm_table": {"date": datetime.date(2026, 1, 1), "spacing_deg": 5.0, "min_latitude_deg": -60.0,
+                      "max_latitude_deg": 75.0, "altitude_km": 0.0, "model": "auto", "max_drift_deg": 0.5,
+                      "max_table_bytes": 16384},
     },
     notes={
         "sampling.rate_hz": "The thesis designs its filters for fs = 200 Hz.",
@@ -61,6 +68,20 @@ THESIS = SpecTemplate(
                                "104.06, date = 2017-06-01.)",
         "compass": "The thesis's final software filter, the median-average, on both sensors so that their "
                    "delays match (a longer accelerometer delay would tilt-compensate with stale gravity).",
+        "compass.max_tilt_deg": "The thesis claims its heading for tilts up to 30 deg; the status word says when "
+                                "the device is tilted further (the heading itself stays valid at any attitude).",
+        "disturbance": "Not in the thesis: a compass used next to steel, motors and loudspeakers must say when "
+                       "its field is disturbed. Defaults chosen on simulated disturbances and the real recordings "
+                       "in data/ (docs/heading.md, \"Disturbance detection\").",
+        "disturbance.field_counts": "compassgen calibrate's default radius: the calibrated |B| is 8192 counts.",
+        "disturbance.gravity_counts": "The example firmware's accelerometer scale (8192 counts per g); the "
+                                      "thesis's ADXL345 at full resolution gives 256 (compassgen init --accel "
+                                      "adxl345).",
+        "disturbance.inclination_deg": "The thesis gives a declination, not a location: the reference inclination "
+                                       "is learned on the device during the calibration turn.",
+        "wmm_table": "Not in the thesis (one location, Chengdu): a product sold in several regions sets the "
+                     "declination from this table and a GPS fix (<prefix>_wmm_table_lookup, "
+                     "<prefix>_heading_set_declination).",
     },
 )
 

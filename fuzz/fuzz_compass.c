@@ -4,10 +4,14 @@
    [1, 41) as an lc_cal_params_t image, sealed (any content: the correction is defined
    for every struct); then samples of 12 bytes (mag xyz, accel xyz, int16 LE).
 
-   Checks: the returned status is a documented heading status and equals
-   out->heading.status; each stage equals the kernels run separately (per-axis
-   lc_median_average, lc_cal_correct of the filtered magnetometer, lc_heading of the
-   corrected and filtered vectors); lc_compass_process equals the step loop. */
+   Checks: the returned status word equals out->status and uses only documented bits;
+   each stage equals the kernels run separately (per-axis lc_median_average; lc_cal_correct
+   of the filtered magnetometer when lc_cal_params_check accepts the struct, the filtered
+   field unchanged and CAL_INVALID otherwise; lc_heading of the corrected and filtered
+   vectors, NO_HEADING exactly when it is undefined; lc_disturbance_update of the same,
+   DISTURBED exactly when it reports one; the heading fields replaced by the last trusted
+   heading exactly when HELD); NOT_SETTLED exactly in the first LC_COMPASS_SETTLE_SAMPLES
+   steps; lc_compass_process equals the step loop. */
 #include "fuzz_common.h"
 #include "lc_compass.h"
 
@@ -18,6 +22,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     lc_cal_params_t cal;
     lc_compass_state_t state, state2;
     lc_median_average_state_t mf[3], af[3];
+    lc_disturbance_state_t dist;
+    uint16_t trusted = 0u;
+    int have_trusted = 0;
+    const uint16_t known = LC_COMPASS_NOT_SETTLED | LC_COMPASS_CAL_INVALID | LC_COMPASS_DISTURBED | LC_COMPASS_TILT |
+                           LC_COMPASS_NO_HEADING | LC_COMPASS_HELD;
+    int cal_ok;
     static lc_compass_output_t outs[MAX_SAMPLES];
     int16_t mag[3 * MAX_SAMPLES], acc[3 * MAX_SAMPLES];
     size_t n, i, j, start;
@@ -43,8 +53,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
     }
 
+    cal_ok = lc_cal_params_check(&cal) == LC_CAL_OK;
     lc_compass_init(&state);
     lc_compass_init(&state2);
+    lc_disturbance_init(&dist);
     for (j = 0; j < 3; j++) {
         lc_median_average_init(&mf[j]);
         lc_median_average_init(&af[j]);
@@ -53,22 +65,46 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         lc_compass_output_t o;
         int16_t mfilt[3], afilt[3], corr[3];
         lc_heading_t h;
-        uint8_t st = lc_compass_step(&state, &cal, &mag[3 * i], &acc[3 * i], &o);
-        uint8_t hst;
-        FUZZ_CHECK(st <= LC_HEADING_AXIS_VERTICAL, "status %u", st);
-        FUZZ_CHECK(st == o.heading.status, "returned %u, out %u", st, o.heading.status);
+        lc_disturbance_t d;
+        uint16_t st = lc_compass_step(&state, &cal, &mag[3 * i], &acc[3 * i], &o);
+        uint8_t hst, dflags;
+        FUZZ_CHECK((st & ~known) == 0u, "status %u has undocumented bits", st);
+        FUZZ_CHECK(st == o.status, "returned %u, out %u", st, o.status);
+        FUZZ_CHECK(((st & LC_COMPASS_NOT_SETTLED) != 0u) == (i < LC_COMPASS_SETTLE_SAMPLES), "settling at %zu", i);
+        FUZZ_CHECK(((st & LC_COMPASS_CAL_INVALID) != 0u) == !cal_ok, "CAL_INVALID at %zu", i);
         for (j = 0; j < 3; j++) {
             mfilt[j] = lc_median_average_step(&mf[j], mag[3 * i + j]);
             afilt[j] = lc_median_average_step(&af[j], acc[3 * i + j]);
         }
         FUZZ_CHECK(memcmp(mfilt, o.mag_filtered, sizeof mfilt) == 0, "mag filter stage differs at %zu", i);
         FUZZ_CHECK(memcmp(afilt, o.accel_filtered, sizeof afilt) == 0, "accel filter stage differs at %zu", i);
-        lc_cal_correct(&cal, mfilt, corr);
+        if (cal_ok) {
+            lc_cal_correct(&cal, mfilt, corr);
+        } else {
+            memcpy(corr, mfilt, sizeof corr);
+        }
         FUZZ_CHECK(memcmp(corr, o.mag_corrected, sizeof corr) == 0, "calibration stage differs at %zu", i);
         hst = lc_heading(corr, afilt, &h);
-        FUZZ_CHECK(hst == st && h.magnetic == o.heading.magnetic && h.true_heading == o.heading.true_heading &&
-                       h.pitch == o.heading.pitch && h.roll == o.heading.roll,
+        FUZZ_CHECK(((st & LC_COMPASS_NO_HEADING) != 0u) == (hst != LC_HEADING_OK), "NO_HEADING at %zu", i);
+        FUZZ_CHECK(hst == o.heading.status && h.pitch == o.heading.pitch && h.roll == o.heading.roll,
                    "heading stage differs at %zu", i);
+        dflags = lc_disturbance_update(&dist, corr, afilt, &d);
+        FUZZ_CHECK(dflags == o.disturbance.flags && d.field == o.disturbance.field &&
+                       d.inclination == o.disturbance.inclination, "disturbance stage differs at %zu", i);
+        FUZZ_CHECK(((st & LC_COMPASS_DISTURBED) != 0u) == ((dflags & LC_DISTURBANCE_DISTURBED) != 0u),
+                   "DISTURBED at %zu", i);
+        if ((st & LC_COMPASS_HELD) != 0u) {
+            FUZZ_CHECK(have_trusted && (st & LC_COMPASS_DISTURBED) != 0u && o.heading.magnetic == trusted,
+                       "held %u, last trusted %u at %zu", o.heading.magnetic, trusted, i);
+        } else {
+            FUZZ_CHECK(h.magnetic == o.heading.magnetic && h.true_heading == o.heading.true_heading,
+                       "heading fields differ at %zu", i);
+        }
+        if (st == LC_COMPASS_OK &&
+            (dflags & (LC_DISTURBANCE_FIELD | LC_DISTURBANCE_INCLINATION)) == 0u) {
+            trusted = o.heading.magnetic;
+            have_trusted = 1;
+        }
         outs[i] = o;
     }
     if (n > 0) {
@@ -79,7 +115,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                            memcmp(outs2[i].mag_corrected, outs[i].mag_corrected, sizeof outs[i].mag_corrected) == 0 &&
                            memcmp(outs2[i].accel_filtered, outs[i].accel_filtered, sizeof outs[i].accel_filtered) == 0 &&
                            outs2[i].heading.magnetic == outs[i].heading.magnetic &&
-                           outs2[i].heading.status == outs[i].heading.status,
+                           outs2[i].heading.status == outs[i].heading.status && outs2[i].status == outs[i].status,
                        "process != step at %zu", i);
         }
     }

@@ -37,7 +37,19 @@ def seeds() -> dict[str, dict[str, bytes]]:
                           np.zeros(64), np.zeros(64), np.full(64, -16384)])
     compass = {"identity_turn": b"\x00" + i16(walk[:12 * 24]),
                "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24])}
-    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass}
+    # a level turn at |B| = 8192 (the default reference), then a magnet: |B| up by 10 %
+    calm = np.ravel(np.c_[np.round(5000 * np.cos(t / 8)), np.round(5000 * np.sin(t / 8)), np.full(64, 6488),
+                          np.zeros(64), np.zeros(64), np.full(64, -8192)])
+    stepped = np.ravel(np.c_[np.round(5500 * np.cos(t / 8)), np.round(5500 * np.sin(t / 8)), np.full(64, 7137),
+                             np.zeros(64), np.zeros(64), np.full(64, -8192)])
+    reference = struct.pack("<HHhH", 8192, 8192, 6000, 0)
+    disturbance = {"turn_then_magnet": b"\x01" + reference + i16(np.r_[calm, stepped]),
+                   "learn": b"\x02" + struct.pack("<HHhH", 0, 0, 0, 16) + i16(calm)}
+    positions = np.array([[0, 0], [306700000, 1040600000], [-337000000, 1512000000], [-600000000, 1800000000],
+                          [750000000, -1800000000], [900000000, 0], [-900000000, 0], [2**31 - 1, -2**31]])
+    wmm_table = {"cities_and_edges": positions.astype("<i4").tobytes()}
+    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass,
+            "disturbance": disturbance, "wmm_table": wmm_table}
 
 
 def main() -> int:

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -19,6 +19,7 @@ add_library(lc_compass STATIC
     src/lc_cal.c
     src/lc_cal_fit.c
     src/lc_compass.c
+    src/lc_disturbance.c
     src/lc_fir.c
     src/lc_heading.c
     src/lc_iir.c
@@ -27,6 +28,7 @@ add_library(lc_compass STATIC
     src/lc_median.c
     src/lc_median_average.c
     src/lc_moving_average.c
+    src/lc_wmm_table.c
 )
 add_library(lc::compass ALIAS lc_compass)
 target_include_directories(lc_compass PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -20,6 +20,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal.c \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
+    $(LC_DIR)/src/lc_disturbance.c \
     $(LC_DIR)/src/lc_fir.c \
     $(LC_DIR)/src/lc_heading.c \
     $(LC_DIR)/src/lc_iir.c \
@@ -27,6 +28,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
-    $(LC_DIR)/src/lc_moving_average.c
+    $(LC_DIR)/src/lc_moving_average.c \
+    $(LC_DIR)/src/lc_wmm_table.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

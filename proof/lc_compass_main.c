@@ -1,6 +1,7 @@
 /* Eva driver for lc_compass: init, a run of steps (bounded: RUN; unbounded: any number)
-   with arbitrary int16 sensor triples and arbitrary calibration parameters, one
-   lc_compass_process call, then one step from a state whose every byte is arbitrary. */
+   with arbitrary int16 sensor triples and arbitrary calibration parameters (replaced at
+   any step), any declination and disturbance reference or learning request at any step,
+   one lc_compass_process call, then one step from a state whose every byte is arbitrary. */
 #include "__fc_builtin.h"
 #include "any_params.h"
 #include "lc_compass.h"
@@ -35,6 +36,20 @@ int main(void)
 #else
     for (k = 0u; k < RUN; k++) {
 #endif
+        if (Frama_C_interval(0, 1) != 0) {
+            lc_heading_set_declination((int16_t)Frama_C_short_interval(-32768, 32767));
+        }
+        if (Frama_C_interval(0, 1) != 0) {
+            lc_compass_set_reference(&st, (uint16_t)Frama_C_unsigned_int_interval(0u, 65535u),
+                                     (uint16_t)Frama_C_unsigned_int_interval(0u, 65535u),
+                                     (int16_t)Frama_C_short_interval(-32768, 32767));
+        }
+        if (Frama_C_interval(0, 1) != 0) {
+            lc_compass_learn_reference(&st, (uint16_t)Frama_C_unsigned_int_interval(0u, 65535u));
+        }
+        if (Frama_C_interval(0, 1) != 0) {
+            any_params(&cal);      /* the calibration may change (and fail its check) at any step */
+        }
         any_samples(mag, acc);
         (void)lc_compass_step(&st, &cal, mag, acc, &out[0]);
     }

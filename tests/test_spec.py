@@ -92,6 +92,8 @@ def test_default_spec_has_thesis_values():
         atan2=spec.atan2,
         heading=spec.heading,
         declination=spec.declination,
+        disturbance=spec.disturbance,
+        wmm_table=spec.wmm_table,
     )
 
 

@@ -31,3 +31,17 @@ def calibration_summary(name: str, d) -> str:
 def compass_summary(name: str, d) -> str:
     return (f"{name}: mag {' -> '.join(d.mag_filters) or '(none)'}, "
             f"accel {' -> '.join(d.accel_filters) or '(none)'}")
+
+
+def wmm_table_summary(name: str, d) -> str:
+    e = d.errors
+    return (f"{name}: {d.model} on {d.spec.date.isoformat()}, {d.rows} x {d.cols} nodes every "
+            f"{d.spacing_mdeg / 1000:g} deg ({d.table_bytes} bytes), declination error <= "
+            f"{e['declination_deg']:.3f} deg (measured), valid {d.valid_dates[0]} .. {d.valid_dates[1]}")
+
+
+def disturbance_summary(name: str, d) -> str:
+    s = d.spec
+    return (f"{name}: |B| within {s.field_tolerance:g}, inclination within {s.inclination_tolerance_deg:g} deg "
+            f"(smoothed over {1 << d.shift} samples), disturbed after {d.enter_samples} samples, released after "
+            f"{d.release_samples}")

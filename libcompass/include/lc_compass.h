@@ -1,11 +1,12 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis
  * filters, magnetometer calibration correction, tilt compensation, heading,
- * declination.
+ * declination, magnetic disturbance detection, and a status word that says whether the
+ * heading can be trusted.
  *
  * Filter chains (applied to each of the three axes, in order):
  *
@@ -14,18 +15,41 @@
  *
  * Inputs: raw int16 sensor samples in sensor axes (x, y, z), the scale the filters and
  * calibration were designed for. cal: calibration parameters (lc_cal_params_t), e.g.
- * loaded from flash and checked with lc_cal_params_check(), or lc_cal_params_identity()
- * when never calibrated (thesis: defaults when never calibrated).
+ * loaded from flash, or lc_cal_params_identity() when never calibrated (thesis:
+ * defaults when never calibrated). The step checks the struct itself
+ * (lc_cal_params_check) on its first use and again whenever its checksum field changes
+ * (so a re-sealed struct is checked again; the CRC is not recomputed every step): a
+ * struct that fails is not applied (the field is used uncorrected) and every step
+ * reports CAL_INVALID.
  *
- * Output: the filtered and corrected vectors and lc_heading_t (magnetic and true
- * heading as binary angles, 65536 = 360 degrees; pitch and roll). Returns the heading
- * status (LC_HEADING_OK when defined).
+ * Output: the filtered and corrected vectors, lc_heading_t (magnetic and true heading
+ * as binary angles, 65536 = 360 degrees; pitch and roll; the heading kernel's own
+ * status), the disturbance measurements and the status word.
+ *
+ * Status word (returned and in out->status): LC_COMPASS_OK (0) only when the step
+ * stands behind the heading; otherwise the bits say why:
+ *
+ *   LC_COMPASS_NOT_SETTLED (0x01): fewer steps since init than the settling length: the filters (and the disturbance check) have not settled
+ *   LC_COMPASS_CAL_INVALID (0x02): the calibration struct failed its check (version, checksum, ranges): not applied, the field is used uncorrected
+ *   LC_COMPASS_DISTURBED (0x04): magnetic disturbance: the field's magnitude or inclination is off its reference
+ *   LC_COMPASS_TILT (0x08): tilt beyond the spec's max_tilt_deg (or no gravity)
+ *   LC_COMPASS_NO_HEADING (0x10): the heading is undefined (out->heading.status says why)
+ *   LC_COMPASS_HELD (0x20): the heading fields hold the last trusted heading (during a disturbance)
+ *
+ * Settling: lc_compass_init() starts the filters from empty windows (from zero for FIR
+ * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average) + 10
+ * (disturbance minimum duration). TILT is set beyond 30 deg (compass.max_tilt_deg; the
+ * heading itself is valid at any attitude). While DISTURBED the heading fields hold the
+ * last trusted magnetic heading (plus the declination in use) for at most 2000 steps,
+ * with HELD set; trusted is a step with status OK whose deviations are within their
+ * tolerances.
  *
  * Error: the chain composes kernels whose bounds are stated in their headers and
  * manifest.json (filters in LSB of each axis, calibration in LSB, heading in degrees
  * for the vectors it receives).
  *
- * State: lc_compass_state_t, one filter state per axis and filter. Call
+ * State: lc_compass_state_t, one filter state per axis and filter, the settling count,
+ * the calibration check, the disturbance detector and the held heading. Call
  * lc_compass_init() first.
  */
 #ifndef LC_COMPASS_H
@@ -35,10 +59,30 @@
 #include "lc_median_average.h"
 #include "lc_cal.h"
 #include "lc_heading.h"
+#include "lc_disturbance.h"
+
+/* Status word bits (the step's return value and out->status; 0 = LC_COMPASS_OK). */
+#define LC_COMPASS_OK 0x00u
+#define LC_COMPASS_NOT_SETTLED 0x01u
+#define LC_COMPASS_CAL_INVALID 0x02u
+#define LC_COMPASS_DISTURBED 0x04u
+#define LC_COMPASS_TILT 0x08u
+#define LC_COMPASS_NO_HEADING 0x10u
+#define LC_COMPASS_HELD 0x20u
+
+/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average) + 10 (disturbance minimum duration). */
+#define LC_COMPASS_SETTLE_SAMPLES 19u
 
 typedef struct {
     lc_median_average_state_t mag_median_average[3];
     lc_median_average_state_t accel_median_average[3];
+    uint32_t samples;        /* steps since init, saturating at LC_COMPASS_SETTLE_SAMPLES */
+    uint32_t cal_checksum;   /* checksum field of the calibration struct last checked */
+    uint8_t cal_checked;     /* 0: not yet, 1: valid, otherwise refused */
+    lc_disturbance_state_t disturbance;
+    uint32_t hold_count;      /* steps the held heading has been reported */
+    uint16_t held_magnetic;   /* the last trusted magnetic heading */
+    uint8_t held_valid;
 } lc_compass_state_t;
 
 typedef struct {
@@ -46,15 +90,23 @@ typedef struct {
     int16_t mag_corrected[3];
     int16_t accel_filtered[3];
     lc_heading_t heading;
+    lc_disturbance_t disturbance;
+    uint16_t status;         /* LC_COMPASS_* bits, as returned */
 } lc_compass_output_t;
 
-/* Reset every filter state. */
+/* Reset every filter state, the settling count, the calibration check, the disturbance detector (the spec's reference). */
 void lc_compass_init(lc_compass_state_t *state);
 
-/* Run the chain on one sample set; returns out->heading.status. */
-uint8_t lc_compass_step(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out);
+/* Run the chain on one sample set; returns the status word (out->status). */
+uint16_t lc_compass_step(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out);
 
 /* count sample sets: mag and accel hold xyz triples, out one result per set. */
 void lc_compass_process(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t *mag, const int16_t *accel, lc_compass_output_t *out, uint32_t count);
+
+/* The disturbance check's reference (see lc_disturbance_set_reference). */
+void lc_compass_set_reference(lc_compass_state_t *state, uint16_t field, uint16_t gravity, int16_t inclination);
+
+/* Learn the disturbance check's reference over the next `samples` steps (see lc_disturbance_learn). */
+void lc_compass_learn_reference(lc_compass_state_t *state, uint16_t samples);
 
 #endif /* LC_COMPASS_H */

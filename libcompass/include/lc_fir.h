@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
  * change the spec and regenerate.
  *
  * lc_fir: 20-tap linear-phase low-pass FIR, Kaiser window (beta = 5.93239796), cutoff

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -20,7 +20,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2"
+#define LC_SPEC_SHA256 "5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -27,7 +27,7 @@
  *
  * Outputs (lc_heading_t, binary angles, 65536 = 360 deg, 1 LSB = 0.00549316406 deg):
  *   magnetic      uint16_t, [0, 65536)
- *   true_heading  uint16_t, magnetic + declination, wrapped; declination -1 deg (given in the spec) = -182 LSB
+ *   true_heading  uint16_t, magnetic + declination, wrapped; declination -1 deg (given in the spec) = -182 LSB, until lc_heading_set_declination() replaces it
  *   pitch         int16_t, [-16384, 16384] = [-90, 90] deg, > 0 nose up: atan(-d_x / sqrt(d_y^2 + d_z^2))
  *   roll          int16_t, [-16384, 16384] = [-90, 90] deg, > 0 right side down: atan(d_y / sqrt(d_x^2 + d_z^2))
  *   status        as returned
@@ -54,7 +54,9 @@
  * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
- * No state; reentrant; no division except inside lc_atan2_32.
+ * State: one static variable, the declination (lc_heading_declination() reads it; a
+ * 16-bit store, so set it from one context only); otherwise reentrant. No division
+ * except inside lc_atan2_32.
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H
@@ -80,5 +82,12 @@ uint8_t lc_heading(const int16_t mag[3], const int16_t acc[3], lc_heading_t *out
 
 /* out[i] = heading of (mag[3i..3i+2], acc[3i..3i+2]) for i < count (xyz triples). */
 void lc_heading_process(const int16_t *mag, const int16_t *acc, lc_heading_t *out, uint32_t count);
+
+/* Replace the declination true_heading adds (binary angle, east positive; the spec's is
+   -182). Affects every later lc_heading() and compass step. */
+void lc_heading_set_declination(int16_t declination);
+
+/* The declination in use (binary angle, east positive). */
+int16_t lc_heading_declination(void);
 
 #endif /* LC_HEADING_H */

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: see lc_heading.h.
@@ -9,6 +9,10 @@
 #include "lc_heading.h"
 #include "lc_atan2.h"
 #include "lc_fixed.h"
+
+/* The declination added to the magnetic heading, as a uint16_t binary angle (mod 65536):
+   the spec's until lc_heading_set_declination() changes it. */
+static uint16_t lc_heading_declination_offset = 65354u;
 
 /*
  * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15]:
@@ -138,7 +142,7 @@ static uint8_t lc_heading_compass(const int32_t d[3], const int32_t m[3], lc_hea
         } else {
             const uint16_t angle = lc_heading_atan2_64(east, north);
             out->magnetic = angle;
-            out->true_heading = (uint16_t)(((uint32_t)angle + 65354u) & 0xFFFFu);
+            out->true_heading = (uint16_t)(((uint32_t)angle + (uint32_t)lc_heading_declination_offset) & 0xFFFFu);
             status = LC_HEADING_OK;
         }
     }
@@ -180,6 +184,22 @@ static uint8_t lc_heading_impl(const int16_t mag[3], const int16_t acc[3], lc_he
 uint8_t lc_heading(const int16_t mag[3], const int16_t acc[3], lc_heading_t *out)
 {
     return lc_heading_impl(mag, acc, out);
+}
+
+void lc_heading_set_declination(int16_t declination)
+{
+    /* the two's complement bits of the signed angle, without an out-of-range conversion */
+    const int32_t offset = (int32_t)declination + 65536;   /* > 0 */
+    lc_heading_declination_offset = (uint16_t)((uint32_t)offset & 0xFFFFu);
+}
+
+int16_t lc_heading_declination(void)
+{
+    int32_t value = (int32_t)lc_heading_declination_offset;
+    if (value > 32767) {
+        value = value - 65536;
+    }
+    return (int16_t)value;
 }
 
 void lc_heading_process(const int16_t *mag, const int16_t *acc, lc_heading_t *out, uint32_t count)
