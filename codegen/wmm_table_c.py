@@ -33,7 +33,8 @@ def _doc(design, names: dict, prefix: str) -> str:
     bands = "\n".join(f"  latitude {cfmt.number(b['from_deg'])} .. {cfmt.number(b['to_deg'])} deg: "
                       f"{b['declination_deg']:.3f} deg" for b in e["by_latitude"])
     within = e["band_within_half_degree"]
-    within_text = (f"every cell between {cfmt.number(within[0])} and {cfmt.number(within[1])} deg latitude errs <= 0.5 deg"
+    within_text = (f"every cell between {cfmt.number(within[0])} and {cfmt.number(within[1])} deg latitude has a stated "
+                   f"error <= 0.5 deg"
                    if within else "no band around the equator stays within 0.5 deg")
     valid_from, valid_until = design.valid_dates
     return f"""\
@@ -45,11 +46,11 @@ Validity: {valid_from} .. {valid_until}: on these dates (checked every month of 
 
 Size: {design.rows} x {design.cols} nodes every {cfmt.number(design.spacing_mdeg / 1000)} deg (declination, inclination: int16 binary angles; intensity: uint16 in {FIELD_UNIT_NT} nT) and one uint8 per cell (its error, {ERROR_UNIT_DEG} deg units): {design.table_bytes} bytes of const data. Polar caps (not in the table, status OUTSIDE): south of {cfmt.number(design.south_mdeg / 1000)} deg and north of {cfmt.number(design.north_mdeg / 1000)} deg.
 
-Measured error against the full WMM on the table date (this lookup, bit-exact model, at {e['check_points']} points: {e['check_points_per_cell']} inside every cell): declination <= {e['declination_deg']:.3f} deg over all cells (worst at {lat:.2f} deg, {lon:.2f} deg), {e['declination_outside_caution_zone_deg']:.3f} deg outside the WMM caution zone; inclination <= {e['inclination_deg']:.3f} deg; total intensity <= {e['field_nt']:.0f} nT. Declination by latitude band:
+Measured error against the full WMM on the table date (this lookup, bit-exact model, at {e['check_points']} points: {e['check_points_per_cell']} in every cell, evenly spaced with its edges and corners): declination <= {e['declination_deg']:.3f} deg over all cells (worst at {lat:.2f} deg, {lon:.2f} deg), {e['declination_outside_caution_zone_deg']:.3f} deg outside the WMM caution zone; inclination <= {e['inclination_deg']:.3f} deg; total intensity <= {e['field_nt']:.0f} nT. Declination by latitude band:
 
 {bands}
 
-So {within_text}. out->error_cdeg is the worst measured in the looked-up cell (rounded up): use it to decide whether the table is good enough where the device is.
+So {within_text}. out->error_cdeg is the looked-up cell's stated error: its measured worst times {cfmt.number(e['cell_margin'])} (between the check points the error may rise a little), rounded up to {ERROR_UNIT_DEG} deg, at most {e['stated_cell_error_max_deg']:.2f} deg: use it to decide whether the table is good enough where the device is.
 
 Inputs: latitude_e7, longitude_e7 in degrees * 1e7 (e.g. a u-blox NAV-PVT lat/lon); positions are truncated to 0.001 deg. Both ends of the longitude range are the same meridian.
 
@@ -92,7 +93,7 @@ def emit_wmm_table(design, prefix: str, spec_name: str) -> EmittedKernel:
             "process": names["process"],
             "valid_on": names["valid_on"],
             "status": {k: {"macro": f"{base}_{k}".upper(), "value": v} for k, v in STATUS.items()},
-            "cdef": [f"typedef struct {{ int16_t declination; int16_t inclination; uint32_t field_nt; "
+            "cdef": [*(f"#define {base.upper()}_{k} ..." for k in STATUS), f"typedef struct {{ int16_t declination; int16_t inclination; uint32_t field_nt; "
                      f"uint16_t error_cdeg; uint8_t status; ...; }} {names['type']};", f"{names['lookup']};",
                      f"{names['process']};", f"{names['valid_on']};"],
         },

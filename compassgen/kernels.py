@@ -43,8 +43,10 @@ from .design.iir import design_iir, iir_float_reference, iir_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
 from .design.spec import Spec
 from .report.calibration_section import calibration_section
+from .report.disturbance_section import disturbance_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
+from .report.wmm_table_section import wmm_table_section
 from .report.summary import (atan2_summary, calibration_summary, compass_summary, disturbance_summary, filter_summary,
                              heading_summary, smoothing_summary, wmm_table_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
@@ -228,13 +230,13 @@ REGISTRY: tuple[KernelFamily, ...] = (
         fuzz=FuzzHarness("heading", "fuzz_heading.c", 12 * 64)),
     KernelFamily(
         name="disturbance", spec_table="disturbance", design=_design_disturbance, emit=emit_disturbance,
-        oracle=disturbance_oracle, binding=Disturbance, summary=disturbance_summary,
+        oracle=disturbance_oracle, binding=Disturbance, summary=disturbance_summary, report=disturbance_section,
         # precision 1: zero alarms as at 3, in a fifth of the time (a clean run at any precision is a proof)
         proof=(ProofAnalysis("disturbance", ("disturbance", "atan2"), "lc_disturbance_main.c", precision=1),),
         fuzz=FuzzHarness("disturbance", "fuzz_disturbance.c", 8 + 12 * 256)),
     KernelFamily(
         name="wmm_table", spec_table="wmm_table", design=_design_wmm_table, emit=emit_wmm_table,
-        oracle=wmm_table_oracle, binding=WmmTable, summary=wmm_table_summary,
+        oracle=wmm_table_oracle, binding=WmmTable, summary=wmm_table_summary, report=wmm_table_section,
         proof=(ProofAnalysis("wmm_table", ("wmm_table",), "lc_wmm_table_main.c"),),
         fuzz=FuzzHarness("wmm_table", "fuzz_wmm_table.c", 8 * 64)),
     KernelFamily(

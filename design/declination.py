@@ -120,7 +120,11 @@ ERROR_UNIT_DEG = 0.05
 WEIGHT_BITS = 14
 POSITION_SCALE = 10_000_000     # input: degrees * 1e7 (int32, as GNSS receivers report)
 MDEG_PER_INPUT = 10_000         # input units per millidegree
-CHECK_POINTS = 6                # check points per cell edge (interior), for the measured errors
+CHECK_POINTS = 12               # check points per cell side, its edges included, for the measured errors
+# The stated error of a cell is its measured worst times CELL_MARGIN, rounded up to
+# ERROR_UNIT_DEG: between the check points the error can rise (measured: by at most 15 %
+# against a check four times denser, tests/test_wmm_table.py checks new points against it).
+CELL_MARGIN = 1.25
 DRIFT_STEP_YEARS = 1.0 / 12.0   # validity scan step
 
 
@@ -224,9 +228,9 @@ def _wrap16(v):
 
 
 def check_points(design: WmmTableDesign, per_edge: int = CHECK_POINTS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Interior points of every cell, per_edge x per_edge each: (lat_e7, lon_e7, cell index)
-    as int64 arrays (the lookup's input units)."""
-    frac = (np.arange(per_edge) + 0.5) / per_edge
+    """per_edge x per_edge points of every cell, evenly spaced with its edges and corners
+    included: (lat_e7, lon_e7, cell index) as int64 arrays (the lookup's input units)."""
+    frac = np.linspace(0.0, 1.0, per_edge)
     rows, cols, s = design.rows - 1, design.cols, design.spacing_mdeg
     r, c, fy, fx = np.meshgrid(np.arange(rows), np.arange(cols), frac, frac, indexing="ij")
     lat_mdeg = design.south_mdeg + s * (r + fy)
@@ -238,7 +242,8 @@ def check_points(design: WmmTableDesign, per_edge: int = CHECK_POINTS) -> tuple[
 
 def measure_table(design: WmmTableDesign, coeffs) -> tuple[dict, tuple[int, ...]]:
     """The bit-exact lookup against the full WMM at the check points: worst errors overall,
-    per latitude band, and each cell's (rounded up to ERROR_UNIT_DEG)."""
+    per latitude band, and each cell's stated error (its worst times CELL_MARGIN, rounded up
+    to ERROR_UNIT_DEG)."""
     from . import wmm
     from .fixedpoint import LSB_DEG
 
@@ -251,7 +256,7 @@ def measure_table(design: WmmTableDesign, coeffs) -> tuple[dict, tuple[int, ...]
     err_f = np.abs(got["field_nt"] - ref.total)
     per_cell = np.zeros((design.rows - 1) * design.cols)
     np.maximum.at(per_cell, cell, err_d)
-    cell_error = tuple(int(min(255, np.ceil(e / ERROR_UNIT_DEG - 1e-9))) for e in per_cell)
+    cell_error = tuple(int(min(255, np.ceil(e * CELL_MARGIN / ERROR_UNIT_DEG - 1e-9))) for e in per_cell)
     lat_deg = lat_e7 / POSITION_SCALE
     worst = int(np.argmax(err_d))
     caution = ref.horizontal < 6000.0
@@ -263,13 +268,15 @@ def measure_table(design: WmmTableDesign, coeffs) -> tuple[dict, tuple[int, ...]
         "check_points": int(len(err_d)),
         "check_points_per_cell": CHECK_POINTS * CHECK_POINTS,
         "declination_deg": float(err_d.max()),
+        "stated_cell_error_max_deg": float(max(cell_error) * ERROR_UNIT_DEG),
+        "cell_margin": CELL_MARGIN,
         "declination_at": [float(lat_deg[worst]), float(lon_e7[worst] / POSITION_SCALE)],
         "declination_outside_caution_zone_deg": float(err_d[~caution].max()) if np.any(~caution) else 0.0,
         "caution_zone_fraction": float(np.mean(caution)),
         "inclination_deg": float(err_i.max()),
         "field_nt": float(err_f.max()),
         "by_latitude": bands,
-        "band_within_half_degree": _band_within(design, per_cell, 0.5),
+        "band_within_half_degree": _band_within(design, np.asarray(cell_error) * ERROR_UNIT_DEG, 0.5),
     }
     return errors, cell_error
 
@@ -282,8 +289,8 @@ def _bands(design: WmmTableDesign) -> list[tuple[float, float]]:
 
 
 def _band_within(design: WmmTableDesign, per_cell: np.ndarray, limit: float):
-    """The widest run of whole cell rows around the equator whose every cell errs <= limit
-    degrees, as [south, north] degrees, or None."""
+    """The widest run of whole cell rows around the equator whose every cell's stated error
+    is <= limit degrees, as [south, north] degrees, or None."""
     worst_row = per_cell.reshape(design.rows - 1, design.cols).max(axis=1)
     good = worst_row <= limit
     edges = design.south_mdeg / 1000.0 + design.spacing_mdeg / 1000.0 * np.arange(design.rows)

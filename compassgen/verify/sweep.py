@@ -10,6 +10,9 @@ generated library (--library, default ./libcompass; its manifest says the spec).
     compassgen sweep repoimu    the RepoIMU TStick roll recording (data/ of the source
                                 checkout, or $COMPASSGEN_DATA): fixed vs float at every
                                 sample, heading vs Vicon
+    compassgen sweep disturbance  simulated disturbances (a dipole approaching, a steel plate)
+                                through the compass step: detection rate and delay
+                                (--trials per kind), and false alarms on the recordings
     compassgen sweep all        the four above; in a source checkout also the atan2 /
                                 heading / declination test files with the "thorough"
                                 Hypothesis profile (3000 examples per property)
@@ -48,7 +51,7 @@ def _save(result: dict, out_dir: Path, name: str) -> Path:
 
 def configure_parser(parser: argparse.ArgumentParser) -> None:
     """The sweep's own arguments (the command adds --library and --spec)."""
-    parser.add_argument("what", choices=("atan2", "sqrt", "heading", "repoimu", "all"))
+    parser.add_argument("what", choices=("atan2", "sqrt", "heading", "repoimu", "disturbance", "all"))
     parser.add_argument("--out", type=Path, default=DEFAULT_SWEEP_DIR, help="results folder; default: %(default)s")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--slice", type=int, default=0, metavar="N",
@@ -56,6 +59,7 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=SLICE_SEED)
     parser.add_argument("--no-cmsis", action="store_true")
     parser.add_argument("--samples", type=int, default=2_000_000, help="heading: random attitudes")
+    parser.add_argument("--trials", type=int, default=2000, help="disturbance: simulations per kind")
 
 
 def run(args) -> int:
@@ -96,6 +100,15 @@ def run(args) -> int:
               f"{vv['p95_abs_deg']:.3f} deg (float64 rms {vv['float64_rms_deg']:.3f} deg)")
         print(f"  per-sample table -> {csv}; summary -> {_save(r, args.out, 'repoimu.json')}")
         ok &= fv["samples_over_bound"] == 0 and r["status_ok"] == r["samples"]
+    if args.what == "disturbance":
+        from .disturbance import print_disturbance, recordings, simulate
+
+        if designs.get("disturbance") is None or designs.get("compass") is None:
+            raise FileNotFoundError(f"{args.library}: the library has no compass step with [disturbance] to sweep")
+        library = load_library(args.library)
+        r = {"simulated": simulate(library, trials=args.trials), "recordings": recordings(library, designs)}
+        ok &= print_disturbance(r)
+        print(f"  -> {_save(r, args.out, 'disturbance.json')}")
     if args.what == "all" and CHECKOUT is not None:
         tests = [str(CHECKOUT / "tests" / t) for t in THOROUGH_TESTS]
         proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:warnings",

@@ -26,23 +26,25 @@
  * and north of 75 deg.
  *
  * Measured error against the full WMM on the table date (this lookup, bit-exact model,
- * at 69984 points: 36 inside every cell): declination <= 4.995 deg over all cells
- * (worst at -57.92 deg, 125.42 deg), 2.564 deg outside the WMM caution zone;
- * inclination <= 0.349 deg; total intensity <= 142 nT. Declination by latitude band:
+ * at 279936 points: 144 in every cell, evenly spaced with its edges and corners):
+ * declination <= 5.177 deg over all cells (worst at -57.73 deg, 125.00 deg), 2.743 deg
+ * outside the WMM caution zone; inclination <= 0.355 deg; total intensity <= 145 nT.
+ * Declination by latitude band:
  *
- *   latitude -60 .. -45 deg: 4.995 deg
- *   latitude -45 .. -30 deg: 0.435 deg
- *   latitude -30 .. -15 deg: 0.331 deg
- *   latitude -15 .. 0 deg: 0.294 deg
- *   latitude 0 .. 15 deg: 0.120 deg
- *   latitude 15 .. 30 deg: 0.090 deg
- *   latitude 30 .. 45 deg: 0.090 deg
- *   latitude 45 .. 60 deg: 0.147 deg
- *   latitude 60 .. 75 deg: 1.014 deg
+ *   latitude -60 .. -45 deg: 5.177 deg
+ *   latitude -45 .. -30 deg: 0.446 deg
+ *   latitude -30 .. -15 deg: 0.337 deg
+ *   latitude -15 .. 0 deg: 0.299 deg
+ *   latitude 0 .. 15 deg: 0.123 deg
+ *   latitude 15 .. 30 deg: 0.099 deg
+ *   latitude 30 .. 45 deg: 0.106 deg
+ *   latitude 45 .. 60 deg: 0.148 deg
+ *   latitude 60 .. 75 deg: 1.021 deg
  *
- * So every cell between -45 and 70 deg latitude errs <= 0.5 deg. out->error_cdeg is the
- * worst measured in the looked-up cell (rounded up): use it to decide whether the table
- * is good enough where the device is.
+ * So every cell between -40 and 65 deg latitude has a stated error <= 0.5 deg.
+ * out->error_cdeg is the looked-up cell's stated error: its measured worst times 1.25
+ * (between the check points the error may rise a little), rounded up to 0.05 deg, at
+ * most 6.50 deg: use it to decide whether the table is good enough where the device is.
  *
  * Inputs: latitude_e7, longitude_e7 in degrees * 1e7 (e.g. a u-blox NAV-PVT lat/lon);
  * positions are truncated to 0.001 deg. Both ends of the longitude range are the same

@@ -198,12 +198,12 @@ uint8_t lc_disturbance_update(lc_disturbance_state_t *state, const int16_t mag[3
     const int16_t inclination = lc_disturbance_inclination(mag, accel);
     const uint8_t valid = (((mag[0] != 0) || (mag[1] != 0) || (mag[2] != 0)) &&
                            ((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? 1u : 0u;
-    const uint8_t known = ((state->inclination_ref >= -16384) && (state->inclination_ref <= 16384)) ? 1u : 0u;
+    uint8_t known;
     uint8_t flags = 0u;
     uint8_t bad;
     uint8_t good;
     uint8_t incl_bad = 0u;
-    uint8_t incl_good = 1u;   /* no reference: only |B| decides */
+    uint8_t incl_good = 1u;   /* no reference: only |B| decides (set below otherwise) */
     uint8_t steady;
     uint8_t field_bad;
     uint8_t field_good;
@@ -215,6 +215,8 @@ uint8_t lc_disturbance_update(lc_disturbance_state_t *state, const int16_t mag[3
     } else {
         /* not learning */
     }
+    /* after the learning: a learning that ends has just set the reference */
+    known = ((state->inclination_ref >= -16384) && (state->inclination_ref <= 16384)) ? 1u : 0u;
     state->field_avg = lc_disturbance_smooth(state->field_avg, (int32_t)field - (int32_t)state->field_ref, state->started);
     state->started = 1u;
     field_bad = (lc_disturbance_abs(state->field_avg) > state->field_enter) ? 1u : 0u;
