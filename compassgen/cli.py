@@ -24,7 +24,8 @@ import time
 from pathlib import Path
 
 from .design.spec import SpecError, load_spec, spec_to_dict
-from .design.spec_templates import DEFAULT_TEMPLATE, TEMPLATES
+from .design.sensors import SENSORS
+from .design.spec_templates import DEFAULT_TEMPLATE, TEMPLATES, with_sensors
 from .outputs import OutputError, write_new
 from .paths import DEFAULT_LIBRARY_DIR, DEFAULT_REPORT_DIR, DEFAULT_SPEC
 from .progress import progress_message
@@ -82,9 +83,12 @@ def _measure_and_report(designs, library_dir: Path, report_dir: Path) -> int:
 
 
 def cmd_init(args) -> int:
-    template = TEMPLATES[args.template]
+    template = with_sensors(TEMPLATES[args.template], args.mag, args.accel)
     path = write_new(args.spec, template.render())
-    print(f"wrote {path} (template {args.template}); every key is explained in its comments and in docs/spec.md")
+    parts = "".join(f", {kind} {name}" for kind, name in (("magnetometer", args.mag), ("accelerometer", args.accel))
+                    if name)
+    print(f"wrote {path} (template {args.template}{parts}); every key is explained in its comments and in "
+          f"docs/spec.md, the sensors in docs/sensors.md")
     return 0
 
 
@@ -165,6 +169,11 @@ def build_parser() -> argparse.ArgumentParser:
             "spec file to write; default: %(default)s")
     p.add_argument("--template", choices=sorted(TEMPLATES), default=DEFAULT_TEMPLATE,
                    help="starting design; default: %(default)s (the reference thesis)")
+    p.add_argument("--mag", choices=sorted(n for n, s in SENSORS.items() if s.kind == "mag"),
+                   help="magnetometer part: writes heading.mag_axes for its typical mount (docs/sensors.md)")
+    p.add_argument("--accel", choices=sorted(n for n, s in SENSORS.items() if s.kind == "accel"),
+                   help="accelerometer part: writes heading.accel_axes for its typical mount and "
+                        "disturbance.gravity_counts (docs/sensors.md)")
     p = add("build", cmd_build, "design, generate, compile and measure the library, then write the report")
     p.add_argument("--out", type=Path, default=DEFAULT_LIBRARY_DIR, help="library directory; default: %(default)s")
     p.add_argument("--report", type=Path, default=DEFAULT_REPORT_DIR, help="report directory; default: %(default)s")

@@ -3,10 +3,12 @@ where each value comes from. The repository's own compass.toml is the thesis tem
 as `compassgen init` writes it (a test keeps them equal)."""
 from __future__ import annotations
 
+import copy
 import datetime
 from dataclasses import dataclass, field
 
 from . import schema
+from .sensors import sensor
 
 
 @dataclass(frozen=True)
@@ -87,3 +89,21 @@ THESIS = SpecTemplate(
 
 TEMPLATES: dict[str, SpecTemplate] = {"thesis": THESIS}
 DEFAULT_TEMPLATE = "thesis"
+
+
+def with_sensors(template: SpecTemplate, mag: str | None = None, accel: str | None = None) -> SpecTemplate:
+    """`template` with the axis lines (and the accelerometer's counts per g) of the named
+    parts for their typical mount (design/sensors.py, docs/sensors.md)."""
+    values, notes = copy.deepcopy(template.values), dict(template.notes)
+    for kind, name, key in (("mag", mag, "mag_axes"), ("accel", accel, "accel_axes")):
+        if name is None:
+            continue
+        part = sensor(name, kind)
+        values["heading"][key] = list(part.axes)
+        checks = f" Check against the datasheet: {'; '.join(part.check)}." if part.check else ""
+        notes[f"heading.{key}"] = (f"{part.part}, mounted flat, top up, its x axis forward (docs/sensors.md): "
+                                   f"{part.registers}; {part.byte_order}.{checks}")
+        if kind == "accel" and "disturbance" in values:
+            values["disturbance"]["gravity_counts"] = part.counts_per_g
+            notes["disturbance.gravity_counts"] = f"{part.part} at {part.default_range}: {part.counts_per_g} counts per g."
+    return SpecTemplate(template.title, values, notes)

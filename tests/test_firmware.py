@@ -78,7 +78,8 @@ def _output_lines(tag: str, got: dict) -> list[str]:
     lines = []
     for i in range(len(got["status"])):
         fields = [i, *got["mag_filtered"][i], *got["mag_corrected"][i], *got["accel_filtered"][i],
-                  got["magnetic"][i], got["true_heading"][i], got["pitch"][i], got["roll"][i], got["status"][i]]
+                  got["magnetic"][i], got["true_heading"][i], got["pitch"][i], got["roll"][i], got["status"][i],
+                  got["step_status"][i]]
         lines.append(" ".join([tag, *(str(int(v)) for v in fields)]))
     return lines
 
@@ -194,7 +195,7 @@ def check_meaningful(lines: list[str]) -> None:
     minmax, ellipse = by_tag["cal"]
     assert minmax[1:5] == ["minmax", "0", "0", "1"] and minmax[6] == "1", minmax      # OK, check OK, method
     assert ellipse[1:5] == ["ellipse", "0", "0", "1"] and ellipse[6] == "2", ellipse  # OK, check OK, method
-    status = np.array([int(f[-1]) for f in by_tag["log"]])
+    status = np.array([int(f[-2]) for f in by_tag["log"]])      # the heading's status (then the step's word)
     assert np.mean(status == 0) > 0.95
 
 

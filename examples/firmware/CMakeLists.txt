@@ -22,7 +22,7 @@ add_custom_command(
     DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/make_log.py"
     COMMENT "Writing log_data.h from the RepoIMU recording")
 
-add_executable(fw main.c startup.c semihost.c "${LOG_HEADER}")
+add_executable(fw main.c startup.c semihost.c lineout.c "${LOG_HEADER}")
 set_target_properties(fw PROPERTIES SUFFIX ".elf" C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(fw PRIVATE "${CMAKE_CURRENT_BINARY_DIR}")
 target_compile_options(fw PRIVATE -Wall -Wextra -Werror)

@@ -12,7 +12,7 @@
  *
  * Every result is printed over semihosting, one line each, integers only:
  *   turn|log <i> <mag_filtered x y z> <mag_corrected x y z> <accel_filtered x y z>
- *            <magnetic> <true_heading> <pitch> <roll> <status>
+ *            <magnetic> <true_heading> <pitch> <roll> <heading status> <step status word>
  *   cal minmax|ellipse <fit status> <check status> <version> <shift> <method>
  *            <offset x y z> <matrix 0..8> <reserved> <checksum>
  *   end <turn count> <log count>
@@ -21,8 +21,8 @@
 #include <stdint.h>
 #include "lc_cal.h"
 #include "lc_compass.h"
+#include "lineout.h"
 #include "log_data.h"
-#include "semihost.h"
 
 /* All state is static: no heap, no large stack frames. */
 static lc_compass_state_t compass;
@@ -33,72 +33,24 @@ static lc_cal_params_t ellipse_params;
 static lc_cal_minmax_t minmax;
 static lc_cal_ellipse_t ellipse;
 
-/* ---- a line buffer with integer formatting (no printf) ---- */
-static char line[320];
-static uint32_t line_len;
-
-static void put_char(char c)
-{
-    if (line_len < (sizeof line - 1u)) {
-        line[line_len] = c;
-        line_len++;
-    }
-}
-
-static void put_str(const char *s)
-{
-    while (*s != '\0') {
-        put_char(*s);
-        s++;
-    }
-}
-
-static void put_digits(uint32_t value)
-{
-    char digits[10];
-    uint32_t n = 0u;
-    do {
-        digits[n] = (char)('0' + (int)(value % 10u));
-        n++;
-        value /= 10u;
-    } while (value != 0u);
-    while (n > 0u) {
-        n--;
-        put_char(digits[n]);
-    }
-}
-
 /* " <value>" */
 static void put_u32(uint32_t value)
 {
-    put_char(' ');
-    put_digits(value);
+    lo_text(" ");
+    lo_uint(value);
 }
 
 static void put_i32(int32_t value)
 {
-    put_char(' ');
-    if (value < 0) {
-        put_char('-');
-        put_digits((uint32_t)0u - (uint32_t)value);
-    } else {
-        put_digits((uint32_t)value);
-    }
-}
-
-static void flush_line(void)
-{
-    put_char('\n');
-    line[line_len] = '\0';
-    sh_write0(line);
-    line_len = 0u;
+    lo_text(" ");
+    lo_int(value);
 }
 
 /* ---- the printed records ---- */
 static void print_output(const char *tag, uint32_t index, const lc_compass_output_t *o)
 {
     uint32_t k;
-    put_str(tag);
+    lo_text(tag);
     put_u32(index);
     for (k = 0u; k < 3u; k++) {
         put_i32(o->mag_filtered[k]);
@@ -114,14 +66,15 @@ static void print_output(const char *tag, uint32_t index, const lc_compass_outpu
     put_i32(o->heading.pitch);
     put_i32(o->heading.roll);
     put_u32(o->heading.status);
-    flush_line();
+    put_u32(o->status);
+    lo_end();
 }
 
 static void print_params(const char *name, lc_cal_status_t fit, const lc_cal_params_t *p)
 {
     uint32_t k;
-    put_str("cal ");
-    put_str(name);
+    lo_text("cal ");
+    lo_text(name);
     put_u32(fit);
     put_u32(lc_cal_params_check(p));
     put_u32(p->version);
@@ -135,7 +88,7 @@ static void print_params(const char *name, lc_cal_status_t fit, const lc_cal_par
     }
     put_u32(p->reserved);
     put_u32(p->checksum);
-    flush_line();
+    lo_end();
 }
 
 int main(void)
@@ -176,9 +129,9 @@ int main(void)
         print_output("log", i, &out);
     }
 
-    put_str("end");
+    lo_text("end");
     put_u32(TURN_COUNT);
     put_u32(LOG_COUNT);
-    flush_line();
+    lo_end();
     return 0;
 }
