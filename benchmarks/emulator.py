@@ -95,6 +95,7 @@ class Machine:
                 pad = seg["p_memsz"] - seg["p_filesz"]
                 if pad:
                     self.uc.mem_write(seg["p_vaddr"] + seg["p_filesz"], b"\0" * pad)
+            functions = []   # every function symbol: static helpers of one name may exist once per file
             for sec in elf.iter_sections():
                 if isinstance(sec, SymbolTableSection):
                     for sym in sec.iter_symbols():
@@ -102,10 +103,12 @@ class Machine:
                         if kind in ("STT_FUNC", "STT_OBJECT") and sym.name:
                             addr = sym["st_value"] & ~1 if kind == "STT_FUNC" else sym["st_value"]
                             self.symbols[sym.name] = (addr, sym["st_size"], kind)
+                            if kind == "STT_FUNC":
+                                functions.append((addr, sym["st_size"]))
         md = capstone.Cs(capstone.CS_ARCH_ARM, capstone.CS_MODE_THUMB | capstone.CS_MODE_MCLASS)
         md.detail = True
-        for name, (addr, size, kind) in self.symbols.items():
-            if kind != "STT_FUNC" or size == 0 or addr in self.insns:
+        for addr, size in functions:
+            if size == 0 or addr in self.insns:
                 continue
             code = bytes(self.uc.mem_read(addr, size))
             off = 0

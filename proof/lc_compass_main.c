@@ -4,18 +4,10 @@
    one lc_compass_process call, then one step from a state whose every byte is arbitrary. */
 #include "__fc_builtin.h"
 #include "any_params.h"
+#include "any_samples.h"
 #include "lc_compass.h"
 
 #define RUN 20u
-
-static void any_samples(int16_t mag[6], int16_t acc[6])
-{
-    uint32_t i;
-    for (i = 0u; i < 6u; i++) {
-        mag[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-        acc[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-}
 
 int main(void)
 {
@@ -24,18 +16,11 @@ int main(void)
     lc_compass_output_t out[2];
     int16_t mag[6];
     int16_t acc[6];
-#if !defined(LC_PROOF_UNBOUNDED)
-    uint32_t k;
-#endif
+    uint32_t k = 0u;
     uint32_t n;
     any_params(&cal);
     lc_compass_init(&st);
-#if defined(LC_PROOF_UNBOUNDED)
-    /* any number of steps: Eva widens the state (loop invariant) */
-    while (Frama_C_interval(0, 1) != 0) {
-#else
-    for (k = 0u; k < RUN; k++) {
-#endif
+    while (PROOF_MORE_STEPS(k)) {
         if (Frama_C_interval(0, 1) != 0) {
             lc_heading_set_declination((int16_t)Frama_C_short_interval(-32768, 32767));
         }

@@ -3,18 +3,10 @@
    an arbitrary new reference or learning request; one lc_disturbance_process call; then
    one update from a state whose every byte is arbitrary (corrupted RAM). */
 #include "__fc_builtin.h"
+#include "any_samples.h"
 #include "lc_disturbance.h"
 
 #define RUN 20u
-
-static void any_samples(int16_t mag[6], int16_t acc[6])
-{
-    uint32_t i;
-    for (i = 0u; i < 6u; i++) {
-        mag[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-        acc[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
-    }
-}
 
 static void any_request(lc_disturbance_state_t *st)
 {
@@ -34,17 +26,10 @@ int main(void)
     lc_disturbance_t out[2];
     int16_t mag[6];
     int16_t acc[6];
-#if !defined(LC_PROOF_UNBOUNDED)
-    uint32_t k;
-#endif
+    uint32_t k = 0u;
     uint32_t n;
     lc_disturbance_init(&st);
-#if defined(LC_PROOF_UNBOUNDED)
-    /* any number of steps: Eva widens the state (loop invariant) */
-    while (Frama_C_interval(0, 1) != 0) {
-#else
-    for (k = 0u; k < RUN; k++) {
-#endif
+    while (PROOF_MORE_STEPS(k)) {
         any_request(&st);
         any_samples(mag, acc);
         (void)lc_disturbance_update(&st, mag, acc, &out[0]);

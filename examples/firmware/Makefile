@@ -41,7 +41,7 @@ $(BUILD)/log_data.h: $(HERE)/make_log.py
 
 $(BUILD)/sim_data.h: $(HERE)/make_sim.py
 	@mkdir -p $(dir $@)
-	$(PYTHON) $(HERE)/make_sim.py --out $@
+	$(PYTHON) $(HERE)/make_sim.py $@
 
 $(BUILD)/app/main.o: $(BUILD)/log_data.h
 $(BUILD)/app/collect.o $(BUILD)/app/sim_sensor.o $(BUILD)/use/use.o: $(BUILD)/sim_data.h

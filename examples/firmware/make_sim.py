@@ -24,7 +24,7 @@ Deterministic (seeded): the header is reproducible byte for byte. tests/test_log
 imports this module for the truth (yaw, pitch, roll of every `use` sample)."""
 from __future__ import annotations
 
-import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -116,13 +116,15 @@ def header_text(sim: dict) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--out", type=Path, required=True, help="the header to write")
-    args = parser.parse_args(argv)
-    text = header_text(build())
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    if not args.out.exists() or args.out.read_text() != text:
-        args.out.write_text(text)
+    """make_sim.py OUT: write the header to OUT (left alone when already equal, for make)."""
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print("usage: make_sim.py OUT.h", file=sys.stderr)
+        return 2
+    out, text = Path(args[0]), header_text(build())
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if not out.is_file() or out.read_text() != text:
+        out.write_text(text)
     return 0
 
 
