@@ -15,8 +15,8 @@ import ctools
 REPO = Path(__file__).resolve().parents[1]
 # The suites that drive the generated C through cffi (the sanitized run skips itself).
 C_SUITES = ["test_fir.py", "test_iir.py", "test_smoothing.py", "test_atan2.py", "test_heading.py",
-            "test_calibration_c.py", "test_compass.py",
-            "test_variants.py::test_variant_matches_oracles"]
+            "test_calibration_c.py", "test_compass.py", "test_compass_status.py", "test_disturbance.py",
+            "test_wmm_table.py", "test_variants.py::test_variant_matches_oracles"]
 
 
 def asan_runtime() -> str:
