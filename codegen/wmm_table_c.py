@@ -7,7 +7,7 @@ from __future__ import annotations
 from ..design.declination import ERROR_UNIT_DEG, FIELD_UNIT_NT
 from ..design.fixedpoint import LSB_DEG
 from . import cfmt
-from .common_c import fixed_header_name
+from .common_c import fixed_header_name, rom_qualifier
 from .kernel import EmittedKernel
 from .render import render
 
@@ -73,11 +73,13 @@ def emit_wmm_table(design, prefix: str, spec_name: str) -> EmittedKernel:
         status_ok=STATUS["OK"], status_outside=STATUS["OUTSIDE"])
     header = cfmt.header("wmm_table", prefix, spec_name, _doc(design, names, prefix),
                          ["<stdint.h>"], header_body)
+    rom = rom_qualifier(prefix)  # 14 KB at the default grid: program memory on AVR
     tables = "".join([
-        cfmt.int_array("int16_t", f"{base}_declination", list(design.declination), per_line=12),
-        cfmt.int_array("int16_t", f"{base}_inclination", list(design.inclination), per_line=12),
-        cfmt.int_array("uint16_t", f"{base}_field", [f"{v}u" for v in design.field], per_line=12),
-        cfmt.int_array("uint8_t", f"{base}_error", [f"{v}u" for v in design.cell_error], per_line=16),
+        cfmt.int_array("int16_t", f"{base}_declination", list(design.declination), per_line=12, qualifier=rom),
+        cfmt.int_array("int16_t", f"{base}_inclination", list(design.inclination), per_line=12, qualifier=rom),
+        cfmt.int_array("uint16_t", f"{base}_field", [f"{v}u" for v in design.field], per_line=12, qualifier=rom),
+        cfmt.int_array("uint8_t", f"{base}_error", [f"{v}u" for v in design.cell_error], per_line=16,
+                       qualifier=rom),
     ]).rstrip("\n")
     assert len(design.declination) == n and len(design.cell_error) == n - design.cols
     source_body = render("wmm_table.c.in", prefix, tables=tables, field_unit=FIELD_UNIT_NT,

@@ -95,7 +95,7 @@ def settling_samples(design) -> int:
     if isinstance(design, FirDesign):
         return design.taps - 1
     if isinstance(design, SmoothingDesign):
-        return 0 if design.kind == "limit" else design.window - 1
+        return design.window - 1   # the limit filter's window is 1
     if isinstance(design, IirDesign):
         from scipy.signal import sosfilt
 

@@ -123,7 +123,7 @@ MDEG_PER_INPUT = 10_000         # input units per millidegree
 CHECK_POINTS = 12               # check points per cell side, its edges included, for the measured errors
 # The stated error of a cell is its measured worst times CELL_MARGIN, rounded up to
 # ERROR_UNIT_DEG: between the check points the error can rise (measured: by at most 15 %
-# against a check four times denser, tests/test_wmm_table.py checks new points against it).
+# against a check four times denser, tests/design/test_wmm_table.py checks new points against it).
 CELL_MARGIN = 1.25
 DRIFT_STEP_YEARS = 1.0 / 12.0   # validity scan step
 

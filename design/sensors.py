@@ -1,7 +1,7 @@
 """Sensor front pages: how common magnetometers and accelerometers deliver their samples,
 so that firmware hands libcompass the int16 triples it expects, and the spec's axis lines
 for a typical mount. docs/sensors.md is the page (its tables are checked against this
-module by tests/test_sensors.py); `compassgen init --mag NAME --accel NAME` writes the
+module by tests/design/test_sensors.py); `compassgen init --mag NAME --accel NAME` writes the
 lines (design/spec_templates.py).
 
 Typical mount: the chip flat on the board, top side up, its x axis pointing forward

@@ -6,7 +6,7 @@ hundred thousand points; pygeomag takes about 0.1 ms a point, this module about 
 It is the same algorithm (legacy geomag.c: WGS-84 geodetic to geocentric, unnormalised
 associated Legendre functions by recursion, time-adjusted Gauss coefficients, rotation
 back to geodetic axes), written once per degree instead of once per point, reading the
-coefficient files pygeomag ships. tests/test_wmm_table.py checks it against pygeomag at
+coefficient files pygeomag ships. tests/design/test_wmm_table.py checks it against pygeomag at
 random points (declination and inclination within 1e-9 deg, intensity within 1e-6 nT)
 and against NOAA's published test values.
 

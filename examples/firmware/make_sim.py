@@ -20,7 +20,7 @@ Two recordings:
            brought close (|B| up by 20 %, MAGNET samples) while the device keeps turning:
            run through lc_compass_step with the compiled-in calibration.
 
-Deterministic (seeded): the header is reproducible byte for byte. tests/test_log_collection.py
+Deterministic (seeded): the header is reproducible byte for byte. tests/firmware/test_log_collection.py
 imports this module for the truth (yaw, pitch, roll of every `use` sample)."""
 from __future__ import annotations
 

@@ -63,8 +63,8 @@ static int32_t lc_wmm_table_blend(int32_t d01, int32_t d10, int32_t d11, int32_t
 }
 
 /* One channel at the four corners i00 (base), i01, i10, i11. */
-static int32_t lc_wmm_table_angle(const int16_t *t, uint32_t i00, uint32_t i01, uint32_t i10, uint32_t i11,
-                                     int32_t wx, int32_t wy)
+static int32_t lc_wmm_table_angle(const LC_ROM int16_t *t, uint32_t i00, uint32_t i01, uint32_t i10,
+                                     uint32_t i11, int32_t wx, int32_t wy)
 {
     const int32_t base = (int32_t)t[i00];
     const int32_t d01 = lc_wmm_table_wrap((int32_t)t[i01] - base);
@@ -85,7 +85,7 @@ static int32_t lc_wmm_table_plain(int32_t v00, int32_t v01, int32_t v10, int32_t
 static uint8_t lc_wmm_table_at(int32_t latitude_e7, int32_t longitude_e7, lc_wmm_table_t *out)
 {
     /* node values, row-major from the southern edge, columns eastward from 180 deg W */
-    static const int16_t lc_wmm_table_declination[2016] = {
+    static const LC_ROM int16_t lc_wmm_table_declination[2016] = {
           8876,   8747,   8601,   8447,   8290,   8136,   7988,   7845,   7707,   7570,   7428,   7272,
           7092,   6880,   6626,   6325,   5971,   5564,   5105,   4599,   4055,   3483,   2898,   2313,
           1742,   1199,    692,    224,   -205,   -602,   -980,  -1354,  -1741,  -2157,  -2616,  -3127,
@@ -255,7 +255,7 @@ static uint8_t lc_wmm_table_at(int32_t latitude_e7, int32_t longitude_e7, lc_wmm
           6435,   6655,   6751,   6684,   6401,   5843,   4951,   3701,   2163,    528,   -965,  -2148,
          -2976,  -3483,  -3731,  -3781,  -3682,  -3472,  -3178,  -2822,  -2419,  -1982,  -1520,  -1042
     };
-    static const int16_t lc_wmm_table_inclination[2016] = {
+    static const LC_ROM int16_t lc_wmm_table_inclination[2016] = {
         -14080, -13892, -13708, -13530, -13354, -13180, -13006, -12829, -12648, -12458, -12259, -12049,
         -11827, -11594, -11354, -11111, -10870, -10640, -10428, -10244, -10094,  -9985,  -9922,  -9903,
          -9927,  -9986, -10071, -10172, -10277, -10377, -10463, -10530, -10575, -10598, -10603, -10595,
@@ -425,7 +425,7 @@ static uint8_t lc_wmm_table_at(int32_t latitude_e7, int32_t longitude_e7, lc_wmm
          15202,  15289,  15378,  15469,  15558,  15640,  15712,  15765,  15793,  15792,  15763,  15711,
          15644,  15568,  15489,  15410,  15335,  15265,  15202,  15147,  15102,  15067,  15042,  15027
     };
-    static const uint16_t lc_wmm_table_field[2016] = {
+    static const LC_ROM uint16_t lc_wmm_table_field[2016] = {
         30822u, 30338u, 29839u, 29329u, 28811u, 28285u, 27750u, 27205u, 26645u, 26067u, 25466u, 24838u,
         24182u, 23500u, 22794u, 22071u, 21341u, 20616u, 19909u, 19230u, 18594u, 18007u, 17478u, 17009u,
         16600u, 16246u, 15941u, 15679u, 15452u, 15255u, 15086u, 14945u, 14835u, 14763u, 14740u, 14775u,
@@ -595,7 +595,7 @@ static uint8_t lc_wmm_table_at(int32_t latitude_e7, int32_t longitude_e7, lc_wmm
         28878u, 29085u, 29282u, 29467u, 29634u, 29780u, 29902u, 29997u, 30066u, 30107u, 30120u, 30109u,
         30073u, 30018u, 29945u, 29858u, 29760u, 29655u, 29547u, 29438u, 29331u, 29228u, 29132u, 29045u
     };
-    static const uint8_t lc_wmm_table_error[1944] = {
+    static const LC_ROM uint8_t lc_wmm_table_error[1944] = {
          13u,  12u,  11u,   9u,   8u,   8u,   7u,   6u,   5u,   4u,   3u,   3u,   2u,   2u,   2u,   2u,
           2u,   2u,   2u,   1u,   1u,   1u,   1u,   1u,   2u,   2u,   2u,   2u,   3u,   3u,   3u,   3u,
           3u,   3u,   3u,   3u,   2u,   2u,   1u,   1u,   1u,   1u,   1u,   2u,   2u,   2u,   3u,   3u,
