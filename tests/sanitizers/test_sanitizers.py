@@ -21,6 +21,10 @@ C_SUITES = ["bindings/test_filter_contract.py", "design/test_fir.py", "design/te
             "codegen/test_variants.py::test_variant_matches_oracles"]
 
 
+# what the sanitized run leaves out (see below)
+SANITIZED_K = "not plot and not test_no_false_alarm_on_the_clean_parts_of_the_recordings"
+
+
 def asan_runtime() -> str:
     gcc = ctools.require_tool("gcc")
     path = subprocess.run([gcc, "-print-file-name=libasan.so"], capture_output=True, text=True).stdout.strip()
@@ -37,8 +41,9 @@ def test_c_suites_pass_under_asan_and_ubsan():
                ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",   # CPython's own allocations are not ours
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     # Plotting tests are left out: matplotlib's own C extensions abort under a
-    # preloaded ASan runtime, and they exercise no generated C.
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", "not plot",
+    # preloaded ASan runtime, and they exercise no generated C. So does casadi (the
+    # recordings' sphere fit); the compass step it feeds runs sanitized in the others.
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", SANITIZED_K,
                            *[f"tests/{s}" for s in C_SUITES]],
                           cwd=REPO, env=env, capture_output=True, text=True, timeout=1200)
     tail = (proc.stdout + proc.stderr)[-4000:]
