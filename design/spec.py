@@ -10,6 +10,9 @@ error names the dotted field it is about, says what is wrong and what is allowed
 Schema (defaults in brackets; "req" = required):
 
     [library]   prefix (req)
+    [target]    optional: core ["generic"], int_bits ["auto"], hardware_divide ["auto"],
+                long_multiply ["auto"], flash_bytes, ram_bytes (budgets, absent = not
+                checked), on_device_fit [true]
     [sampling]  rate_hz (req), data_format ["q15"]
     [fir]       taps (req), passband_edge_hz (req), stopband_edge_hz (req),
                 max_passband_ripple_db [1.0], window ["kaiser"], beta ["auto"],
@@ -29,7 +32,11 @@ Schema (defaults in brackets; "req" = required):
     [declination] (needs [heading]; absent = 0 deg) either degrees (east positive),
                 or latitude_deg (req), longitude_deg (req), date (req, TOML date or
                 "YYYY-MM-DD"), altitude_km [0.0], model ["auto"] for the WMM
-    [compass]   mag_filters [[]], accel_filters [[]], max_tilt_deg [60.0]
+    [setreset]  pulse_interval [20], estimate_shift [2], max_drift_counts_per_s [0.0]
+    [accelerometer] counts_per_g [8192.0], corrected_counts_per_g [8192],
+                max_gain_error [0.2], max_cross_axis [0.05], max_alignment_deg [10.0]
+                (implied with defaults by [compass])
+    [compass]   mag_filters [[]], accel_filters [[]], max_tilt_deg [60.0] (needs [heading])
     [disturbance] (needs [heading]) tolerances, hysteresis, durations, references
     [wmm_table] date (req), spacing_deg [5.0], min/max_latitude_deg [-60, 75], ...
 
@@ -51,6 +58,7 @@ from typing import Any
 
 from . import schema, spec_templates
 from .names import is_name
+from .target import CORES, DEFAULT_CORE
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -61,6 +69,7 @@ __all__ = [
     "FirSpec",
     "IirSpec",
     "LibrarySpec",
+    "TargetSpec",
     "Spec",
     "SmoothingSpec",
     "CompassSpec",
@@ -69,6 +78,8 @@ __all__ = [
     "DeclinationSpec",
     "DisturbanceSpec",
     "WmmTableSpec",
+    "SetResetSpec",
+    "AccelerometerSpec",
     "SpecError",
     "load_spec",
     "parse_spec",
@@ -138,6 +149,17 @@ class LibrarySpec:
 
 
 @dataclass(frozen=True)
+class TargetSpec:
+    core: str                       # a key of design.target.CORES
+    int_bits: int | None            # None = "auto": the core's
+    hardware_divide: bool | None    # None = "auto"
+    long_multiply: bool | None      # None = "auto"
+    flash_bytes: int | None         # budget; None = not checked
+    ram_bytes: int | None
+    on_device_fit: bool
+
+
+@dataclass(frozen=True)
 class FirSpec:
     taps: int
     passband_edge_hz: float
@@ -193,6 +215,22 @@ class DeclinationSpec:
 
 
 @dataclass(frozen=True)
+class SetResetSpec:
+    pulse_interval: int            # samples between two set/reset pulse pairs
+    estimate_shift: int            # k: the running offset estimate moves 2^-k of each difference
+    max_drift_counts_per_s: float  # the drift the tracking bound is stated for
+
+
+@dataclass(frozen=True)
+class AccelerometerSpec:
+    counts_per_g: float            # nominal raw sensitivity
+    corrected_counts_per_g: int    # |corrected| at 1 g
+    max_gain_error: float          # relative, of each calibrated gain from the nominal one
+    max_cross_axis: float          # |off-diagonal| / diagonal of the calibration matrix
+    max_alignment_deg: float       # largest mounting rotation accepted
+
+
+@dataclass(frozen=True)
 class CompassSpec:
     mag_filters: tuple[str, ...]    # filter names, applied in order to each axis
     accel_filters: tuple[str, ...]
@@ -240,6 +278,9 @@ class Spec:
     compass: CompassSpec | None = None
     disturbance: DisturbanceSpec | None = None
     wmm_table: WmmTableSpec | None = None
+    target: TargetSpec | None = None   # None: no [target] table (design.target's generic core)
+    setreset: SetResetSpec | None = None
+    accelerometer: AccelerometerSpec | None = None
 
 
 # ---------------------------------------------------------------------------
@@ -300,6 +341,7 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
                 )
 
     library = _parse_library(v, data["library"])
+    target = _parse_target(v, data["target"]) if "target" in data else None
     rate_hz, data_format = _parse_sampling(v, data["sampling"])
     fir = _parse_fir(v, data["fir"], rate_hz) if "fir" in data else None
     iir = _parse_iir(v, data["iir"], rate_hz) if "iir" in data else None
@@ -312,9 +354,15 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     compass = _parse_compass(v, data["compass"], data) if "compass" in data else None
     disturbance = _parse_disturbance(v, data["disturbance"], rate_hz) if "disturbance" in data else None
     wmm_table = _parse_wmm_table(v, data["wmm_table"]) if "wmm_table" in data else None
+    setreset = _parse_table(v, data["setreset"], "setreset", SetResetSpec) if "setreset" in data else None
+    # [compass] checks the accelerometer calibration and the alignment: an absent table gets its defaults.
+    has_accel = "accelerometer" in data or compass is not None
+    accelerometer = _parse_table(v, data.get("accelerometer", {}), "accelerometer", AccelerometerSpec) \
+        if has_accel else None
     return Spec(library=library, sample_rate_hz=rate_hz, data_format=data_format, fir=fir, iir=iir,
                 smoothing=smoothing, atan2=atan2, heading=heading, declination=declination,
-                compass=compass, disturbance=disturbance, wmm_table=wmm_table)
+                compass=compass, disturbance=disturbance, wmm_table=wmm_table, target=target, setreset=setreset,
+                accelerometer=accelerometer)
 
 
 def spec_to_dict(spec: Spec) -> dict:
@@ -326,6 +374,8 @@ def spec_to_dict(spec: Spec) -> dict:
         "library": {"prefix": spec.library.prefix},
         "sampling": {"rate_hz": spec.sample_rate_hz, "data_format": spec.data_format},
     }
+    if spec.target is not None:
+        out["target"] = _target_dict(spec.target)
     if spec.fir is not None:
         f = spec.fir
         out["fir"] = {
@@ -385,6 +435,22 @@ def spec_to_dict(spec: Spec) -> dict:
     if spec.wmm_table is not None:
         out["wmm_table"] = {key: getattr(spec.wmm_table, key) for key in _TABLE_KEYS["wmm_table"]}
         out["wmm_table"]["date"] = spec.wmm_table.date.isoformat()
+    for name in ("setreset", "accelerometer"):
+        table = getattr(spec, name)
+        if table is not None:
+            out[name] = {key: getattr(table, key) for key in _TABLE_KEYS[name]}
+    return out
+
+
+def _target_dict(t: TargetSpec) -> dict:
+    out = {"core": t.core}
+    for key in ("int_bits", "hardware_divide", "long_multiply"):
+        value = getattr(t, key)
+        out[key] = AUTO if value is None else value
+    for key in ("flash_bytes", "ram_bytes"):   # absent budgets stay absent (TOML has no null)
+        if getattr(t, key) is not None:
+            out[key] = getattr(t, key)
+    out["on_device_fit"] = t.on_device_fit
     return out
 
 
@@ -404,6 +470,22 @@ def _parse_library(v: _Validator, t: dict) -> LibrarySpec:
     if prefix in _C_KEYWORDS:
         raise v.error("library.prefix", f"{prefix!r} is a C keyword; choose another prefix")
     return LibrarySpec(prefix=prefix)
+
+
+def _parse_target(v: _Validator, t: dict) -> TargetSpec:
+    core = v.read(t, "target", "core")
+    int_bits = v.read(t, "target", "int_bits")
+    if int_bits is not None:
+        if int_bits not in schema.INT_BITS:
+            raise v.error("target.int_bits", f"{int_bits} is not supported: int has 16 or 32 bits (or \"auto\")")
+        own = CORES[core].int_bits
+        if core != DEFAULT_CORE and int_bits != own:
+            raise v.error("target.int_bits", f"{int_bits} does not match target.core = {core!r}, whose int has "
+                                             f"{own} bits (\"auto\" takes it)")
+    return TargetSpec(core=core, int_bits=int_bits, hardware_divide=v.read(t, "target", "hardware_divide"),
+                      long_multiply=v.read(t, "target", "long_multiply"),
+                      flash_bytes=v.read(t, "target", "flash_bytes"), ram_bytes=v.read(t, "target", "ram_bytes"),
+                      on_device_fit=v.read(t, "target", "on_device_fit"))
 
 
 def _parse_sampling(v: _Validator, t: dict) -> tuple[float, str]:
@@ -506,6 +588,11 @@ def _parse_wmm_table(v: _Validator, t: dict) -> WmmTableSpec:
         raise v.error("wmm_table.max_latitude_deg", "the table needs at least one row of cells: "
                                                     "max_latitude_deg - min_latitude_deg >= spacing_deg")
     return WmmTableSpec(**values)
+
+
+def _parse_table(v: _Validator, t: dict, table: str, spec_type):
+    """A table of plain keys (schema types, ranges and defaults) as its spec dataclass."""
+    return spec_type(**{key: v.read(t, table, key) for key in _TABLE_KEYS[table]})
 
 
 def _parse_smoothing(v: _Validator, t: dict) -> tuple[SmoothingSpec, ...]:
@@ -666,6 +753,10 @@ class _Validator:
                 unit = f" {key.unit}" if key.unit else ""
                 raise self.error(field, f"{number}{unit} is {what}: must be {auto}{key.range_text()}")
             return number
+        if key.kind == "boolean":
+            if not isinstance(value, bool):
+                raise self.error(field, f"must be {auto}true or false, got {_describe(value)}")
+            return value
         if not isinstance(value, str):
             raise self.error(field, f"must be a string, got {_describe(value)}")
         if key.kind == "choice" and value not in key.choices:

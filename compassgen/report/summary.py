@@ -45,3 +45,13 @@ def disturbance_summary(name: str, d) -> str:
     return (f"{name}: |B| within {s.field_tolerance:g}, inclination within {s.inclination_tolerance_deg:g} deg "
             f"(smoothed over {1 << d.shift} samples), disturbed after {d.enter_samples} samples, released after "
             f"{d.release_samples}")
+def setreset_summary(name: str, d) -> str:
+    bound = f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)"
+    return f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; {bound}"
+
+
+def frame_summary(name: str, d) -> str:
+    a = d.accel
+    limits = [f"accelerometer gains within {100 * a.max_gain_error:.3g} % of {d.nominal_gain:.6g}",
+              f"cross-axis <= {100 * a.max_cross_axis:.3g} %", f"mounting rotation <= {a.max_alignment_deg:g} deg"]
+    return f"{name}: " + ", ".join(limits)

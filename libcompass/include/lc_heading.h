@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
+ * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -15,9 +15,11 @@
  * rest it points up, so a level device reads about (0, 0, -1 g) in body axes. Down =
  * -accelerometer.
  *
- * Inputs: mag[3] and acc[3], int16_t raw sensor counts, any scale (only directions
- * matter; each vector is scaled by a power of two internally), -32768 included.
- * Calibrate (offset, scale) before calling.
+ * Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and
+ * mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3]
+ * and acc[3] are in sensor axes, calibrated (in lc_compass_step also turned by the
+ * mounting rotation), int16_t counts, any scale (only directions matter; each vector is
+ * scaled by a power of two internally), -32768 included.
  *
  * Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x
  * mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross
@@ -55,8 +57,9 @@
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
  * State: one static variable, the declination (lc_heading_declination() reads it; a
- * 16-bit store, so set it from one context only); otherwise reentrant. No division
- * except inside lc_atan2_32.
+ * 16-bit store, so set it from one context only); otherwise reentrant. Divisions only
+ * inside lc_atan2_32 and, for a target with a hardware divide, lc_sqrt_round32
+ * (lc_fixed.h says which square root this library has).
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
+ * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
  * change the spec and regenerate.
  *
  * lc_wmm_table: the World Magnetic Model's declination, inclination and total intensity
@@ -11,10 +11,10 @@
  * check's reference.
  *
  * Model: WMM-2025 (coefficients released 11/13/2024, life span 2025 .. 2030), evaluated
- * with pygeomag 1.1.0's coefficient file at 0 km on 2026-01-01 (epoch of the table,
- * decimal year 2026.0000).
+ * with pygeomag 1.1.0's coefficient file at 0 km on 2027-01-01 (epoch of the table,
+ * decimal year 2027.0000).
  *
- * Validity: 2025-04-02 .. 2026-10-01: on these dates (checked every month of the life
+ * Validity: 2026-04-02 .. 2027-10-01: on these dates (checked every month of the life
  * span) the WMM declination at every node and cell centre outside the caution zone (H <
  * 6000 nT) stays within 0.5 deg of its value at the table date, so the errors below
  * grow by at most that much. Regenerate the library (a later [wmm_table] date) before
@@ -27,24 +27,24 @@
  *
  * Measured error against the full WMM on the table date (this lookup, bit-exact model,
  * at 279936 points: 144 in every cell, evenly spaced with its edges and corners):
- * declination <= 5.177 deg over all cells (worst at -57.73 deg, 125.00 deg), 2.743 deg
- * outside the WMM caution zone; inclination <= 0.355 deg; total intensity <= 145 nT.
+ * declination <= 5.257 deg over all cells (worst at -57.73 deg, 125.00 deg), 2.804 deg
+ * outside the WMM caution zone; inclination <= 0.356 deg; total intensity <= 146 nT.
  * Declination by latitude band:
  *
- *   latitude -60 .. -45 deg: 5.177 deg
+ *   latitude -60 .. -45 deg: 5.257 deg
  *   latitude -45 .. -30 deg: 0.446 deg
- *   latitude -30 .. -15 deg: 0.337 deg
- *   latitude -15 .. 0 deg: 0.299 deg
+ *   latitude -30 .. -15 deg: 0.335 deg
+ *   latitude -15 .. 0 deg: 0.298 deg
  *   latitude 0 .. 15 deg: 0.123 deg
- *   latitude 15 .. 30 deg: 0.099 deg
- *   latitude 30 .. 45 deg: 0.106 deg
- *   latitude 45 .. 60 deg: 0.148 deg
- *   latitude 60 .. 75 deg: 1.021 deg
+ *   latitude 15 .. 30 deg: 0.097 deg
+ *   latitude 30 .. 45 deg: 0.105 deg
+ *   latitude 45 .. 60 deg: 0.149 deg
+ *   latitude 60 .. 75 deg: 1.034 deg
  *
  * So every cell between -40 and 65 deg latitude has a stated error <= 0.5 deg.
  * out->error_cdeg is the looked-up cell's stated error: its measured worst times 1.25
  * (between the check points the error may rise a little), rounded up to 0.05 deg, at
- * most 6.50 deg: use it to decide whether the table is good enough where the device is.
+ * most 6.60 deg: use it to decide whether the table is good enough where the device is.
  *
  * Inputs: latitude_e7, longitude_e7 in degrees * 1e7 (e.g. a u-blox NAV-PVT lat/lon);
  * positions are truncated to 0.001 deg. Both ends of the longitude range are the same
@@ -68,10 +68,10 @@
 #define LC_WMM_TABLE_SPACING_MDEG 5000u
 #define LC_WMM_TABLE_SOUTH_MDEG (-60000)
 #define LC_WMM_TABLE_NORTH_MDEG 75000
-/* The validity interval (2025-04-02 .. 2026-10-01) in decimal years x 1000; the table date is
-   2026000 (2026-01-01). */
-#define LC_WMM_TABLE_VALID_FROM_MILLIYEARS 2025250u
-#define LC_WMM_TABLE_VALID_UNTIL_MILLIYEARS 2026750u
+/* The validity interval (2026-04-02 .. 2027-10-01) in decimal years x 1000; the table date is
+   2027000 (2027-01-01). */
+#define LC_WMM_TABLE_VALID_FROM_MILLIYEARS 2026250u
+#define LC_WMM_TABLE_VALID_UNTIL_MILLIYEARS 2027750u
 
 /* Status codes of lc_wmm_table_lookup. */
 #define LC_WMM_TABLE_OK 0u

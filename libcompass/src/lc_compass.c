@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5637898ea45cd5f0285c17c03ddc9f5d398cd4a9dfb10caa2c707af6b7c1faef). Do not edit:
+ * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: see lc_compass.h.
@@ -23,6 +23,40 @@ void lc_compass_init(lc_compass_state_t *state)
     state->hold_count = 0u;
     state->held_magnetic = 0u;
     state->held_valid = 0u;
+    lc_cal_params_identity(&state->accel_cal);
+    lc_cal_params_identity(&state->mag_alignment);
+    lc_cal_params_identity(&state->accel_alignment);
+    state->accel_cal_active = 0u;
+    state->alignment_active = 0u;
+}
+
+uint8_t lc_compass_set_accel_cal(lc_compass_state_t *state, const lc_cal_params_t *accel_cal)
+{
+    const lc_cal_status_t status = lc_frame_check(accel_cal, LC_FRAME_ACCEL);
+    if (status == LC_CAL_OK) {
+        state->accel_cal = *accel_cal;
+        if (lc_frame_is_identity(accel_cal) != 0u) {
+            state->accel_cal_active = 0u;
+        } else {
+            state->accel_cal_active = 1u;
+        }
+    }
+    return status;
+}
+
+uint8_t lc_compass_set_alignment(lc_compass_state_t *state, const lc_cal_params_t *alignment)
+{
+    const lc_cal_status_t status = lc_frame_check(alignment, LC_FRAME_ALIGNMENT);
+    if (status == LC_CAL_OK) {
+        lc_frame_alignment_sensor(alignment, LC_FRAME_MAG, &state->mag_alignment);
+        lc_frame_alignment_sensor(alignment, LC_FRAME_ACCEL, &state->accel_alignment);
+        if (lc_frame_is_identity(alignment) != 0u) {
+            state->alignment_active = 0u;
+        } else {
+            state->alignment_active = 1u;
+        }
+    }
+    return status;
 }
 
 /* Tilt beyond 30 deg: cos(tilt) = d_z / |d| (d = down, body axes) below
@@ -60,12 +94,14 @@ static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t 
         int16_t v = accel[axis];
         v = lc_median_average_step(&state->accel_median_average[axis], v);
         out->accel_filtered[axis] = v;
+        out->accel_corrected[axis] = v;
     }
     if (state->samples < LC_COMPASS_SETTLE_SAMPLES) {
         state->samples = state->samples + 1u;
         status |= LC_COMPASS_NOT_SETTLED;
     }
-    /* the calibration struct: checked once, and again when its checksum field changes */
+    /* the magnetometer calibration struct: checked once, and again when its checksum
+       field changes */
     if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {
         state->cal_checksum = cal->checksum;
         state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : 2u;
@@ -78,14 +114,24 @@ static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t 
         }
         status |= LC_COMPASS_CAL_INVALID;
     }
-    if (lc_heading(out->mag_corrected, out->accel_filtered, &out->heading) != LC_HEADING_OK) {
+    /* the accelerometer calibration (sensor axes), then the mounting rotation in each
+       sensor's axes; the heading applies the axis maps. Identity stages are skipped: the
+       correction would return its input unchanged. */
+    if (state->accel_cal_active != 0u) {
+        lc_cal_correct(&state->accel_cal, out->accel_filtered, out->accel_corrected);
+    }
+    if (state->alignment_active != 0u) {
+        lc_cal_correct(&state->mag_alignment, out->mag_corrected, out->mag_corrected);
+        lc_cal_correct(&state->accel_alignment, out->accel_corrected, out->accel_corrected);
+    }
+    if (lc_heading(out->mag_corrected, out->accel_corrected, &out->heading) != LC_HEADING_OK) {
         status |= LC_COMPASS_NO_HEADING;
     }
-    if (compass_tilted(out->accel_filtered) != 0u) {
+    if (compass_tilted(out->accel_corrected) != 0u) {
         status |= LC_COMPASS_TILT;
     }
     {
-        const uint8_t flags = lc_disturbance_update(&state->disturbance, out->mag_corrected, out->accel_filtered,
+        const uint8_t flags = lc_disturbance_update(&state->disturbance, out->mag_corrected, out->accel_corrected,
                                                       &out->disturbance);
         if ((flags & LC_DISTURBANCE_DISTURBED) != 0u) {
             status |= LC_COMPASS_DISTURBED;

@@ -63,7 +63,7 @@ def test_c_equals_the_whole_step_model(library, designs, rows, sealed, checksum)
     c = library.compass
     c.reset()
     got = c.process(mag, acc, params, None if sealed else checksum)
-    want = compass_oracle(designs, mag, acc, params, None if sealed else checksum)
+    want = compass_oracle(designs, mag, acc, params, checksum=None if sealed else checksum)
     for k in FIELDS:
         assert np.array_equal(got[k].astype(np.int64), np.asarray(want[k], dtype=np.int64)), k
     assert np.array_equal(got["step_status"].astype(np.int64), want["step_status"])

@@ -94,6 +94,9 @@ def test_default_spec_has_thesis_values():
         declination=spec.declination,
         disturbance=spec.disturbance,
         wmm_table=spec.wmm_table,
+        target=spec.target,
+        setreset=spec.setreset,
+        accelerometer=spec.accelerometer,
     )
 
 
