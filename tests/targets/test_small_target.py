@@ -6,6 +6,8 @@ and of cppcheck's MISRA addon with 16- and 32-bit int — and AVR's constant tab
 program memory with the build flags the generator gives an AVR target."""
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import re
 import subprocess
@@ -140,17 +142,25 @@ def test_avr_tables_in_program_memory_with_the_generated_flags(tmp_path):
     require(avr)
     tables = [m for src in sorted((LIBCOMPASS / "src").glob("*.c")) for m in TABLE.findall(src.read_text())]
     assert len(tables) >= 2, tables
-    images = {t.name: matrix.build(t, LIBCOMPASS, tmp_path / t.name) for t in (avr, flash)}
+    # one probe program in both dialects: the flash image leaves out what the strict row
+    # omits (the WMM table, which does not fit its SRAM), so .data differs by the tables only
+    same_flash = dataclasses.replace(flash, omits=avr.omits)
+    images = {t.name: matrix.build(t, LIBCOMPASS, tmp_path / t.name) for t in (avr, same_flash)}
     placed = {}
     for name, elf in images.items():
         symbols = _symbols(avr, elf)
         placed[name] = {table: [a for s, a in symbols.items() if s == table or s.startswith(table + ".")]
                         for table in tables}
+    # the tables of the kernels left out are linked in neither image
+    omitted = [m for name in avr.omitted for src in sorted((LIBCOMPASS / "src").glob(f"lc_{name}.c"))
+               for m in TABLE.findall(src.read_text())]
     for table in tables:
-        assert placed["avr"][table] and all(a >= AVR_SRAM for a in placed["avr"][table]), (table, placed)
-        assert placed["avr-flash"][table] and all(a < AVR_SRAM for a in placed["avr-flash"][table]), (table, placed)
+        if table not in omitted:
+            assert placed["avr"][table] and all(a >= AVR_SRAM for a in placed["avr"][table]), (table, placed)
+            assert placed["avr-flash"][table] and all(a < AVR_SRAM for a in placed["avr-flash"][table]), \
+                (table, placed)
     sizes = subprocess.run([avr.tool("nm"), "-S", str(images["avr"])], capture_output=True, text=True,
                            check=True).stdout.split("\n")
     table_bytes = sum(int(parts[1], 16) for parts in (line.split() for line in sizes) if len(parts) == 4
-                      and any(parts[3] == t or parts[3].startswith(t + ".") for t in tables))
+                      and any(parts[3] == t or parts[3].startswith(t + ".") for t in tables if t not in omitted))
     assert _section(avr, images["avr"], ".data") - _section(flash, images["avr-flash"], ".data") >= table_bytes
