@@ -21,20 +21,24 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from .bindings.api import Atan2, Compass, Filter, Heading, SetReset
+from .bindings.api import Atan2, Compass, Disturbance, Filter, Heading, SetReset, WmmTable
 from .codegen.atan2_c import emit_atan2
 from .codegen.calibration_c import emit_calibration
 from .codegen.compass_c import emit_compass
+from .codegen.disturbance_c import emit_disturbance
 from .codegen.fir_c import emit_fir
 from .codegen.frame_c import emit_frame
 from .codegen.heading_c import emit_heading
 from .codegen.iir_c import emit_iir
 from .codegen.setreset_c import emit_setreset
 from .codegen.smoothing_c import emit_smoothing
+from .codegen.wmm_table_c import emit_wmm_table
 from .design.atan2 import atan2_oracle, design_atan2
-from .design.calibration.kernel import correct_model, design_calibration_kernel, identity_params
-from .design.compass import design_compass
-from .design.declination import design_declination
+from .design.calibration.kernel import check_model, correct_model, design_calibration_kernel, identity_params
+from .design.compass import design_compass, status_oracle
+from .design.declination import design_declination, design_wmm_table, wmm_table_oracle
+from .design.disturbance import FLAGS as DISTURBANCE_FLAGS
+from .design.disturbance import design_disturbance, disturbance_oracle
 from .design.fir import design_fir, fir_float_reference, fir_oracle
 from .design.frame import aligned_model, design_frame, frame_check_model
 from .design.heading import design_heading, heading_float64, heading_oracle
@@ -43,10 +47,12 @@ from .design.setreset import design_setreset, setreset_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
 from .design.spec import Spec
 from .report.calibration_section import calibration_section
+from .report.disturbance_section import disturbance_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
-from .report.summary import (atan2_summary, calibration_summary, compass_summary, filter_summary, frame_summary,
-                             heading_summary, setreset_summary, smoothing_summary)
+from .report.wmm_table_section import wmm_table_section
+from .report.summary import (atan2_summary, calibration_summary, compass_summary, disturbance_summary, filter_summary,
+                             frame_summary, heading_summary, setreset_summary, smoothing_summary, wmm_table_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
 
 
@@ -144,6 +150,10 @@ def _design_heading(spec: Spec, designed: Mapping[str, Any]):
     return design_heading(spec.heading, designed["atan2"], design_declination(spec.declination))
 
 
+def _design_wmm_table(spec: Spec, designed: Mapping[str, Any]):
+    return design_wmm_table(spec.wmm_table) if spec.wmm_table is not None else None
+
+
 def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
     # Magnetometer correction and on-device fits: always generated (thesis firmware); the
     # compass step's frame checks (frame family) name every method code.
@@ -167,14 +177,24 @@ def _calibration_options(target) -> dict:
     return {"on_device_fit": target.on_device_fit}
 
 
+def _design_disturbance(spec: Spec, designed: Mapping[str, Any]):
+    if spec.disturbance is None:
+        return None
+    return design_disturbance(spec.disturbance, designed["heading"], spec.sample_rate_hz)
+
+
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
-    return design_compass(spec) if spec.compass is not None else None
+    return design_compass(spec, designed) if spec.compass is not None else None
 
 
-def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None) -> dict:
-    """The compass step as the composition of its kernels' oracles: each axis through the
-    chain's filters in order, each sensor's calibration (accel_cal None: the identity),
-    the alignment (None: the identity) in each sensor's axes, then the heading."""
+def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None, checksum: int | None = None,
+                   declination_lsb: int | None = None) -> dict:
+    """The compass step from init as the composition of its kernels' oracles: each axis
+    through the chain's filters in order, the magnetometer calibration (refused when
+    check_model fails for `checksum`, default the params' own), the accelerometer
+    calibration (accel_cal None: the identity), the alignment (None: the identity) in each
+    sensor's axes, the heading (with the declination last set, None: the spec's), the
+    disturbance detector and the status word with the hold (design.compass.status_oracle)."""
     def chain(names, samples):
         out = np.asarray(samples, dtype=np.int64).copy()
         for name in names:
@@ -185,13 +205,24 @@ def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None) ->
     frame = designs["frame"]
     mag_f = chain(designs["compass"].mag_filters, mag)
     acc_f = chain(designs["compass"].accel_filters, acc)
-    mag_c = correct_model(params, mag_f).astype(np.int64)
+    cal_valid = check_model(params, params.checksum if checksum is None else checksum) == "OK"
+    mag_c = correct_model(params, mag_f).astype(np.int64) if cal_valid else mag_f
     acc_c = correct_model(accel_cal or identity_params(), acc_f).astype(np.int64)
     if alignment is not None:
         mag_c = aligned_model(frame, alignment, "MAG", mag_c).astype(np.int64)
         acc_c = aligned_model(frame, alignment, "ACCEL", acc_c).astype(np.int64)
-    return {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": mag_c, "accel_corrected": acc_c,
-            **heading_oracle(designs["heading"], mag_c, acc_c)}
+    heading = heading_oracle(designs["heading"], mag_c, acc_c, declination_lsb)
+    out = {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": mag_c, "accel_corrected": acc_c, **heading}
+    flags = None
+    if designs.get("disturbance") is not None:
+        disturbance = disturbance_oracle(designs["disturbance"], mag_c, acc_c)
+        out["disturbance"] = disturbance
+        flags = disturbance["flags"]
+    offset = designs["heading"].declination_offset if declination_lsb is None else declination_lsb % 65536
+    step = status_oracle(designs["compass"], heading, acc_c, cal_valid, flags, offset,
+                         DISTURBANCE_FLAGS["FIELD"] | DISTURBANCE_FLAGS["INCLINATION"], DISTURBANCE_FLAGS["DISTURBED"])
+    out.update(magnetic=step["magnetic"], true_heading=step["true_heading"], step_status=step["status"])
+    return out
 
 
 def _smoothing_family(kind: str, run: str) -> KernelFamily:
@@ -231,6 +262,17 @@ REGISTRY: tuple[KernelFamily, ...] = (
         proof=(ProofAnalysis("heading", ("heading", "atan2"), "lc_heading_main.c"),),
         fuzz=FuzzHarness("heading", "fuzz_heading.c", 12 * 64)),
     KernelFamily(
+        name="disturbance", spec_table="disturbance", design=_design_disturbance, emit=emit_disturbance,
+        oracle=disturbance_oracle, binding=Disturbance, summary=disturbance_summary, report=disturbance_section,
+        # precision 1: zero alarms as at 3, in a fifth of the time (a clean run at any precision is a proof)
+        proof=(ProofAnalysis("disturbance", ("disturbance", "atan2"), "lc_disturbance_main.c", precision=1),),
+        fuzz=FuzzHarness("disturbance", "fuzz_disturbance.c", 8 + 12 * 256)),
+    KernelFamily(
+        name="wmm_table", spec_table="wmm_table", design=_design_wmm_table, emit=emit_wmm_table,
+        oracle=wmm_table_oracle, binding=WmmTable, summary=wmm_table_summary, report=wmm_table_section,
+        proof=(ProofAnalysis("wmm_table", ("wmm_table",), "lc_wmm_table_main.c"),),
+        fuzz=FuzzHarness("wmm_table", "fuzz_wmm_table.c", 8 * 64)),
+    KernelFamily(
         name="calibration", spec_table="(always generated)", design=_design_calibration,
         emit=emit_calibration, oracle=correct_model, summary=calibration_summary,
         report=calibration_section,
@@ -245,13 +287,13 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="frame", spec_table="accelerometer", design=_design_frame, emit=emit_frame, oracle=frame_check_model,
         summary=frame_summary, proof=(ProofAnalysis("frame", ("frame", "cal"), "lc_frame_main.c"),),
-        fuzz=FuzzHarness("frame", "fuzz_frame.c", 41 + 6 * 64)),
+        fuzz=FuzzHarness("frame", "fuzz_frame.c", 41 + 6 * 64), target_options=_calibration_options),
     # Last: its C uses the filter, heading, calibration and frame types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,
         oracle=compass_oracle, binding=Compass, summary=compass_summary,
-        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "frame", "heading", "atan2"),
-                             "lc_compass_main.c"),),
+        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "frame", "heading", "atan2", "disturbance"),
+                             "lc_compass_main.c", precision=1),),
         fuzz=FuzzHarness("compass", "fuzz_compass.c", 121 + 12 * 128)),
 )
 

@@ -3,9 +3,12 @@ where each value comes from. The repository's own compass.toml is the thesis tem
 as `compassgen init` writes it (a test keeps them equal)."""
 from __future__ import annotations
 
+import copy
+import datetime
 from dataclasses import dataclass, field
 
 from . import schema
+from .sensors import sensor
 
 
 @dataclass(frozen=True)
@@ -41,7 +44,13 @@ THESIS = SpecTemplate(
         "setreset": {"pulse_interval": 5, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
         "accelerometer": {"counts_per_g": 256.0, "corrected_counts_per_g": 8192, "max_gain_error": 0.15,
                           "max_cross_axis": 0.05, "max_alignment_deg": 10.0},
-        "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"]},
+                "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"], "max_tilt_deg": 30.0},
+        "disturbance": {"field_tolerance": 0.035, "inclination_tolerance_deg": 2.0, "release_ratio": 0.6,
+                        "smoothing_s": 0.08, "min_duration_s": 0.05, "release_s": 0.5, "accel_tolerance": 0.1,
+                        "field_counts": 8192, "gravity_counts": 8192, "inclination_deg": "auto", "hold_s": 10.0},
+        "wmm_table": {"date": datetime.date(2027, 1, 1), "spacing_deg": 5.0, "min_latitude_deg": -60.0,
+                      "max_latitude_deg": 75.0, "altitude_km": 0.0, "model": "auto", "max_drift_deg": 0.5,
+                      "max_table_bytes": 16384},
     },
     notes={
         "target.core": "The thesis's STM32F103 is a Cortex-M3: 32-bit int, UDIV, UMULL/SMULL.",
@@ -85,8 +94,40 @@ THESIS = SpecTemplate(
                                            "+3 deg: a mounting rotation of about 3 deg.",
         "compass": "The thesis's final software filter, the median-average, on both sensors so that their "
                    "delays match (a longer accelerometer delay would tilt-compensate with stale gravity).",
+        "compass.max_tilt_deg": "The thesis claims its heading for tilts up to 30 deg; the status word says when "
+                                "the device is tilted further (the heading itself stays valid at any attitude).",
+        "disturbance": "Not in the thesis: a compass used next to steel, motors and loudspeakers must say when "
+                       "its field is disturbed. Defaults chosen on simulated disturbances and the real recordings "
+                       "in data/ (docs/heading.md, \"Disturbance detection\").",
+        "disturbance.field_counts": "compassgen calibrate's default radius: the calibrated |B| is 8192 counts.",
+        "disturbance.gravity_counts": "The example firmware's accelerometer scale (8192 counts per g); the "
+                                      "thesis's ADXL345 at full resolution gives 256 (compassgen init --accel "
+                                      "adxl345).",
+        "disturbance.inclination_deg": "The thesis gives a declination, not a location: the reference inclination "
+                                       "is learned on the device during the calibration turn.",
+        "wmm_table": "Not in the thesis (one location, Chengdu): a product sold in several regions sets the "
+                     "declination from this table and a GPS fix (<prefix>_wmm_table_lookup, "
+                     "<prefix>_heading_set_declination).",
     },
 )
 
 TEMPLATES: dict[str, SpecTemplate] = {"thesis": THESIS}
 DEFAULT_TEMPLATE = "thesis"
+
+
+def with_sensors(template: SpecTemplate, mag: str | None = None, accel: str | None = None) -> SpecTemplate:
+    """`template` with the axis lines (and the accelerometer's counts per g) of the named
+    parts for their typical mount (design/sensors.py, docs/sensors.md)."""
+    values, notes = copy.deepcopy(template.values), dict(template.notes)
+    for kind, name, key in (("mag", mag, "mag_axes"), ("accel", accel, "accel_axes")):
+        if name is None:
+            continue
+        part = sensor(name, kind)
+        values["heading"][key] = list(part.axes)
+        checks = f" Check against the datasheet: {'; '.join(part.check)}." if part.check else ""
+        notes[f"heading.{key}"] = (f"{part.part}, mounted flat, top up, its x axis forward (docs/sensors.md): "
+                                   f"{part.registers}; {part.byte_order}.{checks}")
+        if kind == "accel" and "disturbance" in values:
+            values["disturbance"]["gravity_counts"] = part.counts_per_g
+            notes["disturbance.gravity_counts"] = f"{part.part} at {part.default_range}: {part.counts_per_g} counts per g."
+    return SpecTemplate(template.title, values, notes)

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -20,6 +20,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal.c \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
+    $(LC_DIR)/src/lc_disturbance.c \
     $(LC_DIR)/src/lc_fir.c \
     $(LC_DIR)/src/lc_frame.c \
     $(LC_DIR)/src/lc_heading.c \
@@ -28,8 +29,8 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
-    $(LC_DIR)/src/lc_median_average_block.c \
     $(LC_DIR)/src/lc_moving_average.c \
-    $(LC_DIR)/src/lc_setreset.c
+    $(LC_DIR)/src/lc_setreset.c \
+    $(LC_DIR)/src/lc_wmm_table.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

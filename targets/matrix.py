@@ -60,9 +60,11 @@ def build(target: Target, library: Path, out: Path, opt: str = "-O2") -> Path:
     """The probe image for `target` from the library in `library`; returns the ELF."""
     manifest = json.loads((library / "manifest.json").read_text())
     out.mkdir(parents=True, exist_ok=True)
-    objects = library_objects(target, library, out / "lib", opt)
+    # every source is compiled; an omitted kernel's object (its header's name) is not linked
+    unlinked = {Path(manifest["kernels"][name]["c"]["header"]).stem for name in target.omitted}
+    objects = [o for o in library_objects(target, library, out / "lib", opt) if o.stem not in unlinked]
     probe = out / "probe.c"
-    probe.write_text(probe_source(manifest))
+    probe.write_text(probe_source(manifest, target.omitted))
     glue = [probe, *(csrc() / name for name in target.io)]
     for src in glue:
         obj = out / (src.stem + ".o")

@@ -20,6 +20,7 @@ COSTS = (("fir_block", "FIR, a sample of a 64-sample block"), ("fir_step", "FIR,
          ("iir_block", "IIR, a sample of a 64-sample block"), ("iir_step", "IIR, one step() call"),
          ("atan2", "atan2, one call"), ("heading", "heading, one call"), ("compass_step", "compass step, one sample"),
          ("compass_step_front_end", "compass step with an accelerometer calibration and the mounting alignment"),
+         ("disturbance_update", "disturbance check, one sample"), ("wmm_table_lookup", "WMM table, one lookup"),
          ("calibration_correct", "calibration correct, one sample"),
          ("calibration_ellipse_finish", "ellipse fit finish"),
          ("setreset_update", "set/reset, one pulse pair"), ("setreset_correct", "set/reset, one sample between pulses"),
@@ -35,7 +36,7 @@ def run_matrix(library: Path, work: Path) -> dict:
             continue
         run = matrix.run(t, matrix.build(t, library, work / t.name))
         rows[t.name] = {
-            "bit_exact": run.checksums == host.checksums and run.statuses == host.statuses,
+            "bit_exact": run.checksums == t.expected(host.checksums) and run.statuses == host.statuses,
             "kernels": sorted(run.checksums),
             "costs": {name: {"total": total, "calls": count, "unit": unit}
                       for name, (total, count, unit) in run.costs.items()},
@@ -63,6 +64,7 @@ def matrix_table(results: dict) -> str:
             continue
         row = results["targets"].get(t.name)
         verdict = ("yes" if row["bit_exact"] else "**no**") if row else "compiled and analysed only"
+        verdict += "".join(f"; {name} not run: {why}" for name, why in t.omits)
         lines.append(f"| {t.title} | {t.int_bits} | {t.note} | {verdict} |")
     return "\n".join(lines)
 

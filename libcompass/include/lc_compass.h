@@ -1,11 +1,12 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
+ * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis
  * filters, per-sensor calibration, mounting rotation, tilt compensation, heading,
- * declination.
+ * declination, magnetic disturbance detection, and a status word that says whether the
+ * heading can be trusted.
  *
  * Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and
  * mounting rotation -> body frame -> heading. mag[] and accel[] are raw int16 samples
@@ -20,20 +21,42 @@
  *   mag: median_average
  *   accel: median_average
  *
- * cal: the magnetometer calibration (lc_cal_params_t), e.g. loaded from flash and
- * checked with lc_frame_check(cal, LC_FRAME_MAG) (or lc_cal_params_check), or
+ * cal: the magnetometer calibration (lc_cal_params_t), e.g. loaded from flash, or
  * lc_cal_params_identity() when never calibrated (thesis: defaults when never
- * calibrated). The accelerometer calibration and the mounting alignment are installed
- * once with lc_compass_set_accel_cal and lc_compass_set_alignment (after
- * lc_compass_init, which resets both to the identity): each is checked (lc_frame_check)
- * and copied into the state; a struct that fails the check is refused (its status
- * returned, the installed one kept).
+ * calibrated). The step checks the struct itself (lc_cal_params_check) on its first use
+ * and again whenever its checksum field changes (so a re-sealed struct is checked
+ * again; the CRC is not recomputed every step): a struct that fails is not applied (the
+ * field is used uncorrected) and every step reports CAL_INVALID. The accelerometer
+ * calibration and the mounting alignment are installed once with
+ * lc_compass_set_accel_cal and lc_compass_set_alignment (after lc_compass_init, which
+ * resets both to the identity): each is checked (lc_frame_check) and copied into the
+ * state; a struct that fails the check is refused (its status returned, the installed
+ * one kept).
  *
  * Output (lc_compass_output_t): mag_filtered and accel_filtered (sensor axes, after the
  * filters); mag_corrected and accel_corrected (sensor axes, after each sensor's
- * calibration and the mounting rotation: what lc_heading receives); lc_heading_t
- * (magnetic and true heading as binary angles, 65536 = 360 degrees; pitch and roll).
- * Returns the heading status (LC_HEADING_OK when defined).
+ * calibration and the mounting rotation: what lc_heading, the tilt check and the
+ * disturbance check receive); lc_heading_t (magnetic and true heading as binary angles,
+ * 65536 = 360 degrees; pitch and roll; the heading kernel's own status), the
+ * disturbance measurements and the status word.
+ *
+ * Status word (returned and in out->status): LC_COMPASS_OK (0) only when the step
+ * stands behind the heading; otherwise the bits say why:
+ *
+ *   LC_COMPASS_NOT_SETTLED (0x01): fewer steps since init than the settling length: the filters (and the disturbance check) have not settled
+ *   LC_COMPASS_CAL_INVALID (0x02): the calibration struct failed its check (version, checksum, ranges): not applied, the field is used uncorrected
+ *   LC_COMPASS_DISTURBED (0x04): magnetic disturbance: the field's magnitude or inclination is off its reference
+ *   LC_COMPASS_TILT (0x08): tilt beyond the spec's max_tilt_deg (or no gravity)
+ *   LC_COMPASS_NO_HEADING (0x10): the heading is undefined (out->heading.status says why)
+ *   LC_COMPASS_HELD (0x20): the heading fields hold the last trusted heading (during a disturbance)
+ *
+ * Settling: lc_compass_init() starts the filters from empty windows (from zero for FIR
+ * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average) + 10
+ * (disturbance minimum duration). TILT is set beyond 30 deg (compass.max_tilt_deg; the
+ * heading itself is valid at any attitude). While DISTURBED the heading fields hold the
+ * last trusted magnetic heading (plus the declination in use) for at most 2000 steps,
+ * with HELD set; trusted is a step with status OK whose deviations are within their
+ * tolerances.
  *
  * Error: the chain composes kernels whose bounds are stated in their headers and
  * manifest.json (filters in LSB of each axis, each correction 0.5 LSB against its
@@ -41,8 +64,9 @@
  * accelerometer calibration and the alignment are one lc_cal_correct each per sensor,
  * skipped while they are the identity.
  *
- * State: lc_compass_state_t, one filter state per axis and filter, the installed
- * accelerometer calibration and the alignment in both sensors' axes. Call
+ * State: lc_compass_state_t, one filter state per axis and filter, the settling count,
+ * the calibration check, the installed accelerometer calibration and the alignment in
+ * both sensors' axes, the disturbance detector and the held heading. Call
  * lc_compass_init() first. Any state content (corrupted RAM) gives defined behaviour.
  */
 #ifndef LC_COMPASS_H
@@ -53,10 +77,30 @@
 #include "lc_cal.h"
 #include "lc_frame.h"
 #include "lc_heading.h"
+#include "lc_disturbance.h"
+
+/* Status word bits (the step's return value and out->status; 0 = LC_COMPASS_OK). */
+#define LC_COMPASS_OK 0x00u
+#define LC_COMPASS_NOT_SETTLED 0x01u
+#define LC_COMPASS_CAL_INVALID 0x02u
+#define LC_COMPASS_DISTURBED 0x04u
+#define LC_COMPASS_TILT 0x08u
+#define LC_COMPASS_NO_HEADING 0x10u
+#define LC_COMPASS_HELD 0x20u
+
+/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average) + 10 (disturbance minimum duration). */
+#define LC_COMPASS_SETTLE_SAMPLES 19u
 
 typedef struct {
     lc_median_average_state_t mag_median_average[3];
     lc_median_average_state_t accel_median_average[3];
+    uint32_t samples;        /* steps since init, saturating at LC_COMPASS_SETTLE_SAMPLES */
+    uint32_t cal_checksum;   /* checksum field of the calibration struct last checked */
+    uint8_t cal_checked;     /* 0: not yet, 1: valid, otherwise refused */
+    lc_disturbance_state_t disturbance;
+    uint32_t hold_count;      /* steps the held heading has been reported */
+    uint16_t held_magnetic;   /* the last trusted magnetic heading */
+    uint8_t held_valid;
     lc_cal_params_t accel_cal;          /* accelerometer calibration (identity after init) */
     lc_cal_params_t mag_alignment;      /* the mounting rotation in magnetometer axes */
     lc_cal_params_t accel_alignment;    /* ... and in accelerometer axes */
@@ -70,9 +114,12 @@ typedef struct {
     int16_t accel_filtered[3];
     int16_t accel_corrected[3];
     lc_heading_t heading;
+    lc_disturbance_t disturbance;
+    uint16_t status;         /* LC_COMPASS_* bits, as returned */
 } lc_compass_output_t;
 
-/* Reset every filter state; accelerometer calibration and alignment become the identity. */
+/* Reset every filter state, the settling count, the calibration check, the disturbance detector (the spec's reference);
+   accelerometer calibration and alignment become the identity. */
 void lc_compass_init(lc_compass_state_t *state);
 
 /* Install the accelerometer calibration (a copy) after lc_frame_check(accel_cal,
@@ -84,10 +131,16 @@ uint8_t lc_compass_set_accel_cal(lc_compass_state_t *state, const lc_cal_params_
    status and keep the installed one. */
 uint8_t lc_compass_set_alignment(lc_compass_state_t *state, const lc_cal_params_t *alignment);
 
-/* Run the chain on one sample set; returns out->heading.status. */
-uint8_t lc_compass_step(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out);
+/* Run the chain on one sample set; returns the status word (out->status). */
+uint16_t lc_compass_step(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out);
 
 /* count sample sets: mag and accel hold xyz triples, out one result per set. */
 void lc_compass_process(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t *mag, const int16_t *accel, lc_compass_output_t *out, uint32_t count);
+
+/* The disturbance check's reference (see lc_disturbance_set_reference). */
+void lc_compass_set_reference(lc_compass_state_t *state, uint16_t field, uint16_t gravity, int16_t inclination);
+
+/* Learn the disturbance check's reference over the next `samples` steps (see lc_disturbance_learn). */
+void lc_compass_learn_reference(lc_compass_state_t *state, uint16_t samples);
 
 #endif /* LC_COMPASS_H */

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
+ * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median: see lc_median.h.
@@ -45,8 +45,10 @@ static uint32_t median_push(lc_median_state_t *state, int16_t x)
             state->sorted[at] = state->sorted[at - 1u];
             at--;
         }
+
     }
     state->sorted[at] = x;
+
     state->ring[head] = x;
     head++;
     if (head == LC_MEDIAN_N) {

@@ -57,9 +57,19 @@ def hold(rotations: np.ndarray, n: int) -> np.ndarray:
     return np.repeat(rotations, n, axis=0)
 
 
-def circular_mean_deg(binary_angles: np.ndarray) -> np.ndarray:
+def circular_mean_deg(binary_angles: np.ndarray, weights=None) -> np.ndarray:
     a = np.radians(np.asarray(binary_angles, float) * 360.0 / 65536.0)
-    return np.mod(np.degrees(np.arctan2(np.sin(a).mean(axis=-1), np.cos(a).mean(axis=-1))), 360.0)
+    w = np.ones_like(a) if weights is None else np.asarray(weights, float)
+    return np.mod(np.degrees(np.arctan2((w * np.sin(a)).sum(axis=-1), (w * np.cos(a)).sum(axis=-1))), 360.0)
+
+
+def trusted_samples(status: np.ndarray, held_bit: int) -> np.ndarray:
+    """The samples a firmware would use: those whose heading is not the held one (the
+    detector reacts to the simulation's instant jumps between poses and holds the previous
+    pose's heading for up to its release time); all of a pose's samples when every one is held."""
+    use = (status & held_bit) == 0
+    use[~use.any(axis=1)] = True
+    return use
 
 
 def six_faces() -> np.ndarray:
@@ -121,14 +131,18 @@ def measure(device: Device, plain: Device, library, rng, structs, raw_structs):
     errors = {}
     for name, (mag, cal, accel, align) in setups.items():
         compass.reset()
+        # the disturbance check's reference: learned over the first pose (the thesis spec
+        # learns it on the device), so that a calibrated field is not held as disturbed
+        compass.learn_reference(HOLD)
         if accel is not None:
             assert compass.set_accel_cal(accel) == 0
         if align is not None:
             assert compass.set_alignment(align) == 0
         out = compass.process(mag, acc, cal or identity_params())
         headings = out["magnetic"].reshape(POSES, HOLD)
-        reading = circular_mean_deg(headings[:, -AVERAGE:])
-        per_sample = heading_error_deg(headings[:, -AVERAGE:], truth[:, None]).ravel()
+        use = trusted_samples(out["step_status"].reshape(POSES, HOLD)[:, -AVERAGE:], compass.status_bits["HELD"])
+        reading = circular_mean_deg(headings[:, -AVERAGE:], use)
+        per_sample = heading_error_deg(headings[:, -AVERAGE:], truth[:, None])[use]
         errors[name] = (heading_error_deg(reading * 65536.0 / 360.0, truth), per_sample)
     return errors
 

@@ -294,7 +294,9 @@ def test_sizes_and_manifest(library):
     m = library.manifest["kernels"]
     assert m["compass"]["frames"] == ["sensor axes", "per-sensor calibration", "axis map and mounting rotation",
                                       "body frame", "heading"]
-    assert ffi.sizeof("lc_compass_output_t") == 2 * 12 + ffi.sizeof("lc_heading_t")
+    # four int16 vectors, then the heading (the disturbance measurements and the status word follow)
+    assert ffi.offsetof("lc_compass_output_t", "accel_corrected") == 2 * 9
+    assert ffi.offsetof("lc_compass_output_t", "heading") == 2 * 12
     assert m["frame"]["kinds"]["ACCEL"]["methods"] == ["identity", "accel_six_position", "accel_tumble"]
     assert math.isclose(m["frame"]["accelerometer_limits"]["nominal_gain"], 8192 / 256)
 

@@ -48,10 +48,13 @@ def test_host_probe_covers_every_kernel_and_the_fits_succeed(host):
 @pytest.mark.parametrize("target", RUNNABLE, ids=lambda t: t.name)
 def test_target_is_bit_exact_with_host(target, host, tmp_path):
     run = probe(target, LIBCOMPASS, tmp_path)
-    differ = {k: (v, run.checksums.get(k)) for k, v in host.checksums.items() if run.checksums.get(k) != v}
+    expected = target.expected(host.checksums)
+    differ = {k: (v, run.checksums.get(k)) for k, v in expected.items() if run.checksums.get(k) != v}
     assert not differ, f"{target.title}: kernels whose outputs differ from the host's: {differ}"
+    assert set(run.checksums) == set(expected)
     assert run.statuses == host.statuses
-    assert run.checksums == COMMITTED["host_checksums"], "run `.venv/bin/python -m targets.run` and commit"
+    assert run.checksums == target.expected(COMMITTED["host_checksums"]), \
+        "run `.venv/bin/python -m targets.run` and commit"
     if target.counter:
         assert run.costs and all(unit == target.counter for _, _, unit in run.costs.values())
         committed = COMMITTED["targets"][target.name]["costs"]
@@ -74,7 +77,7 @@ def test_matrix_catches_the_16_bit_shift(tmp_path):
     fixed.write_text(broken)
     host = probe(platforms.BY_NAME["host"], lib, tmp_path / "host")
     run = probe(avr, lib, tmp_path / "avr")
-    differ = {k for k, v in host.checksums.items() if run.checksums[k] != v}
+    differ = {k for k, v in avr.expected(host.checksums).items() if run.checksums[k] != v}
     assert {"fir", "iir"} <= differ
 
 
