@@ -24,7 +24,9 @@ CASES = ([("bounded", k) for k in proof_run.PROVEN]
 def test_eva_zero_alarms(mode, kernel):
     exe = ctools.require_tool("frama-c")
     ctools.require_generated()
-    res = proof_run.run_kernel(kernel, mode, exe, timeout=120)
+    # A time limit, not a result: the whole compass step and the 3-D fits take 60-100 s alone
+    # on a 2-core machine and more when it is shared; only a hung analysis should hit it.
+    res = proof_run.run_kernel(kernel, mode, exe, timeout=600)
     report = "\n".join([
         f"{kernel} ({mode}): {res.alarms} alarm(s), {res.unproven} unproven, {res.seconds:.1f}s",
         *[f"  {d}" for d in res.details],
