@@ -287,7 +287,7 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="frame", spec_table="accelerometer", design=_design_frame, emit=emit_frame, oracle=frame_check_model,
         summary=frame_summary, proof=(ProofAnalysis("frame", ("frame", "cal"), "lc_frame_main.c"),),
-        fuzz=FuzzHarness("frame", "fuzz_frame.c", 41 + 6 * 64), target_options=_calibration_options),
+        fuzz=FuzzHarness("frame", "fuzz_frame.c", 41 + 6 * 64)),
     # Last: its C uses the filter, heading, calibration and frame types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -29,6 +29,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
+    $(LC_DIR)/src/lc_median_average_block.c \
     $(LC_DIR)/src/lc_moving_average.c \
     $(LC_DIR)/src/lc_setreset.c \
     $(LC_DIR)/src/lc_wmm_table.c

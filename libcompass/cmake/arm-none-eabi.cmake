@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit: change the spec and regenerate.
 #
 # A CMake toolchain file for Arm Cortex-M with the GNU Arm Embedded toolchain
 # (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi), for a firmware that uses this

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
+ * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
  * change the spec and regenerate.
  *
  * lc_cal: magnetometer calibration (thesis section 5.2). Correction of raw samples with
@@ -77,9 +77,12 @@
 #define LC_CAL_ERR_VERSION 1u        /* params: unknown version */
 #define LC_CAL_ERR_CHECKSUM 2u       /* params: checksum mismatch */
 #define LC_CAL_ERR_PARAMS 3u         /* params field or argument out of range */
+#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
 
 /* Method codes (informative field of the struct). */
 #define LC_CAL_METHOD_IDENTITY 0u
+#define LC_CAL_METHOD_MINMAX 1u
+#define LC_CAL_METHOD_ELLIPSE 2u
 #define LC_CAL_METHOD_ELLIPSOID 3u
 #define LC_CAL_METHOD_SPHERE 4u
 /* The same struct holds the accelerometer calibration and the mounting alignment
@@ -118,15 +121,11 @@ lc_cal_status_t lc_cal_params_check(const lc_cal_params_t *params);
 void lc_cal_correct(const lc_cal_params_t *params, const int16_t raw[3], int16_t out[3]);
 
 /* The on-device fits (lc_cal_fit.c; spec target.on_device_fit): the status codes only
-   they return, the method codes they write, their limits, states and functions. */
+   they return, their limits, states and functions. */
 #define LC_CAL_ERR_TOO_FEW 4u        /* fit: too few samples */
-#define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
 #define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
 #define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
 #define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
-
-#define LC_CAL_METHOD_MINMAX 1u
-#define LC_CAL_METHOD_ELLIPSE 2u
 
 /* Limits of the on-device fits. */
 #define LC_CAL_MAX_RADIUS 16384u

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
+ * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -25,7 +25,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd"
+#define LC_SPEC_SHA256 "5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

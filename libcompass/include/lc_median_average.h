@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
+ * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average: median-average (anti-pulse) filter: of the last 10 samples, drop
@@ -15,7 +15,7 @@
  * 32768 < 2^31); no saturation can occur. Error: means are rounded to nearest (ties
  * toward +inf): within 0.5 LSB of the exact value.
  *
- * State: 48 bytes (lc_median_average_state_t). Call lc_median_average_init() before
+ * State: 32 bytes (lc_median_average_state_t). Call lc_median_average_init() before
  * first use.
  */
 #ifndef LC_MEDIAN_AVERAGE_H
@@ -28,7 +28,8 @@
 typedef struct {
     int32_t sum;
     int16_t ring[LC_MEDIAN_AVERAGE_N];
-    int16_t sorted[LC_MEDIAN_AVERAGE_N];
+    int16_t low;
+    int16_t high;
     uint16_t head;
     uint16_t count;
 } lc_median_average_state_t;

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit:
+ * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average_block: block median-average (the thesis's form): of each block of

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 1dcda6c0d03733381627953142b50cda8822c22e0a1febbdca856470cc9bbedd). Do not edit:
+ * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
  * change the spec and regenerate.
  *
  * lc_atan2: see lc_atan2.h.
@@ -11,8 +11,8 @@
 #include <stdbool.h>
 
 /*
- * Octant angle in LSB (0..8192 = 0..45 deg) of num / den, 0 <= num <= den, 0 < den <= 65535.
- * t = round(num * 2^16 / den) <= 65535 when num < den: num * 2^16 + den / 2 < 2^32.
+ * Octant angle in LSB (0..8192 = 0..45 deg) of num / den, 0 <= num < den <= 65535 (the
+ * quadrant handles num == den): t = round(num * 2^16 / den) <= 65535, num * 2^16 + den / 2 < 2^32.
  */
 static uint32_t lc_atan2_octant(uint32_t num, uint32_t den)
 {
@@ -32,33 +32,31 @@ static uint32_t lc_atan2_octant(uint32_t num, uint32_t den)
         29619, 29805, 29991, 30175, 30357, 30538, 30718, 30896, 31073, 31248,
         31423, 31595, 31767, 31937, 32106, 32273, 32439, 32604, 32768
     };
-    uint32_t angle;
-    if (num == den) {
-        angle = 8192u;
-    } else {
-        const uint32_t t = ((num << 16u) + (den >> 1u)) / den;
-        /* t <= 65535, so the mask changes nothing: it states the table bound for analysers */
-        const uint32_t i = (t >> 9u) & 127u;
-        const uint32_t f = t & 511u;
-        const uint32_t lo = (uint32_t)lc_atan2_table[i];
-        const uint32_t hi = (uint32_t)lc_atan2_table[i + 1u];
-        const uint32_t acc = ((lo << 9u) + ((hi - lo) * f)) + 1024u;
-        angle = acc >> 11u;
-    }
+    const uint32_t t = ((num << 16u) + (den >> 1u)) / den;
+    /* t <= 65535, so the mask changes nothing: it states the table bound for analysers */
+    const uint32_t i = (t >> 9u) & 127u;
+    const uint32_t f = t & 511u;
+    const uint32_t lo = (uint32_t)lc_atan2_table[i];
+    const uint32_t hi = (uint32_t)lc_atan2_table[i + 1u];
+    const uint32_t acc = ((lo << 9u) + ((hi - lo) * f)) + 1024u;
+    const uint32_t angle = acc >> 11u;
     return angle;
 }
 
 /*
  * First-quadrant angle of magnitudes (ay, ax), each <= 65535, reflected into the quadrant
- * of the signs. The octant reduction keeps the ratio <= 1; (0, 0) gives 0.
+ * of the signs. The octant reduction keeps the ratio < 1; equal magnitudes are 45 deg
+ * here (no test in the octant on the common path); (0, 0) gives 0.
  */
 static uint16_t lc_atan2_quadrant(uint32_t ay, uint32_t ax, bool y_negative, bool x_negative)
 {
     uint32_t angle;
     if (ay > ax) {
         angle = 16384u - lc_atan2_octant(ax, ay);
-    } else if (ax != 0u) {
+    } else if (ay < ax) {
         angle = lc_atan2_octant(ay, ax);
+    } else if (ax != 0u) {
+        angle = 8192u;
     } else {
         angle = 0u;
     }
@@ -71,16 +69,11 @@ static uint16_t lc_atan2_quadrant(uint32_t ay, uint32_t ax, bool y_negative, boo
     return (uint16_t)(angle & 0xFFFFu);
 }
 
-static uint16_t lc_atan2_impl(int16_t y, int16_t x)
+uint16_t lc_atan2(int16_t y, int16_t x)
 {
     const uint32_t ay = lc_magnitude32((int32_t)y);
     const uint32_t ax = lc_magnitude32((int32_t)x);
     return lc_atan2_quadrant(ay, ax, y < 0, x < 0);
-}
-
-uint16_t lc_atan2(int16_t y, int16_t x)
-{
-    return lc_atan2_impl(y, x);
 }
 
 uint16_t lc_atan2_32(int32_t y, int32_t x)
@@ -105,6 +98,8 @@ void lc_atan2_process(const int16_t *y, const int16_t *x, uint16_t *out, uint32_
 {
     uint32_t i;
     for (i = 0u; i < count; i++) {
-        out[i] = lc_atan2_impl(y[i], x[i]);
+        /* the body of lc_atan2 (calling it would give it a caller in this file: MISRA 8.7) */
+        out[i] = lc_atan2_quadrant(lc_magnitude32((int32_t)y[i]), lc_magnitude32((int32_t)x[i]),
+                                   y[i] < 0, x[i] < 0);
     }
 }
