@@ -1,18 +1,44 @@
-"""Emit the calibration kernel (<prefix>_cal.h, <prefix>_cal.c, <prefix>_cal_fit.c) from a
+"""Emit the calibration kernel (<prefix>_cal.h, <prefix>_cal.c, <prefix>_cal_fit.c and the
+shared integer numerics <prefix>_cal_num.h / .c the 3-D fits use too) from a
 design.calibration.kernel.CalibrationKernelDesign, and the per-device parameter header
 the calibrate command writes from a CalParams.
 
-The C is fixed text in templates/cal*.in; the design supplies only its numbers."""
+The C is fixed text in templates/cal*.in; the design supplies only its numbers and the
+emitter the unrolled monomials of a moment update (`moment_code`)."""
 from __future__ import annotations
 
 import textwrap
 
+from ..design.calibration.intmath import monomials
 from . import cfmt
 from .common_c import fixed_header_name
 from .kernel import EmittedKernel
 from .render import render
 
 KERNEL_NAME = "calibration"
+
+
+def moment_code(prefix: str, nvar: int, sums: str) -> tuple[list[str], list[str]]:
+    """Declarations of the powers x1..x4 (y, z) of raw[] (int64: x4 <= 2^60) and one
+    accumulation per monomial of degree <= 4, in the order of intmath.monomials. Each
+    product is formed left to right from named powers, so every partial product is
+    bounded by 2^60 (visible to an interval analysis)."""
+    names = "xyz"[:nvar]
+    powers = []
+    for axis, v in enumerate(names):
+        powers += [f"const int64_t {v}1 = (int64_t)raw[{axis}];", f"const int64_t {v}2 = {v}1 * {v}1;",
+                   f"const int64_t {v}3 = {v}2 * {v}1;", f"const int64_t {v}4 = {v}2 * {v}2;"]
+    terms = []
+    for i, exponents in enumerate(monomials(nvar)):
+        factors = [f"{v}{e}" for v, e in zip(names, exponents) if e]
+        terms.append(f"{prefix}_cal_num_accumulate(&{sums}[{i}], {' * '.join(factors) or '1'});")
+    return powers, terms
+
+
+def bullet_doc(text: str) -> str:
+    """A header's doc text with its "- " bullets wrapped (the block comment wraps the rest)."""
+    return "\n".join(textwrap.fill(line, 84, subsequent_indent="  ") if line.startswith("- ") else line
+                     for line in text.split("\n"))
 
 
 def _header_values(design) -> dict:
@@ -22,49 +48,63 @@ def _header_values(design) -> dict:
     return {
         "version": design.params_version,
         "max_radius": design.max_radius,
-        "ellipse_span": design.ellipse_span,
         "ellipse_max_samples": design.ellipse_max_samples,
         "method_count": len(methods),
-        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse")},
+        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse", "ellipsoid", "sphere")},
         **{f"status_{k.lower()}": v for k, v in status.items()},
     }
 
 
-def _fit_values(design) -> dict:
+def _fit_values(design, prefix: str) -> dict:
     """The numbers of <prefix>_cal_fit.c: sample counts, spans and the fit's limits."""
+    powers, terms = moment_code(prefix, 2, "state->moment")
     return {
         "minmax_min_samples": design.minmax_min_samples,
         "minmax_min_span": design.minmax_min_span,
         "ellipse_min_samples": design.ellipse_min_samples,
-        "pivot_min": 1 << (2 * design.pivot_min_bits),
-        "chol_limit": design.chol_limit,
         "e_limit": design.e_limit,
+        "k_limit": design.k_limit,
+        "k_total_limit": design.k_total_limit,
         "coverage_num": design.coverage_num,
         "coverage_den": design.coverage_den,
+        "moment_powers": powers,
+        "moment_terms": terms,
     }
+
+
+def _num_values(design) -> dict:
+    """The numbers of <prefix>_cal_num.c: the limits of the shared least-squares steps."""
+    return {"pivot_min": 1 << (2 * design.pivot_min_bits), "chol_limit": design.chol_limit}
 
 
 def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     base = f"{prefix}_cal"
     header_name = f"{base}.h"
-    doc_text = render("cal_doc.txt.in", prefix, max_radius=design.max_radius, ellipse_span=design.ellipse_span,
-                      ellipse_max_samples=design.ellipse_max_samples)
-    doc = "\n".join(textwrap.fill(line, 84, subsequent_indent="  ") if line.startswith("- ") else line
-                    for line in doc_text.split("\n"))
+    doc = bullet_doc(render("cal_doc.txt.in", prefix, max_radius=design.max_radius))
     header = cfmt.header("cal", prefix, spec_name, doc, ["<stdint.h>"],
                          render("cal.h.in", prefix, **_header_values(design)))
+    num_header = f"{base}_num.h"
+    num_doc = (f"{base}_num: the integer steps the on-device fits share (128-bit moment sums, the exact "
+               "re-centring, the equilibrated Gram matrix, Cholesky and back substitution in Q30, muldiv, "
+               f"integer square root, quantisation). Internal to {base}_fit.c and {prefix}_cal3d.c, not an "
+               "API; the range proofs are in manifest.json (kernels.calibration.on_device.proofs).")
+    num_h = cfmt.header("cal_num", prefix, spec_name, num_doc, ["<stdint.h>"], render("cal_num.h.in", prefix))
     includes = [f'"{header_name}"', f'"{fixed_header_name(prefix)}"']
+    fit_includes = [f'"{num_header}"', f'"{fixed_header_name(prefix)}"']
     correct = cfmt.source(spec_name, f"{base}: parameter struct and correction; see {header_name}.",
                           includes, render("cal.c.in", prefix, offset_limit=32768 << design.offset_frac_bits))
     fit = cfmt.source(spec_name, f"{base}: on-device min/max and ellipse calibration; see {header_name}.",
-                      includes, render("cal_fit.c.in", prefix, **_fit_values(design)))
+                      fit_includes, render("cal_fit.c.in", prefix, **_fit_values(design, prefix)))
+    num = cfmt.source(spec_name, f"{base}_num: the shared integer steps of the on-device fits; see {num_header}.",
+                      fit_includes, render("cal_num.c.in", prefix, **_num_values(design)))
     params_type = f"{base}_params_t"
     cdef = [
         f"typedef struct {{ uint16_t version; uint8_t shift; uint8_t method; int32_t offset[3]; "
         f"int16_t matrix[9]; uint16_t reserved; uint32_t checksum; }} {params_type};",
-        f"typedef struct {{ int16_t min[3]; int16_t max[3]; uint32_t count; }} {base}_minmax_t;",
-        f"typedef struct {{ int64_t moment[15]; int16_t reference[2]; int16_t min[2]; int16_t max[2]; "
-        f"uint16_t count; uint32_t rejected; }} {base}_ellipse_t;",
+        f"typedef struct {{ uint64_t lo; uint64_t hi; }} {base}_wide_t;",
+        f"typedef struct {{ int16_t min[3]; int16_t max[3]; int32_t z_offset; uint32_t count; }} {base}_minmax_t;",
+        f"typedef struct {{ {base}_wide_t moment[15]; int64_t sum_z; int32_t z_offset; int16_t min[3]; "
+        f"int16_t max[3]; uint32_t count; uint32_t rejected; }} {base}_ellipse_t;",
         f"uint32_t {base}_params_checksum(const {params_type} *params);",
         f"void {base}_params_seal({params_type} *params);",
         f"void {base}_params_identity({params_type} *params);",
@@ -77,6 +117,7 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
         f"void {base}_ellipse_init({base}_ellipse_t *state);",
         f"uint8_t {base}_ellipse_add({base}_ellipse_t *state, const int16_t raw[3]);",
         f"uint8_t {base}_ellipse_finish(const {base}_ellipse_t *state, uint16_t radius, {params_type} *params);",
+        f"int32_t {base}_ellipse_z_mean(const {base}_ellipse_t *state);",
     ]
     manifest = {
         "kind": "calibration",
@@ -108,25 +149,30 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
         },
         "on_device": {
             "minmax": {"min_samples": design.minmax_min_samples, "min_span_counts": design.minmax_min_span,
-                       "state_bytes": 16},
+                       "state_bytes": 20},
             "ellipse": {
                 "estimator": "thesis (5-4): x^2 + A xy + B y^2 + C x + D y + E = 0, least squares",
                 "min_samples": design.ellipse_min_samples,
                 "max_samples": design.ellipse_max_samples,
-                "accepted_span_counts": design.ellipse_span,
+                "accepted_samples": "every int16 sample (128-bit moment sums)",
                 "max_axis_ratio": 8,
+                "level_check": "ERR_PLANE when the z range of the turn exceeds the horizontal radius in z counts "
+                               "(a clean turn tilted by 30 degrees)",
                 "pivot_min": f"2^-{30 - design.pivot_min_bits} of the scaled diagonal",
                 "coverage": f"samples reach {design.coverage_num}/{design.coverage_den} of the fitted "
                             "half-extent on all four sides",
                 "agreement_with_float64": "matrix entries within 1 LSB, offsets within 1/256 count "
                                           "(tests/test_calibration_c.py)",
-                "state_bytes": 144,
+                "state_bytes": 272,
             },
-            "radius": f"1..{design.max_radius} output counts, 0 = thesis scale (largest axis kept)",
+            "radius": f"1..{design.max_radius} output counts of the TOTAL field (2-D fits: the horizontal radius "
+                      "is scaled by H / F, F^2 = H^2 + V^2 with V the turn's z level minus the state's z_offset), "
+                      "0 = thesis scale (largest axis kept)",
             "proofs": design.proofs(),
         },
     }
-    files = {f"include/{header_name}": header, f"src/{base}.c": correct, f"src/{base}_fit.c": fit}
+    files = {f"include/{header_name}": header, f"include/{num_header}": num_h, f"src/{base}.c": correct,
+             f"src/{base}_fit.c": fit, f"src/{base}_num.c": num}
     return EmittedKernel(KERNEL_NAME, files, manifest)
 
 

@@ -23,6 +23,7 @@ import numpy as np
 
 from .bindings.api import Atan2, Compass, Filter, Heading
 from .codegen.atan2_c import emit_atan2
+from .codegen.calibration3d_c import emit_calibration3d
 from .codegen.calibration_c import emit_calibration
 from .codegen.compass_c import emit_compass
 from .codegen.fir_c import emit_fir
@@ -31,6 +32,7 @@ from .codegen.iir_c import emit_iir
 from .codegen.smoothing_c import emit_smoothing
 from .design.atan2 import atan2_oracle, design_atan2
 from .design.calibration.kernel import correct_model, design_calibration_kernel
+from .design.calibration.kernel3d import design_calibration3d_kernel
 from .design.compass import design_compass
 from .design.declination import design_declination
 from .design.fir import design_fir, fir_float_reference, fir_oracle
@@ -41,8 +43,8 @@ from .design.spec import Spec
 from .report.calibration_section import calibration_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
-from .report.summary import (atan2_summary, calibration_summary, compass_summary, filter_summary, heading_summary,
-                             smoothing_summary)
+from .report.summary import (atan2_summary, calibration3d_summary, calibration_summary, compass_summary,
+                             filter_summary, heading_summary, smoothing_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
 
 
@@ -142,6 +144,11 @@ def _design_calibration(spec: Spec, designed: Mapping[str, Any]):
     return design_calibration_kernel()
 
 
+def _design_calibration3d(spec: Spec, designed: Mapping[str, Any]):
+    # On-device sphere/ellipsoid fits and their online mode: always generated, like the 2-D fits.
+    return design_calibration3d_kernel()
+
+
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
     return design_compass(spec) if spec.compass is not None else None
 
@@ -203,8 +210,13 @@ REGISTRY: tuple[KernelFamily, ...] = (
         emit=emit_calibration, oracle=correct_model, summary=calibration_summary,
         report=calibration_section,
         proof=(ProofAnalysis("cal", ("cal",), "lc_cal_main.c"),
-               ProofAnalysis("cal_fit", ("cal_fit", "cal"), "lc_cal_fit_main.c")),
+               ProofAnalysis("cal_fit", ("cal_fit", "cal_num", "cal"), "lc_cal_fit_main.c")),
         fuzz=FuzzHarness("cal", "fuzz_cal.c", 49 + 6 * 2048)),
+    KernelFamily(
+        name="calibration3d", spec_table="(always generated)", design=_design_calibration3d,
+        emit=emit_calibration3d, summary=calibration3d_summary,
+        proof=(ProofAnalysis("cal3d", ("cal3d", "cal_num", "cal"), "lc_cal3d_main.c"),),
+        fuzz=FuzzHarness("cal3d", "fuzz_cal3d.c", 3 + 6 * 4096)),
     # Last: its C uses the filter, heading and calibration types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,

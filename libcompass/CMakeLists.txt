@@ -17,7 +17,10 @@ project(lc_compass LANGUAGES C)
 add_library(lc_compass STATIC
     src/lc_atan2.c
     src/lc_cal.c
+    src/lc_cal3d.c
+    src/lc_cal3d_online.c
     src/lc_cal_fit.c
+    src/lc_cal_num.c
     src/lc_compass.c
     src/lc_fir.c
     src/lc_heading.c

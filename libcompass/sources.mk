@@ -18,7 +18,10 @@ endif
 LC_SOURCES := \
     $(LC_DIR)/src/lc_atan2.c \
     $(LC_DIR)/src/lc_cal.c \
+    $(LC_DIR)/src/lc_cal3d.c \
+    $(LC_DIR)/src/lc_cal3d_online.c \
     $(LC_DIR)/src/lc_cal_fit.c \
+    $(LC_DIR)/src/lc_cal_num.c \
     $(LC_DIR)/src/lc_compass.c \
     $(LC_DIR)/src/lc_fir.c \
     $(LC_DIR)/src/lc_heading.c \

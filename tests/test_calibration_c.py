@@ -25,10 +25,10 @@ from hypothesis import strategies as st
 from calibration_synth import (THESIS_ELLIPSES, heading_error_deg, level_field, level_turn_clean, readings, rms)
 from compassgen.bindings.api import cal_params_struct
 from compassgen.design.calibration import CalibrationError, fit_ellipse, fit_minmax
-from compassgen.design.calibration.kernel import (ELLIPSE_MAX_SAMPLES, ELLIPSE_SPAN, STATUS, CalParams,
-                                                  EllipseState, ModelError, correct_model, correction_error_bound,
-                                                  ellipse_accumulate, ellipse_finish_model, identity_params,
-                                                  minmax_finish_model, quantize)
+from compassgen.design.calibration.intmath import wrap128
+from compassgen.design.calibration.kernel import (STATUS, CalParams, EllipseState, correct_model,
+                                                  correction_error_bound, ellipse_accumulate, ellipse_finish_model,
+                                                  identity_params, minmax_finish_model, quantize)
 
 INT16 = st.integers(-32768, 32767)
 NAMES = sorted(THESIS_ELLIPSES)
@@ -208,7 +208,7 @@ SAMPLES_2D = st.lists(st.tuples(st.integers(-20000, 20000), st.integers(-20000, 
 def test_minmax_c_equals_model_and_float(cal, samples, radius):
     arr = np.array(samples)
     status, c = cal.minmax(samples, 2, radius)
-    want_status, want = minmax_finish_model(arr.min(0), arr.max(0), len(arr), 2, radius)
+    want_status, want = minmax_finish_model([*arr.min(0), 0], [*arr.max(0), 0], len(arr), 2, radius)
     assert status == STATUS[want_status]
     if want is None:
         return
@@ -327,84 +327,90 @@ def test_ellipse_random_hard_and_soft_iron(cal, e, radius):
     assert_agrees_with_float(model, samples, radius)
 
 
-def test_ellipse_add_rejects_far_samples(cal):
-    samples = [(0, 0), (ELLIPSE_SPAN, 0), (ELLIPSE_SPAN + 1, 0), (0, -ELLIPSE_SPAN - 1), (-ELLIPSE_SPAN, 5)]
+def test_ellipse_add_accepts_every_int16_sample(cal):
+    """The 4095-count limit of the first version is gone: samples anywhere in int16 are
+    summed (128-bit words), so an LSM9DS1 or LIS3MDL whose field spans most of int16 is
+    calibratable; the C sums equal the model's exact ones."""
+    samples = [(0, 0), (32767, 0), (-32768, 0), (0, -32768), (32767, 32767), (-32768, -32768)]
     _, _, adds, state = cal.ellipse(samples)
-    assert adds == [STATUS[s] for s in ("OK", "OK", "ERR_RANGE", "ERR_RANGE", "OK")]
-    assert state.count == 3 and state.rejected == 2
+    model, model_adds = ellipse_accumulate(samples)
+    assert adds == [STATUS["OK"]] * len(samples) == [STATUS[s] for s in model_adds]
+    assert state.count == len(samples) and state.rejected == 0
+    assert [wide_value(w) for w in state.moment] == model.moments
+
+
+def wide_value(w) -> int:
+    return wrap128(int(w.lo) + (int(w.hi) << 64))
+
+
+def set_wide(w, value: int) -> None:
+    value &= (1 << 128) - 1
+    w.lo, w.hi = value & (2**64 - 1), value >> 64
 
 
 def test_ellipse_worst_case_sums_stay_exact(cal):
-    """ELLIPSE_MAX_SAMPLES samples at the corners of the accepted span: every moment at
-    its bound; the C sums equal the model's (exact Python integers), the next sample is
-    refused, and finish does not misbehave."""
-    corners = [(0, 0)] + [(ELLIPSE_SPAN * sx, ELLIPSE_SPAN * sy) for sx in (1, -1) for sy in (1, -1)]
-    samples = [corners[0]] + [corners[1 + i % 4] for i in range(ELLIPSE_MAX_SAMPLES - 1)] + [(1, 1)]
+    """20 000 samples at the int16 corners (every 4th-order term at its bound 2^60, sums
+    beyond 2^74): the C sums equal the model's exact integers and finish agrees."""
+    corners = [(sx, sy) for sx in (32767, -32768) for sy in (32767, -32768)]
+    samples = [corners[i % 4] for i in range(20000)]
     status, c, adds, state = cal.ellipse(samples)
-    model_state, model_adds = ellipse_accumulate(samples)
-    assert adds[-1] == STATUS["ERR_RANGE"] and adds.count(STATUS["OK"]) == ELLIPSE_MAX_SAMPLES
-    assert list(state.moment) == model_state.moments
+    model_state, _ = ellipse_accumulate(samples)
+    assert set(adds) == {STATUS["OK"]}
+    assert [wide_value(w) for w in state.moment] == model_state.moments
+    assert max(abs(m) for m in model_state.moments) > 2**74
     assert status == STATUS[ellipse_finish_model(model_state, 8192)[0]]
 
 
-def _wrap64(v: int) -> int:
-    return (v + 2**63) % 2**64 - 2**63
-
-
 def test_ellipse_add_wraps_a_corrupted_state(cal):
-    """A state no run from init can reach (sums at INT64_MAX / INT64_MIN): add is still
-    defined and wraps modulo 2^64 (the sanitized suite would flag a signed overflow)."""
+    """A state no run from init can reach (sums at the ends of the 128-bit range): add is
+    still defined and wraps modulo 2^128 (the sanitized suite would flag a signed overflow)."""
     st_ = cal.ffi.new("lc_cal_ellipse_t *")
     cal.lib.lc_cal_ellipse_init(st_)
-    start = [2**63 - 1 if i % 2 == 0 else -2**63 for i in range(15)]
+    start = [2**127 - 1 if i % 2 == 0 else -2**127 for i in range(15)]
     for i, v in enumerate(start):
-        st_.moment[i] = v
+        set_wide(st_.moment[i], v)
     st_.count = 7
-    u, v = 4095, -4095                                       # reference (0, 0), so u, v are the sample
-    assert cal.lib.lc_cal_ellipse_add(st_, cal.vec([u, v, 0])) == STATUS["OK"]
+    st_.sum_z = 2**63 - 1
+    x, y = 32767, -32768
+    assert cal.lib.lc_cal_ellipse_add(st_, cal.vec([x, y, 5])) == STATUS["OK"]
     order = [(p, n - p) for n in range(5) for p in range(n, -1, -1)]     # as documented in lc_cal.h
-    assert list(st_.moment) == [_wrap64(s + u**p * v**q) for s, (p, q) in zip(start, order)]
-    assert st_.count == 8
+    assert [wide_value(w) for w in st_.moment] == [wrap128(s + x**p * y**q) for s, (p, q) in zip(start, order)]
+    assert st_.count == 8 and st_.sum_z == -2**63 + 4
 
 
 def _c_finish_on_state(cal, state: EllipseState, radius: int):
     st_ = cal.ffi.new("lc_cal_ellipse_t *")
     for i, m in enumerate(state.moments):
-        st_.moment[i] = m
-    st_.reference = list(state.reference)
+        set_wide(st_.moment[i], m)
     st_.min = list(state.lo)
     st_.max = list(state.hi)
+    st_.sum_z = state.sum_z
+    st_.z_offset = state.z_offset
     st_.count = state.count
     out = cal.ffi.new("lc_cal_params_t *")
     return cal.lib.lc_cal_ellipse_finish(st_, radius, out), out
 
 
-INT64 = st.integers(-2**63, 2**63 - 1)
-
-
 @settings(max_examples=300, deadline=None)
-@given(name=st.sampled_from(NAMES), changes=st.lists(st.tuples(st.integers(0, 14), INT64), max_size=3),
-       scale=st.sampled_from([1, 2**20, 2**40]), radius=st.integers(0, 16384))
+@given(name=st.sampled_from(NAMES), changes=st.lists(st.tuples(st.integers(0, 14), st.integers(-2**127, 2**127 - 1)),
+                                                    max_size=3),
+       scale=st.sampled_from([1, 2**20, 2**40, 2**80]), radius=st.integers(0, 16384))
 def test_ellipse_finish_on_a_corrupted_state(cal, name, changes, scale, radius):
     """finish on moment sums no sample run produces (a genuine turn's sums, some replaced or
-    multiplied): always a documented status, params written only on OK, and wherever the
-    exact-integer model can follow (its re-centred moments fit int64) the same status and
-    params bit for bit; the guards of the fit are the model's."""
+    multiplied): always a documented status, params written only on OK, and the same
+    status and params as the model bit for bit (it follows the C's 128-bit wrap-around);
+    the guards of the fit are the model's."""
     _, clean = level_turn_clean(name)
     state, _ = ellipse_accumulate(np.round(clean).astype(int))
-    moments = [_wrap64(m * scale) for m in state.moments]
+    moments = [wrap128(m * scale) for m in state.moments]
     for i, value in changes:
         moments[i] = value
-    corrupted = EllipseState(moments=moments, reference=state.reference, lo=state.lo, hi=state.hi,
-                             count=state.count)
+    corrupted = EllipseState(moments=moments, lo=state.lo, hi=state.hi, count=state.count)
     status, c = _c_finish_on_state(cal, corrupted, radius)
     assert status in STATUS.values()
     if status != STATUS["OK"]:
         assert c.version == 0 and c.checksum == 0
-    try:
-        model_status, model = ellipse_finish_model(corrupted, radius)
-    except ModelError:
-        return                                               # wrapped re-centring: the C alone defines it
+    model_status, model = ellipse_finish_model(corrupted, radius)
     assert status == STATUS[model_status]
     if model is not None:
         assert cal.params(c) == model

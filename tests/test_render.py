@@ -7,6 +7,7 @@ import pytest
 from compassgen.codegen import render as render_module
 from compassgen.codegen.atan2_c import emit_atan2
 from compassgen.codegen.build_files import emit_build_files
+from compassgen.codegen.calibration3d_c import emit_calibration3d
 from compassgen.codegen.calibration_c import emit_calibration, emit_params_header
 from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.codegen.compass_c import emit_compass
@@ -79,13 +80,14 @@ def every_emitted_text(designs) -> dict[str, str]:
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
                emit_atan2(designs.atan2, prefix, spec_name), emit_heading(designs.heading, prefix, spec_name),
                emit_calibration(designs.calibration, prefix, spec_name),
+               emit_calibration3d(designs.calibration3d, prefix, spec_name),
                emit_compass(designs.compass, prefix, spec_name)]
     polynomial = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},
                              "atan2": {"method": "polynomial"}})
     kernels.append(emit_atan2(design_atan2(polynomial.atan2), "lc", "polynomial.toml"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64)
-    texts.update(emit_build_files(["src/lc_fir.c", "src/lc_iir.c"], spec_name))
+    texts.update(emit_build_files(prefix, ["src/lc_fir.c", "src/lc_iir.c"], spec_name))
     texts["params"] = emit_params_header(identity_params(), prefix, "device", "Device calibration.")
     return texts
 

@@ -25,7 +25,12 @@ def heading_summary(name: str, d) -> str:
 
 def calibration_summary(name: str, d) -> str:
     return (f"{name}: correction with a checksummed parameter struct; on-device min/max and "
-            f"ellipse fits (up to {d.ellipse_max_samples} samples)")
+            f"ellipse fits (any int16 samples, up to {d.ellipse_max_samples})")
+
+
+def calibration3d_summary(name: str, d) -> str:
+    return (f"{name}: on-device sphere (4) and ellipsoid (7, 10 parameters) fits, "
+            f"{2 * len(d.axes)} coverage bins")
 
 
 def compass_summary(name: str, d) -> str:

@@ -28,24 +28,32 @@ when |M (raw - offset)| exceeds 32767. Against the float calibration (M, offset)
 
 (|dM| <= half an LSB of Q(15 - shift), |doffset| <= 2^-9 counts), unless it saturates.
 
-On-device fits (the thesis's firmware calibration):
+On-device fits (the thesis's firmware calibration; the shared integer steps are in
+intmath.py):
 
 - min/max: per-axis running min and max of int16 samples; finish = the box centre
   (exact in Q8) and gains radius / half-range (radius 0: the thesis's (5-2) scale).
-- ellipse: moments sum u^p v^q, p + q <= 4 (15 int64 sums), of u = x - x_first,
-  v = y - y_first. Accepted samples satisfy |u|, |v| <= ELLIPSE_SPAN (so every 4th-order
-  term is < 2^48) and at most ELLIPSE_MAX_SAMPLES are summed, so every sum is < 2^62.
-  finish (see `ellipse_finish_model`): re-centre the moments exactly on the integer
-  centre of the bounding box (binomial shift evaluated modulo 2^64: the exact results
-  fit int64, so the wrap-around of the intermediate terms cancels), build the 6 x 6
-  Gram matrix of (uv, v^2, u, v, 1, u^2), equilibrate it by powers of two (diagonal in
-  [1/4, 1) in Q30), Cholesky-factor it in Q30 (the last pivot is the residual),
-  back-substitute the thesis's (5-4) conic x^2 + A xy + B y^2 + C x + D y + E = 0 (the
-  least-squares solution with the x^2 coefficient 1), and map it to the symmetric
-  M = F (Q + sqrt(det Q) I) / sqrt(tr Q + 2 sqrt(det Q)) = F sqrtm(Q), Q = [[1, A/2],
-  [A/2, B]], F = radius / sqrt(k) (or 1 / sqrt(lambda_min(Q)) for the thesis's scale),
-  centre from the 2 x 2 system. Integers only: 64-bit products and sums, one 128-bit
-  product / 64-bit division helper (muldiv) and an integer square root.
+- ellipse: the 15 moment sums x^p y^q (p + q <= 4) of the raw samples in 128-bit words
+  (every int16 sample accepted, up to 2^32 - 1 of them), the sum of z and the box of x,
+  y, z. finish (see `ellipse_finish_model`): intmath.solve on the basis (xy, y^2, x, y,
+  1 | x^2) about the integer box centre gives the thesis's (5-4) conic
+  x^2 + A xy + B y^2 + C x + D y + E = 0 (least squares, the x^2 coefficient 1), mapped
+  to the symmetric M = F (Q + sqrt(det Q) I) / sqrt(tr Q + 2 sqrt(det Q)) = F sqrtm(Q),
+  Q = [[1, A/2], [A/2, B]], centre from the 2 x 2 system.
+
+Scale of the 2-D fits (radius > 0): `radius` is the TOTAL field's output magnitude. The
+z axis gets the geometric-mean gain g_z = sqrt(det M_xy) and offset z_offset (a state
+field, 0 unless the firmware found it: an upside-down turn or a tumble, see
+docs/calibration.md), so with V = z level - z_offset the vertical field of the turn
+(ellipse: the mean z; min/max: the middle of the z range) the corrected field has
+magnitude F sqrt(k + sqrt(det Q) V^2): F = radius / sqrt(k + sqrt(det Q) V^2) maps it to
+`radius` whatever the inclination (min/max: the horizontal radius radius sqrt(hx hy) /
+sqrt(hx hy + V^2)). radius 0 keeps the thesis's scale: F = 1 / sqrt(lambda_min(Q)).
+Level check: a z range (max - min over the turn) above the horizontal radius in z counts
+(sqrt(k / sqrt(det Q)); min/max: sqrt(hx hy)) is ERR_PLANE: the samples do not lie in
+the sensor's x-y plane (a clean turn tilted by 30 degrees reaches that).
+Integers only: 64-bit products and sums, the 128-bit moment words, one 128-bit product /
+64-bit division helper (muldiv) and an integer square root.
 """
 from __future__ import annotations
 
@@ -57,11 +65,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import fixedpoint as fx
+from .intmath import (CHOL_LIMIT, MAX_SHIFT, PIVOT_MIN_BITS, Flagged, box_centre, ModelError, accumulate, gain_shift,
+                      isqrt, moment_proofs, monomials, muldiv, solve, wrap64)
 
 PARAMS_VERSION = 1
 OFFSET_FRAC_BITS = 8
 MATRIX_BITS = 16
-MAX_SHIFT = 15
 PARAMS_FORMAT = "<HBB3i9hH"          # the checksummed fields, little-endian
 PARAMS_CHECKED_BYTES = struct.calcsize(PARAMS_FORMAT)
 METHOD_CODES = {"identity": 0, "minmax": 1, "ellipse": 2, "ellipsoid": 3, "sphere": 4}
@@ -76,44 +85,36 @@ STATUS = {
     "ERR_CHECKSUM": 2,     # params: checksum mismatch
     "ERR_PARAMS": 3,       # params field out of range, or a bad argument (axes, radius)
     "ERR_TOO_FEW": 4,      # fit: fewer samples than the minimum
-    "ERR_RANGE": 5,        # sample outside the accepted span / sums full / gain or centre out of range
+    "ERR_RANGE": 5,        # sample refused (counter full) / a gain, centre or field out of range
     "ERR_DEGENERATE": 6,   # fit: no spread on an axis, or the normal equations are ill-conditioned
     "ERR_NOT_ELLIPSE": 7,  # fit: the conic is no (real) ellipse
-    "ERR_COVERAGE": 8,     # fit: the samples do not go round the fitted ellipse
+    "ERR_COVERAGE": 8,     # fit: the samples do not go round the fitted ellipse (ellipsoid)
+    "ERR_PLANE": 9,        # 2-D fit: the samples do not lie in the sensor's x-y plane
 }
 STATUS_NAMES = {v: k for k, v in STATUS.items()}
 
 MAX_RADIUS = 16384                 # finish(radius): 1..16384 output counts, 0 = thesis scale
+COUNTER_MAX = 2**32 - 1            # uint32 sample counters (saturating)
 MINMAX_MIN_SAMPLES = 4
 MINMAX_MIN_SPAN = 2                # counts between min and max on every calibrated axis
 ELLIPSE_MIN_SAMPLES = 6
-ELLIPSE_SPAN = 4095                # |x - x_first|, |y - y_first| accepted
-ELLIPSE_MAX_SAMPLES = 16384
-ELLIPSE_MOMENTS = tuple((p, n - p) for n in range(5) for p in range(n, -1, -1))   # (p, q), 15
-# Gram matrix order: uv, v^2, u, v, 1 | u^2 (the x^2 coefficient is fixed to 1).
+ELLIPSE_MAX_SAMPLES = COUNTER_MAX  # any int16 sample is summed exactly, up to 2^32 - 1 of them
+ELLIPSE_MOMENTS = tuple((p, q) for p, q, _ in monomials(2))   # (p, q), 15
+# Gram matrix order: xy, y^2, x, y, 1 | x^2 (the x^2 coefficient is fixed to 1).
 ELLIPSE_BASIS = ((1, 1), (0, 2), (1, 0), (0, 1), (0, 0), (2, 0))
-GRAM_Q = 30
-PIVOT_MIN_BITS = 20                # Cholesky pivots below 2^-10 (Q30: 2^20) = ill-conditioned
-Y_Q = 26                           # back-substituted scaled unknowns, |y| < 16
-Y_LIMIT = 1 << 30
+ELLIPSE_BASIS_TERMS = tuple((((p, q, 0), 1),) for p, q in ELLIPSE_BASIS)
 COEF_Q = 24                        # A, B (dimensionless)
 LIN_Q = 16                         # C, D (counts), centre (counts)
 CONST_Q = 8                        # E (counts^2)
+ELLIPSE_FORMATS = (COEF_Q, COEF_Q, LIN_Q, LIN_Q, CONST_Q)
 A_LIMIT = 16 << COEF_Q             # |A| < 16 and 0 < B < 64: axis ratios up to 8:1
 B_LIMIT = 64 << COEF_Q
 LIN_LIMIT = 1 << 40                # |C|, |D| < 2^24 counts
 CENTRE_LIMIT = 1 << 30             # |centre - box centre| < 2^14 counts
-K_LIMIT = 1 << 46                  # k < 2^30 counts^2
+K_LIMIT = 1 << 46                  # k < 2^30 counts^2: an x semi-extent below 2^15 counts
+K_TOTAL_LIMIT = 1 << 48            # k + sqrt(det Q) V^2 < 2^32 counts^2
 E_LIMIT = 1 << 54                  # |E| < 2^46 counts^2 (so E 2^8 fits with room)
-GRAM_LIMIT = 1 << 30               # |equilibrated Gram entry| (Cauchy-Schwarz)
-CHOL_LIMIT = (1 << 30) + (1 << 27) # |Cholesky entry| (exact: <= 2^30)
-SUM_OPERAND_LIMIT = 1 << 62        # checked sums of the geometry: |operands| < 2^62
 COVERAGE_NUM, COVERAGE_DEN = 8, 10  # observed extent >= 0.8 x fitted half-extent, all 4 sides
-INT64_MAX = 2**63 - 1
-
-
-class ModelError(ArithmeticError):
-    """An integer model left the range its proof allows (a bug, not a data problem)."""
 
 
 # --- the parameter struct -------------------------------------------------------------
@@ -212,69 +213,45 @@ def correct_model(params: CalParams, raw) -> np.ndarray:
     return out[0] if single else out
 
 
-# --- integer helpers of lc_cal_fit.c (lc_fixed.h's are design/fixedpoint.py) -----------
-
-def _check64(v: int, what: str) -> int:
-    if not -(2**63) <= v <= INT64_MAX:
-        raise ModelError(f"{what} = {v} overflows int64")
-    return v
-
-
-def muldiv(a: int, b: int, c: int) -> int | None:
-    """round(a b / c), halves away from zero, c > 0, exact; None if |result| >= 2^63
-    (the C's 128-bit product / 64-bit long division reports that as an overflow)."""
-    mag = (abs(a) * abs(b) + c // 2) // c
-    if mag > INT64_MAX:
-        return None
-    return -mag if (a < 0) != (b < 0) and mag else mag
-
-
-def scale_pow2(v: int, e: int) -> int | None:
-    """v 2^e: a left shift (None if it would leave int64 (|v| 2^e >= 2^62)) or a
-    rounding right shift."""
-    if e >= 0:
-        if abs(v) >= (1 << (62 - e)) if e < 62 else v != 0:
-            return None
-        return v << e
-    return fx.round_shift(v, -e)
-
-
-def isqrt(v: int) -> int:
-    return math.isqrt(v) if v > 0 else 0
-
-
 # --- on-device min/max -----------------------------------------------------------------
 
-def _gain_shift(gains_q24):
-    """Smallest shift with every round_shift(g, 9 + shift) in int16, and the entries."""
-    for shift in range(MAX_SHIFT + 1):
-        q = [fx.round_shift(g, 9 + shift) for g in gains_q24]
-        if all(-32768 <= v <= 32767 for v in q):
-            return shift, q
-    return None, None
+def _vertical_q8(z_mid_q8: int, z_offset: int) -> int:
+    """The vertical field seen during a level turn, Q8 counts: z level - z offset."""
+    return z_mid_q8 - z_offset
 
 
-def minmax_finish_model(lo, hi, count: int, axes: int, radius: int):
-    """(status name, CalParams or None) of lc_cal_minmax_finish."""
-    if axes not in (2, 3) or not 0 <= radius <= MAX_RADIUS:
+def minmax_finish_model(lo, hi, count: int, axes: int, radius: int, z_offset: int = 0):
+    """(status name, CalParams or None) of lc_cal_minmax_finish. lo, hi: per-axis min and
+    max (3 axes: z is tracked for the level check and the vertical field of axes = 2);
+    z_offset: the state's z_offset field (Q8)."""
+    if axes not in (2, 3) or not 0 <= radius <= MAX_RADIUS or abs(z_offset) > OFFSET_LIMIT:
         return "ERR_PARAMS", None
     if count < MINMAX_MIN_SAMPLES:
         return "ERR_TOO_FEW", None
     spans = [int(hi[j]) - int(lo[j]) for j in range(axes)]
     if min(spans) < MINMAX_MIN_SPAN:
         return "ERR_DEGENERATE", None
-    num = max(spans) if radius == 0 else 2 * radius
-    gains = [muldiv(num, 1 << 24, s) for s in spans]
+    num = (max(spans) if radius == 0 else 2 * radius) << 24            # Q24
+    if axes == 2:
+        z_range = int(hi[2]) - int(lo[2])
+        if 4 * z_range * z_range > spans[0] * spans[1]:                # z range > sqrt(hx hy)
+            return "ERR_PLANE", None
+        if radius > 0:
+            v = _vertical_q8((int(hi[2]) + int(lo[2])) * 128, z_offset)
+            hh = (spans[0] * spans[1]) << 14                           # hx hy, Q16 counts^2
+            ratio = isqrt(muldiv(hh, 1 << 48, hh + v * v))              # H / F, Q24
+            num = 2 * radius * ratio
+    gains = [muldiv(num, 1, s) for s in spans]
     if axes == 2:
         root = isqrt(spans[0] * spans[1] << 30)            # sqrt(sx sy) in Q15
-        gains.append(muldiv(num, 1 << 39, root))
-    shift, q = _gain_shift(gains)
+        gains.append(muldiv(num, 1 << 15, root))
+    shift, q = gain_shift(gains)
     if shift is None:
         return "ERR_RANGE", None
     matrix = [0] * 9
     for j in range(3):
         matrix[4 * j] = q[j]
-    offset = [(int(hi[j]) + int(lo[j])) * 128 for j in range(axes)] + [0] * (3 - axes)
+    offset = [(int(hi[j]) + int(lo[j])) * 128 for j in range(axes)] + ([z_offset] if axes == 2 else [])
     return "OK", CalParams(shift=shift, method=METHOD_CODES["minmax"], offset=tuple(offset), matrix=tuple(matrix))
 
 
@@ -282,119 +259,60 @@ def minmax_finish_model(lo, hi, count: int, axes: int, radius: int):
 
 @dataclass
 class EllipseState:
-    """Model of lc_cal_ellipse_t."""
+    """Model of lc_cal_ellipse_t (moments wrapped to signed 128 bits, as the C's words)."""
 
     moments: list
-    reference: tuple[int, int] = (0, 0)
-    lo: tuple[int, int] = (0, 0)
-    hi: tuple[int, int] = (0, 0)
+    lo: tuple[int, int, int] = (0, 0, 0)
+    hi: tuple[int, int, int] = (0, 0, 0)
+    sum_z: int = 0
     count: int = 0
     rejected: int = 0
+    z_offset: int = 0
 
 
-def ellipse_accumulate(samples) -> tuple[EllipseState, list[str]]:
-    """Model of lc_cal_ellipse_init + lc_cal_ellipse_add over (x, y) int16 samples:
-    the state and the status of each add."""
-    st = EllipseState(moments=[0] * len(ELLIPSE_MOMENTS))
+def ellipse_accumulate(samples, z_offset: int = 0) -> tuple[EllipseState, list[str]]:
+    """Model of lc_cal_ellipse_init + lc_cal_ellipse_add over (x, y) or (x, y, z) int16
+    samples (z = 0 when not given): the state and the status of each add."""
+    st = EllipseState(moments=[0] * len(ELLIPSE_MOMENTS), z_offset=z_offset)
     statuses = []
-    for x, y in np.asarray(samples, dtype=np.int64).reshape(-1, 2).tolist():
-        if st.count == 0:
-            st.reference, st.lo, st.hi = (x, y), (x, y), (x, y)
-        u, v = x - st.reference[0], y - st.reference[1]
-        if abs(u) > ELLIPSE_SPAN or abs(v) > ELLIPSE_SPAN or st.count >= ELLIPSE_MAX_SAMPLES:
-            st.rejected += 1
+    arr = np.asarray(samples, dtype=np.int64)
+    if arr.ndim == 2 and arr.shape[1] == 2:
+        arr = np.column_stack([arr, np.zeros(len(arr), np.int64)])
+    for x, y, z in arr.reshape(-1, 3).tolist():
+        if st.count >= ELLIPSE_MAX_SAMPLES:
+            st.rejected = min(st.rejected + 1, COUNTER_MAX)
             statuses.append("ERR_RANGE")
             continue
-        for i, (p, q) in enumerate(ELLIPSE_MOMENTS):
-            st.moments[i] = _check64(st.moments[i] + u**p * v**q, "moment")
-        st.lo = (min(st.lo[0], x), min(st.lo[1], y))
-        st.hi = (max(st.hi[0], x), max(st.hi[1], y))
+        if st.count == 0:
+            st.lo, st.hi = (x, y, z), (x, y, z)
+        accumulate(st.moments, (x, y), 2)
+        st.sum_z = wrap64(st.sum_z + z)
+        st.lo = tuple(min(a, b) for a, b in zip(st.lo, (x, y, z)))
+        st.hi = tuple(max(a, b) for a, b in zip(st.hi, (x, y, z)))
         st.count += 1
         statuses.append("OK")
     return st, statuses
+
+
+def ellipse_z_mean_model(st: EllipseState) -> int:
+    """lc_cal_ellipse_z_mean: the mean z of the turn in Q8 counts (0 without samples)."""
+    mean = muldiv(st.sum_z, 256, st.count) if st.count else 0
+    return mean if mean is not None and abs(mean) <= OFFSET_LIMIT else 0
 
 
 def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = None):
     """(status name, CalParams or None) of lc_cal_ellipse_finish, bit-exact.
     `trace`, if given, receives the intermediate integers (for tests and docs)."""
     tr = trace if trace is not None else {}
-    if not 0 <= radius <= MAX_RADIUS:
+    if not 0 <= radius <= MAX_RADIUS or abs(st.z_offset) > OFFSET_LIMIT:
         return "ERR_PARAMS", None
     n = st.count
     if n < ELLIPSE_MIN_SAMPLES:
         return "ERR_TOO_FEW", None
-    ulo, uhi = st.lo[0] - st.reference[0], st.hi[0] - st.reference[0]
-    vlo, vhi = st.lo[1] - st.reference[1], st.hi[1] - st.reference[1]
-    cu = ulo + (uhi - ulo) // 2
-    cv = vlo + (vhi - vlo) // 2
-    S = {pq: st.moments[i] for i, pq in enumerate(ELLIPSE_MOMENTS)}
-    # Exact re-centring (the C evaluates the same sums modulo 2^64).
-    T = {}
-    for (p, q) in ELLIPSE_MOMENTS:
-        total = 0
-        for i in range(p + 1):
-            for j in range(q + 1):
-                total += math.comb(p, i) * math.comb(q, j) * (-cu) ** (p - i) * (-cv) ** (q - j) * S[(i, j)]
-        T[(p, q)] = _check64(total, f"centred moment {p},{q}")
-    size = len(ELLIPSE_BASIS)
-    K = [[T[(a[0] + b[0], a[1] + b[1])] for b in ELLIPSE_BASIS] for a in ELLIPSE_BASIS]
-    if any(K[a][a] <= 0 for a in range(size)):
-        return "ERR_DEGENERATE", None
-    e = []
-    for a in range(size):
-        L = int(fx.bit_length(K[a][a]))
-        e.append((L - 29) // 2)                       # floor
-    Kh = [[scale_pow2(K[a][b], -(e[a] + e[b])) for b in range(size)] for a in range(size)]
-    if any(g is None or abs(g) > GRAM_LIMIT for row in Kh for g in row):     # the C's checked entries
-        return "ERR_DEGENERATE", None
-    tr["e"], tr["K_hat"] = list(e), [row[:] for row in Kh]
-    one = 1 << GRAM_Q
-    Lm = [[0] * size for _ in range(size)]
-    pivots = []
-    for j in range(size):
-        acc = Kh[j][j] * one
-        for k in range(j):
-            acc -= Lm[j][k] * Lm[j][k]
-        _check64(acc, "cholesky pivot")
-        if j < size - 1 and acc < (1 << (2 * PIVOT_MIN_BITS)):
-            tr["pivots"] = pivots
-            return "ERR_DEGENERATE", None
-        if acc < 0:
-            acc = 0
-        Lm[j][j] = isqrt(acc)
-        if Lm[j][j] > CHOL_LIMIT:
-            return "ERR_DEGENERATE", None
-        pivots.append(Lm[j][j])
-        if j == size - 1:
-            break
-        for i in range(j + 1, size):
-            num = Kh[i][j] * one
-            for k in range(j):
-                num -= Lm[i][k] * Lm[j][k]
-            _check64(num, "cholesky column")
-            Lm[i][j] = muldiv(num, 1, Lm[j][j])
-            if Lm[i][j] is None or abs(Lm[i][j]) > CHOL_LIMIT:
-                return "ERR_DEGENERATE", None
-    tr["pivots"] = pivots
-    y = [0] * (size - 1)
-    last = size - 1
-    for i in range(size - 2, -1, -1):
-        num = Lm[last][i] << Y_Q
-        for j in range(i + 1, size - 1):
-            num += Lm[j][i] * y[j]
-        _check64(num, "back substitution")
-        yi = muldiv(-num, 1, Lm[i][i])
-        if yi is None or abs(yi) >= Y_LIMIT:
-            return "ERR_DEGENERATE", None
-        y[i] = yi
-    tr["y"] = list(y)
-    conv = (COEF_Q - Y_Q, COEF_Q - Y_Q, LIN_Q - Y_Q, LIN_Q - Y_Q, CONST_Q - Y_Q)
-    coef = []
-    for a in range(size - 1):
-        c = scale_pow2(y[a], e[last] - e[a] + conv[a])
-        if c is None:
-            return "ERR_RANGE", None
-        coef.append(c)
+    cu, cv = box_centre(st.lo[0], st.hi[0]), box_centre(st.lo[1], st.hi[1])   # absolute counts
+    status, coef, _, _ = solve(st.moments, (cu, cv), 2, ELLIPSE_BASIS_TERMS, ELLIPSE_FORMATS, tr)
+    if status != "OK":
+        return status, None
     A, B, C, D, E = coef
     tr["conic_q"] = list(coef)
     if B <= 0:
@@ -409,39 +327,35 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     trace2 = muldiv(q1 + B, q1 + B, q1)
     if trace2 is None or 256 * trace2 > 4225 * det4:           # axis ratio > 8
         return "ERR_RANGE", None
-    ok = [True]
-
-    def md(a, b, c):                                            # the C's muldiv with its ok flag
-        r = muldiv(a, b, c)
-        if r is None:
-            ok[0] = False
-            return 0
-        return r
-
-    def add(a, b):                                              # the C's checked sum
-        if abs(a) >= SUM_OPERAND_LIMIT or abs(b) >= SUM_OPERAND_LIMIT:
-            ok[0] = False
-            return 0
-        return a + b
-
-    u0 = add(md(A, D, det4), -md(2 * B, C, det4))              # centre - box centre, Q16 counts
-    v0 = add(md(A, C, det4), -md(2 * q1, D, det4))
-    if not ok[0] or abs(u0) >= CENTRE_LIMIT or abs(v0) >= CENTRE_LIMIT:
+    f = Flagged()
+    u0 = f.add(f.md(A, D, det4), -f.md(2 * B, C, det4))        # centre - box centre, Q16 counts
+    v0 = f.add(f.md(A, C, det4), -f.md(2 * q1, D, det4))
+    if not f.ok or abs(u0) >= CENTRE_LIMIT or abs(v0) >= CENTRE_LIMIT:
         return "ERR_RANGE", None
-    k = md(u0, u0, 1 << LIN_Q)                                 # Q16 counts^2
-    k = add(k, md(md(A, u0, q1), v0, 1 << LIN_Q))
-    k = add(k, md(md(B, v0, q1), v0, 1 << LIN_Q))
-    k = add(k, -(E << (LIN_Q - CONST_Q)))
+    k = f.md(u0, u0, 1 << LIN_Q)                               # Q16 counts^2
+    k = f.add(k, f.md(f.md(A, u0, q1), v0, 1 << LIN_Q))
+    k = f.add(k, f.md(f.md(B, v0, q1), v0, 1 << LIN_Q))
+    k = f.add(k, -(E << (LIN_Q - CONST_Q)))
     tr["centre_q16"], tr["k_q16"] = (u0, v0), k
     if k <= 0:
         return "ERR_NOT_ELLIPSE", None
-    if not ok[0] or k >= K_LIMIT:
+    if not f.ok or k >= K_LIMIT:
         return "ERR_RANGE", None
     s = isqrt(det4 << 22)                                      # sqrt(det Q), Q24
+    z_range = st.hi[2] - st.lo[2]
+    if f.md(z_range * z_range, s, 256) > k:                    # z range > the horizontal radius
+        return "ERR_PLANE", None
     t = isqrt((q1 + B + 2 * s) << 24)                          # sqrt(tr Q + 2 sqrt(det Q)), Q24
-    sqrt_k = isqrt(k << 16)                                    # Q16 counts
     if radius > 0:
-        F = md(radius << 24, 1 << 16, sqrt_k)                  # Q24
+        mean_z = muldiv(st.sum_z, 256, n)                      # Q8 counts
+        if mean_z is None or abs(mean_z) > OFFSET_LIMIT:       # no mean of int16 samples
+            return "ERR_RANGE", None
+        v = _vertical_q8(mean_z, st.z_offset)
+        k_total = f.add(k, f.md(s, v * v, q1))                 # k + sqrt(det Q) V^2, Q16
+        tr["k_total_q16"] = k_total
+        if not f.ok or k_total >= K_TOTAL_LIMIT:
+            return "ERR_RANGE", None
+        F = f.md(radius << 24, 1 << 16, isqrt(k_total << 16))  # Q24
     else:
         diff = q1 - B
         spread = isqrt(diff * diff + A * A)
@@ -449,26 +363,27 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
         lam = num // 2 if num >= 0 else -((-num) // 2)         # lambda_min(Q), Q24 (C division truncates)
         if lam <= 0:
             return "ERR_NOT_ELLIPSE", None
-        F = md(q1, q1, isqrt(lam << 24))
+        F = f.md(q1, q1, isqrt(lam << 24))
+    md = f.md
     g = [md(F, md(q1 + s, q1, t), q1), md(F, md(A, 1 << 23, t), q1), md(F, md(B + s, q1, t), q1),
          md(F, isqrt(s << 24), q1)]
     tr["gains_q24"] = g
-    shift, q = _gain_shift(g)
+    shift, q = gain_shift(g)
     # Coverage: the samples reach >= 0.8 of the ellipse's half-extent on all four sides.
     wx = isqrt(md(k, 4 * B, det4)) * 256                       # sqrt(k B / det Q), Q16 (8 bits kept)
     wy = isqrt(md(k, 4 * q1, det4)) * 256
-    if not ok[0] or shift is None:
+    if not f.ok or shift is None:
         return "ERR_RANGE", None
-    ext = ((uhi - cu) * (1 << LIN_Q) - u0, (cu - ulo) * (1 << LIN_Q) + u0,
-           (vhi - cv) * (1 << LIN_Q) - v0, (cv - vlo) * (1 << LIN_Q) + v0)
+    ext = ((st.hi[0] - cu) * (1 << LIN_Q) - u0, (cu - st.lo[0]) * (1 << LIN_Q) + u0,
+           (st.hi[1] - cv) * (1 << LIN_Q) - v0, (cv - st.lo[1]) * (1 << LIN_Q) + v0)
     half = (wx, wx, wy, wy)
     tr["extent_q16"], tr["half_extent_q16"] = ext, half
     if any(COVERAGE_DEN * x < COVERAGE_NUM * w for x, w in zip(ext, half)):
         return "ERR_COVERAGE", None
     m00, m01, m11, mzz = q
-    offset = ((st.reference[0] + cu) * 256 + fx.round_shift(u0, LIN_Q - OFFSET_FRAC_BITS),
-              (st.reference[1] + cv) * 256 + fx.round_shift(v0, LIN_Q - OFFSET_FRAC_BITS), 0)
-    if any(not -(2**31) <= o < 2**31 for o in offset):          # the C checks before converting
+    offset = (cu * 256 + fx.round_shift(u0, LIN_Q - OFFSET_FRAC_BITS),
+              cv * 256 + fx.round_shift(v0, LIN_Q - OFFSET_FRAC_BITS), st.z_offset)
+    if any(abs(o) > OFFSET_LIMIT for o in offset):              # a centre beyond the int16 range
         return "ERR_RANGE", None
     return "OK", CalParams(shift=shift, method=METHOD_CODES["ellipse"], offset=offset,
                            matrix=(m00, m01, 0, m01, m11, 0, 0, 0, mzz))
@@ -489,11 +404,12 @@ class CalibrationKernelDesign:
     minmax_min_samples: int = MINMAX_MIN_SAMPLES
     minmax_min_span: int = MINMAX_MIN_SPAN
     ellipse_min_samples: int = ELLIPSE_MIN_SAMPLES
-    ellipse_span: int = ELLIPSE_SPAN
     ellipse_max_samples: int = ELLIPSE_MAX_SAMPLES
     pivot_min_bits: int = PIVOT_MIN_BITS
     chol_limit: int = CHOL_LIMIT
     e_limit: int = E_LIMIT
+    k_limit: int = K_LIMIT
+    k_total_limit: int = K_TOTAL_LIMIT
     coverage_num: int = COVERAGE_NUM
     coverage_den: int = COVERAGE_DEN
 
@@ -503,28 +419,15 @@ class CalibrationKernelDesign:
         d_max = 32768 * 256 + 2**31
         return 3 * 32768 * d_max
 
-    @property
-    def moment_max_abs(self) -> int:
-        """sup of any ellipse moment sum: ELLIPSE_MAX_SAMPLES terms of at most span^4."""
-        return self.ellipse_max_samples * self.ellipse_span**4
-
     def proofs(self) -> dict:
         acc = self.correction_acc_max_abs
-        mom = self.moment_max_abs
-        assert acc < 2**62 and mom < 2**62
+        assert acc < 2**62
         return {
             "correction_accumulator": f"|acc| <= 3 * 2^15 * (2^23 + 2^31) = {acc} < 2^49 (int64)",
-            "ellipse_moments": f"|sum| <= {self.ellipse_max_samples} * {self.ellipse_span}^4 = {mom} < 2^62 (int64)",
-            "recentred_moments": "centred on the integer box centre: |u - c| <= span, same bound; "
-                                 "the binomial shift is evaluated modulo 2^64 and is exact",
-            "gram_scaling": "equilibrated by 2^-(e_a + e_b): diagonal in [2^28, 2^30], off-diagonal "
-                            "|K_ab| <= sqrt(K_aa K_bb) <= 2^30 (Cauchy-Schwarz); checked (ERR_DEGENERATE)",
-            "cholesky": "Q30: |L_ij| <= sqrt(K_ii) <= 2^30, checked against 2^30 + 2^27 (ERR_DEGENERATE): "
-                        "2^60 + 5 (2^30 + 2^27)^2 < 2^63",
-            "back_substitution": "y in Q26 with |y| < 16 (else ERR_DEGENERATE): |L y| < 1.13 * 2^60, "
-                                 "2^56 + 4 of them < 2^63",
-            "geometry": "|E| < 2^54 (else ERR_RANGE); sums of the centre and k checked (operands < 2^62); "
-                        "the offset checked against int32 before conversion",
+            **moment_proofs(),
+            "ellipse_geometry": "|E| < 2^54, k < 2^46, k + sqrt(det Q) V^2 < 2^48 (else ERR_RANGE); the mean z "
+                                "checked against the int16 range (|V| <= 2^24 in Q8); sums of the centre and k "
+                                "checked (operands < 2^62); the offset checked against 2^23 before it is stored",
         }
 
 

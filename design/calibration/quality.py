@@ -205,8 +205,9 @@ def geometric_uncertainty(arr: np.ndarray, centre, M: np.ndarray, radius: float,
 
     Coordinates are scaled by s = rms |raw - centre| (so the offset is in units of about
     one radius and the unit map Mn = M s / radius is of order one); the parameters are
-    the offset (n) and the upper triangle of the symmetric Mn (n(n+1)/2), or for the
-    "isotropic" model (sphere fit) the offset and one scale."""
+    the offset (n) and the upper triangle of the symmetric Mn (n(n+1)/2), for the
+    "diagonal" model its diagonal (n), or for the "isotropic" model (sphere fit) the
+    offset and one scale."""
     n = arr.shape[1]
     d0 = arr - np.asarray(centre, float)
     s = float(np.sqrt(np.mean(np.sum(d0 * d0, axis=1))))
@@ -218,8 +219,8 @@ def geometric_uncertainty(arr: np.ndarray, centre, M: np.ndarray, radius: float,
     cols = [-(y @ Mn) / norm[:, None]]                          # d r / d offset
     if model == "isotropic":
         cols.append((norm / Mn[0, 0])[:, None])
-    for j in range(n if model == "symmetric" else 0):
-        for k in range(j, n):
+    for j in range(0 if model == "isotropic" else n):
+        for k in range(j, n if model == "symmetric" else j + 1):
             g = y[:, j] * q[:, k] + (y[:, k] * q[:, j] if k != j else 0.0)
             cols.append((g / norm)[:, None])
     J = np.hstack(cols)
@@ -263,7 +264,7 @@ def _coverage_reason(method: str, dims: int, gap: float) -> str | None:
 def finish(arr, method, centre, M_n, radius, geometry, model, algorithm, extra_reasons=()) -> Calibration:
     """Quality, verdict and the 3-D parameters of a fit on N x n points (n = 2 or 3).
     model: None (min/max: nothing solved) or the residual model of the geometric figures
-    ("symmetric" matrix, or "isotropic": one scale, the sphere fit)."""
+    ("symmetric" matrix, "diagonal" matrix, or "isotropic": one scale, the sphere fit)."""
     n = arr.shape[1]
     centre = np.asarray(centre, float)
     M_n = np.asarray(M_n, float)

@@ -31,35 +31,42 @@
  * identity, 1 min/max, 2 ellipse (on-device or design-time), 3 ellipsoid and 4 sphere
  * (design-time).
  *
- * On-device calibration, level turn (x = raw[0], y = raw[1]; z is passed through with
- * offset 0 and the geometric-mean gain sqrt(det M_xy)):
+ * On-device calibration, level turn (x = raw[0], y = raw[1]; z gets the geometric-mean
+ * gain sqrt(det M_xy) and the offset in the state's z_offset field, 0 unless found:
+ * half the sum of the mean z (lc_cal_ellipse_z_mean) of an upright and an upside-down
+ * turn, or the middle of the z range of a tumble):
  *
  * - lc_cal_minmax_*: running min/max of each axis; finish gives offset = box centre
  *   (exact) and gains radius / half-range (axes 2: x, y as the thesis; axes 3: x, y,
  *   z).
- * - lc_cal_ellipse_*: sums of u^p v^q (p + q <= 4, int64) of u = x - x_first, v = y -
- *   y_first; add rejects samples with |u| or |v| > 4095 and more than 16384 samples
- *   (ERR_RANGE), which bounds every sum below 2^62. finish solves the thesis's (5-4)
- *   conic x^2 + A xy + B y^2 + C x + D y + E = 0 by least squares (Cholesky of the
- *   equilibrated normal equations in Q30, the moments first re-centred exactly on the
- *   integer box centre) and maps the ellipse onto a circle with the symmetric M =
- *   radius sqrtm(Q / k). Supported: axis ratios up to 8:1 (ERR_RANGE beyond). It
- *   agrees with the float64 fit of the same estimator to 1 LSB of every matrix entry
- *   and 1/256 count of the offsets (tested), and refuses (ERR_DEGENERATE) normal
- *   equations whose Cholesky pivots fall below 2^-10 of their scaled diagonal.
+ * - lc_cal_ellipse_*: sums of x^p y^q (p + q <= 4) of the raw samples in 128-bit
+ *   words, the sum of z and the box of x, y, z; add accepts every int16 sample (up to
+ *   2^32 - 1 of them: ERR_RANGE beyond), and every sum stays exact. finish solves the
+ *   thesis's (5-4) conic x^2 + A xy + B y^2 + C x + D y + E = 0 by least squares
+ *   (Cholesky of the equilibrated normal equations in Q30, the moments first re-
+ *   centred exactly on the integer box centre) and maps the ellipse onto a circle with
+ *   the symmetric M = F sqrtm(Q / k). Supported: axis ratios up to 8:1 (ERR_RANGE
+ *   beyond). It agrees with the float64 fit of the same estimator to 1 LSB of every
+ *   matrix entry and 1/256 count of the offsets (tested), and refuses (ERR_DEGENERATE)
+ *   normal equations whose Cholesky pivots fall below 2^-10 of their scaled diagonal.
+ * - Level check (axes 2 and the ellipse): a z range over the turn above the horizontal
+ *   radius (in z counts) is ERR_PLANE: the samples do not lie in the sensor's x-y
+ *   plane (the turn is not level, or the sensor's z axis is not vertical).
  *
- * radius argument of the finish functions: 1..16384 maps the fitted ellipse (or box)
- * onto a circle of that radius in output counts (8192 is a good choice: a quarter of
- * full scale, 0.007 degrees of heading per LSB); 0 keeps the thesis's scale (largest
- * semi-axis / half-range, every gain >= 1). finish writes *params (sealed with its
- * checksum) only when it returns LC_CAL_OK.
+ * radius argument of the finish functions: 1..16384 maps the TOTAL field onto a sphere
+ * of that radius in output counts (2-D fits: the horizontal circle gets radius H / F
+ * with F^2 = H^2 + V^2, V the turn's z level minus z_offset, so the corrected z cannot
+ * saturate at any inclination up to 90 degrees; 8192 is a good choice: a quarter of
+ * full scale); 0 keeps the thesis's scale (largest semi-axis / half-range, every gain
+ * >= 1). finish writes *params (sealed with its checksum) only when it returns
+ * LC_CAL_OK.
  *
  * Cost (Cortex-M3, no FPU): lc_cal_correct 9 MACs into 64 bits (32 x 32 -> 64-bit
  * products when every |offset| <= 2^23, as for any struct that passes
  * lc_cal_params_check; 64-bit products otherwise, same results); lc_cal_ellipse_add 14
- * 64-bit accumulations; lc_cal_ellipse_finish runs once (a few thousand integer
- * operations, 64-bit divisions by the compiler's helper, about 1.3 KB of stack). State:
- * lc_cal_minmax_t 16 bytes, lc_cal_ellipse_t 144 bytes.
+ * 128-bit accumulations; lc_cal_ellipse_finish runs once (a few thousand integer
+ * operations, no hardware divide needed: a shift-subtract long division; stack in
+ * docs/calibration.md). State: lc_cal_minmax_t 20 bytes, lc_cal_ellipse_t 272 bytes.
  */
 #ifndef LC_CAL_H
 #define LC_CAL_H
@@ -77,18 +84,20 @@
 #define LC_CAL_ERR_RANGE 5u          /* sample rejected, or a result out of range */
 #define LC_CAL_ERR_DEGENERATE 6u     /* fit: no spread, or ill-conditioned */
 #define LC_CAL_ERR_NOT_ELLIPSE 7u    /* fit: the conic is no real ellipse */
-#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse */
+#define LC_CAL_ERR_COVERAGE 8u       /* fit: samples do not go round the ellipse (ellipsoid) */
+#define LC_CAL_ERR_PLANE 9u          /* 2-D fit: the samples are not in the sensor's x-y plane */
 
 /* Method codes (informative field of the struct). */
 #define LC_CAL_METHOD_IDENTITY 0u
 #define LC_CAL_METHOD_MINMAX 1u
 #define LC_CAL_METHOD_ELLIPSE 2u
+#define LC_CAL_METHOD_ELLIPSOID 3u
+#define LC_CAL_METHOD_SPHERE 4u
 #define LC_CAL_METHOD_COUNT 5u
 
 /* Limits of the on-device fits. */
 #define LC_CAL_MAX_RADIUS 16384u
-#define LC_CAL_ELLIPSE_SPAN 4095
-#define LC_CAL_ELLIPSE_MAX_SAMPLES 16384u
+#define LC_CAL_ELLIPSE_MAX_SAMPLES 4294967295u
 
 typedef uint8_t lc_cal_status_t;
 
@@ -103,21 +112,29 @@ typedef struct {
     uint32_t checksum;     /* CRC-32 of the fields above (see lc_cal_params_checksum) */
 } lc_cal_params_t;
 
+/* A 128-bit two's-complement sum (lo + 2^64 hi), added modulo 2^128. */
+typedef struct {
+    uint64_t lo;
+    uint64_t hi;
+} lc_cal_wide_t;
+
 /* Running min/max of each axis. */
 typedef struct {
     int16_t min[3];
     int16_t max[3];
+    int32_t z_offset;      /* Q8 counts; axes 2: the z offset to store and to measure the vertical field */
     uint32_t count;
 } lc_cal_minmax_t;
 
-/* Moment sums of the incremental ellipse fit (u = x - reference[0], v = y - reference[1]). */
+/* Moment sums of the incremental ellipse fit, of the raw samples. */
 typedef struct {
-    int64_t moment[15];    /* sum u^p v^q, order (0,0) (1,0) (0,1) (2,0) (1,1) (0,2) (3,0) ... (0,4) */
-    int16_t reference[2];  /* the first accepted sample */
-    int16_t min[2];
-    int16_t max[2];
-    uint16_t count;        /* accepted samples */
-    uint32_t rejected;     /* samples refused by lc_cal_ellipse_add (saturating) */
+    lc_cal_wide_t moment[15];  /* sum x^p y^q, order 1, x, y, x^2, xy, y^2, x^3, x^2 y, ... y^4 */
+    int64_t sum_z;                /* sum of z (the vertical field of the turn) */
+    int32_t z_offset;             /* Q8 counts, 0 unless found (see docs/calibration.md) */
+    int16_t min[3];               /* box of x, y, z */
+    int16_t max[3];
+    uint32_t count;               /* accepted samples */
+    uint32_t rejected;            /* samples refused by lc_cal_ellipse_add (saturating) */
 } lc_cal_ellipse_t;
 
 /* CRC-32 of the parameter fields (not of the struct's memory). */
@@ -145,5 +162,9 @@ lc_cal_status_t lc_cal_minmax_finish(const lc_cal_minmax_t *state, uint8_t axes,
 void lc_cal_ellipse_init(lc_cal_ellipse_t *state);
 lc_cal_status_t lc_cal_ellipse_add(lc_cal_ellipse_t *state, const int16_t raw[3]);
 lc_cal_status_t lc_cal_ellipse_finish(const lc_cal_ellipse_t *state, uint16_t radius, lc_cal_params_t *params);
+
+/* The mean z of the samples added, Q8 counts (0 without samples): half the sum of an
+   upright and an upside-down turn's means is the z offset. */
+int32_t lc_cal_ellipse_z_mean(const lc_cal_ellipse_t *state);
 
 #endif /* LC_CAL_H */
