@@ -25,7 +25,7 @@ def _source_values(design, prefix: str) -> dict:
     return {
         "axes": ",\n".join("    { " + ", ".join(str(v) for v in axis) + " }" for axis in design.axes),
         "g_limit": k3.G_LIMIT, "centre_limit": k3.CENTRE_LIMIT, "k_limit": k3.K_LIMIT,
-        "det_min": k3.DET_MIN_Q24 << 24, "ns_limit": k3.NS_LIMIT, "ns_iterations": design.ns_iterations,
+        "det_min": k3.DET_MIN_Q24 << 24, "det_max": k3.DET_MAX_Q48, "ns_limit": k3.NS_LIMIT, "ns_iterations": design.ns_iterations,
         "sqrt2_q30": k3.SQRT2_Q30, "sqrt2_q15": k3.SQRT2_Q15, "sphere_plausible": k3.SPHERE_PLAUSIBLE,
         "dev_ab_limit": k3.DEV_LIMIT[0], "dev_cross_limit": k3.DEV_LIMIT[2],
         "coverage_num": design.coverage_num, "coverage_den": design.coverage_den,
@@ -59,6 +59,7 @@ def emit_calibration3d(design, prefix: str, spec_name: str) -> EmittedKernel:
         f"typedef struct {{ uint32_t samples; uint32_t covered; uint16_t fit_error; uint16_t field; uint8_t model; "
         f"uint8_t directions; }} {base}_report_t;",
         f"void {base}_init({base}_t *state);",
+        f"uint32_t {base}_popcount(uint32_t v);",
         f"uint8_t {base}_add({base}_t *state, const int16_t raw[3]);",
         f"uint8_t {base}_finish(const {base}_t *state, uint8_t model, uint16_t radius, {params_type} *params, "
         f"{base}_report_t *report);",

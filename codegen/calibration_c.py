@@ -72,9 +72,15 @@ def _fit_values(design, prefix: str) -> dict:
     }
 
 
+def _exponent_rows(nvar: int) -> str:
+    return ",\n".join("    { " + ", ".join(f"{e}u" for e in m) + " }" for m in monomials(nvar))
+
+
 def _num_values(design) -> dict:
-    """The numbers of <prefix>_cal_num.c: the limits of the shared least-squares steps."""
-    return {"pivot_min": 1 << (2 * design.pivot_min_bits), "chol_limit": design.chol_limit}
+    """The numbers of <prefix>_cal_num.c: the limits of the shared least-squares steps and
+    the exponents of the moment sums."""
+    return {"pivot_min": 1 << (2 * design.pivot_min_bits), "chol_limit": design.chol_limit,
+            "exponents3": _exponent_rows(3), "exponents2": _exponent_rows(2)}
 
 
 def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:

@@ -60,6 +60,7 @@ class ProofAnalysis:
     driver: str
     cpp: tuple[str, ...] = ()
     precision: int = 3
+    eva: tuple[str, ...] = ()     # extra Eva options (`{p}` / `{P}` filled as in cpp)
 
 
 def filter_proof(name: str, run: str, analysis: str | None = None, cpp: tuple[str, ...] = (),
@@ -215,8 +216,16 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="calibration3d", spec_table="(always generated)", design=_design_calibration3d,
         emit=emit_calibration3d, summary=calibration3d_summary,
-        proof=(ProofAnalysis("cal3d", ("cal3d", "cal_num", "cal"), "lc_cal3d_main.c"),),
-        fuzz=FuzzHarness("cal3d", "fuzz_cal3d.c", 3 + 6 * 4096)),
+        # A short widening delay: these loops have no ring heads to settle (the filters' reason
+        # for 60), and it keeps the analyses within the test's time limit.
+        proof=(ProofAnalysis("cal3d", ("cal3d", "cal_num", "cal"), "lc_cal3d_main.c",
+                             eva=("-eva-widening-delay", "3")),
+               # the online mode on the contracts of the functions the analyses "cal" and
+               # "cal3d" prove for every argument (proof/lc_cal3d_online_main.c says why)
+               ProofAnalysis("cal3d_online", ("cal3d_online", "cal3d", "cal_num", "cal"), "lc_cal3d_online_main.c",
+                             eva=("-eva-widening-delay", "3",
+                                  "-eva-use-spec", "{p}_cal3d_finish,{p}_cal3d_add,{p}_cal_correct"))),
+        fuzz=FuzzHarness("cal3d", "fuzz_cal3d.c", 5 + 6 * 4096)),
     # Last: its C uses the filter, heading and calibration types declared before it.
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,

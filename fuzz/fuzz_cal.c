@@ -44,7 +44,7 @@ static int params_valid(const lc_cal_params_t *p)
 static void check_finish(lc_cal_status_t st, const lc_cal_params_t *p, const char *what)
 {
     static const uint8_t sentinel[sizeof(lc_cal_params_t)] = {0};
-    FUZZ_CHECK(st <= LC_CAL_ERR_COVERAGE, "%s: status %u", what, st);
+    FUZZ_CHECK(st <= LC_CAL_ERR_PLANE, "%s: status %u", what, st);
     if (st == LC_CAL_OK) {
         FUZZ_CHECK(lc_cal_params_check(p) == LC_CAL_OK, "%s: OK but params fail the check (%u)", what,
                    lc_cal_params_check(p));

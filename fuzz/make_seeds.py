@@ -37,7 +37,16 @@ def seeds() -> dict[str, dict[str, bytes]]:
                           np.zeros(64), np.zeros(64), np.full(64, -16384)])
     compass = {"identity_turn": b"\x00" + i16(walk[:12 * 24]),
                "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24])}
-    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass}
+    # cal3d: [model, radius, max_step] then a tumble (golden-angle spiral of directions)
+    k = np.arange(300) + 0.5
+    zs = 1 - 2 * k / 300
+    phi = np.pi * (1 + 5**0.5) * k
+    sphere = np.c_[np.sqrt(1 - zs * zs) * np.cos(phi), np.sqrt(1 - zs * zs) * np.sin(phi), zs]
+    tumble = np.round(np.array([-1770, 1925, -4853]) + sphere @ np.diag([3000.0, 3100.0, 2800.0])).astype(int)
+    cal3d = {"ellipsoid_tumble": bytes([2]) + struct.pack("<HH", 8192, 64) + i16(np.ravel(tumble)),
+             "sphere_full_scale": bytes([0]) + struct.pack("<HH", 16384, 0) + i16(np.ravel(np.clip(
+                 np.round(32767 * sphere[:120]), -32768, 32767)))}
+    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass, "cal3d": cal3d}
 
 
 def main() -> int:

@@ -1,8 +1,8 @@
-/* Eva driver for lc_cal_fit (lc_cal_fit.c + lc_cal.c): the min/max and ellipse fits fed
-   a run of arbitrary int16 samples from init (bounded: RUN samples; unbounded: any number),
-   then both finish functions with every axes/radius argument, once on the states of the
-   run and once on states whose every field holds any value of its type (a corrupted
-   RAM image: finish must stay defined for it too). */
+/* Eva driver for lc_cal_fit (lc_cal_fit.c + lc_cal_num.c + lc_cal.c): the min/max and
+   ellipse fits fed a run of arbitrary int16 samples from init (bounded: RUN samples;
+   unbounded: any number), then both finish functions with every axes/radius argument and
+   any z offset, once on the states of the run and once on states whose every field holds
+   any value of its type (a corrupted RAM image: finish must stay defined for it too). */
 #include "__fc_builtin.h"
 #include "lc_cal.h"
 
@@ -23,21 +23,29 @@ static void any_minmax(lc_cal_minmax_t *mm)
         mm->min[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
         mm->max[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
     }
+    mm->z_offset = Frama_C_int_interval(-2147483647 - 1, 2147483647);
     mm->count = Frama_C_unsigned_int_interval(0u, 4294967295u);
+}
+
+static void any_wide(lc_cal_wide_t *w)
+{
+    w->lo = Frama_C_unsigned_long_long_interval(0ULL, 18446744073709551615ULL);
+    w->hi = Frama_C_unsigned_long_long_interval(0ULL, 18446744073709551615ULL);
 }
 
 static void any_ellipse(lc_cal_ellipse_t *el)
 {
     uint32_t i;
     for (i = 0u; i < 15u; i++) {
-        el->moment[i] = Frama_C_long_long_interval(-9223372036854775807LL - 1LL, 9223372036854775807LL);
+        any_wide(&el->moment[i]);
     }
-    for (i = 0u; i < 2u; i++) {
-        el->reference[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
+    for (i = 0u; i < 3u; i++) {
         el->min[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
         el->max[i] = (int16_t)Frama_C_short_interval(-32768, 32767);
     }
-    el->count = Frama_C_unsigned_short_interval(0u, 65535u);
+    el->sum_z = Frama_C_long_long_interval(-9223372036854775807LL - 1LL, 9223372036854775807LL);
+    el->z_offset = Frama_C_int_interval(-2147483647 - 1, 2147483647);
+    el->count = Frama_C_unsigned_int_interval(0u, 4294967295u);
     el->rejected = Frama_C_unsigned_int_interval(0u, 4294967295u);
 }
 
@@ -76,7 +84,10 @@ int main(void)
         }
     }
 #endif
+    mm.z_offset = Frama_C_int_interval(-2147483647 - 1, 2147483647);
+    el.z_offset = Frama_C_int_interval(-2147483647 - 1, 2147483647);
     finish_both(&mm, &el);
+    sink = (uint32_t)lc_cal_ellipse_z_mean(&el);
     /* arbitrary state contents: one more add, then finish */
     any_minmax(&mm);
     any_ellipse(&el);
@@ -84,6 +95,7 @@ int main(void)
     lc_cal_minmax_add(&mm, raw);
     sink = lc_cal_ellipse_add(&el, raw);
     finish_both(&mm, &el);
+    sink = (uint32_t)lc_cal_ellipse_z_mean(&el);
     (void)sink;
     return 0;
 }

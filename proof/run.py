@@ -49,6 +49,7 @@ class Kernel:
     driver: str
     cpp: tuple = ()
     precision: int = 3
+    eva: tuple = ()               # extra Eva options of this analysis
 
 
 def _kernel(analysis, prefix: str) -> Kernel:
@@ -57,7 +58,7 @@ def _kernel(analysis, prefix: str) -> Kernel:
         return text.replace("{p}", prefix).replace("{P}", prefix.upper()).replace("{proof}", str(PROOF))
 
     return Kernel(tuple(f"{prefix}_{s}.c" for s in analysis.sources), analysis.driver,
-                  tuple(fill(a) for a in analysis.cpp), analysis.precision)
+                  tuple(fill(a) for a in analysis.cpp), analysis.precision, tuple(fill(a) for a in analysis.eva))
 
 
 # The analyses every kernel family lists in the registry (compassgen/kernels.py), named
@@ -117,7 +118,7 @@ def argv_for(kernel: str, mode: str, exe: str = "frama-c") -> list[str]:
     defines = ("-DLC_PROOF_UNBOUNDED",) if mode == "unbounded" else ()
     cpp = " ".join([f"-I{INCLUDE}", *k.cpp, *defines])
     srcs = [str(SRC / s) for s in k.sources]
-    return [exe, *EVA_OPTIONS, "-eva-precision", str(k.precision), f"-cpp-extra-args={cpp}", *srcs,
+    return [exe, *EVA_OPTIONS, "-eva-precision", str(k.precision), *k.eva, f"-cpp-extra-args={cpp}", *srcs,
             str(PROOF / k.driver)]
 
 

@@ -16,6 +16,16 @@ By default any bad line stops the command (all of them are listed); with
 reported. Consecutive repeated samples (a magnetometer slower than the log rate) are
 collapsed into one unless --keep-repeats, and the count is reported.
 
+Scale: `--radius` is the corrected TOTAL field in output counts, so no axis saturates at
+any inclination up to 90 degrees. 3-D fits map the field sphere onto it directly. A 2-D
+fit sees only the horizontal field, so the vertical one comes from, in this order: the
+log's z column (read when a column names it; its level minus the z offset, as the C's
+finish does; the same column checks that the turn lies in the sensor's x-y plane), or
+`--inclination` (the horizontal radius is radius cos I). Without either the z gain is
+kept at most 1 (corrected z never beyond the raw z, so nothing saturates that the sensor
+did not), and a note says so. The z offset of a 2-D fit: `--z-offset COUNTS`, or
+`--flip LOG`, a second level turn upside down (offset = half the sum of the two mean z).
+
 Exit codes: 0 written and the verdict is good; 3 written but the verdict is not good
 (poor coverage, ill-conditioned, ...: the reasons are printed and stored); 1 nothing
 written (bad input, no fit possible); 2 usage.
@@ -56,16 +66,38 @@ def collapse_repeats(data: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return data[keep], keep
 
 
-def run_fit(points: np.ndarray, method: str, radius: float | None):
-    if method == "minmax" or method == "minmax3":
+def run_fit(points: np.ndarray, method: str, radius: float | None, z=None, z_offset: float = 0.0):
+    """The fit of `method`; z, z_offset: the level turn's raw z and the z offset (2-D)."""
+    if method == "minmax":
+        return fit_minmax(points, radius, z, z_offset)
+    if method == "minmax3":
         return fit_minmax(points, radius)
     if method == "ellipse":
-        return fit_ellipse(points, radius, "halir-flusser")
+        return fit_ellipse(points, radius, "halir-flusser", z, z_offset)
     if method == "ellipse-thesis":
-        return fit_ellipse(points, radius, "thesis-ls")
+        return fit_ellipse(points, radius, "thesis-ls", z, z_offset)
     if method == "sphere":
         return fit_sphere(points, radius)
     return fit_ellipsoid(points, radius)
+
+
+def level_fit(points: np.ndarray, method: str, radius: float | None, z, z_offset: float,
+              inclination: float | None) -> tuple:
+    """A 2-D fit scaled so that the TOTAL field maps to `radius` (module doc): (the fit,
+    the rule used)."""
+    if radius is None:
+        return run_fit(points, method, None, z, z_offset), "thesis scale (largest axis kept)"
+    if z is not None:
+        return run_fit(points, method, radius, z, z_offset), "total field, vertical from the log's z column"
+    if inclination is not None:
+        return (run_fit(points, method, radius * math.cos(math.radians(inclination)), None, z_offset),
+                f"total field at --inclination {inclination:g} deg")
+    cal = run_fit(points, method, radius, None, z_offset)
+    z_gain = cal.matrix[2][2]
+    if z_gain <= 1.0:
+        return cal, "total field within the raw range (z gain <= 1)"
+    return (run_fit(points, method, radius / z_gain, None, z_offset),
+            "horizontal, z gain limited to 1 (no z column, no --inclination)")
 
 
 # --- writing ---------------------------------------------------------------------------
@@ -163,7 +195,8 @@ def write_outputs(cal, log: MagLog | None, source: dict, out_dir: Path, name: st
         from ..report.calibration_plots import render_calibration_png
 
         files["plot"] = (stem.with_suffix(".png"),
-                         render_calibration_png(cal, points, title=f"{name}: {cal.method} ({cal.verdict.summary})"))
+                         render_calibration_png(cal, points[:, :cal.dims],
+                                                title=f"{name}: {cal.method} ({cal.verdict.summary})"))
     return {what: write_atomic(path, data) for what, (path, data) in files.items()}
 
 
@@ -181,8 +214,16 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scale", type=float, default=1.0,
                    help="sensor counts per CSV unit (the C works on int16 counts; default %(default)s)")
     p.add_argument("--radius", default=str(DEFAULT_RADIUS),
-                   help="corrected field magnitude in counts, or 'thesis' to keep the largest axis "
+                   help="corrected TOTAL field magnitude in counts, or 'thesis' to keep the largest axis "
                         "(every gain >= 1); default %(default)s")
+    p.add_argument("--inclination", type=float,
+                   help="2-D fits without a z column: the site's magnetic inclination in degrees (0..89), "
+                        "so the total field maps to --radius")
+    p.add_argument("--z-offset", type=float, default=0.0,
+                   help="2-D fits: the z offset in counts (after --scale), e.g. from a tumble; default 0")
+    p.add_argument("--flip", type=Path,
+                   help="2-D fits: a second level turn upside down (same columns); z offset = half the sum "
+                        "of the two turns' mean z")
     p.add_argument("--out-dir", type=Path, default=Path("."), help="output directory (default: .)")
     p.add_argument("--name", help="output name (default: the log's file stem)")
     p.add_argument("--format", choices=("toml", "json"), default="toml", help="parameter file format")
@@ -217,6 +258,13 @@ def main_from_args(args) -> int:
         err(str(exc))
         return EXIT_ERROR
     axes = ("x", "y", "z")[:dims]
+    optional = ("z",) if dims == 2 else ()
+    if args.inclination is not None and not (math.isfinite(args.inclination) and 0 <= args.inclination < 90):
+        err(f"--inclination {args.inclination}: give degrees in [0, 90)")
+        return EXIT_ERROR
+    if dims == 3 and (args.inclination is not None or args.flip is not None or args.z_offset != 0.0):
+        err(f"--inclination, --z-offset and --flip are for 2-D fits; {args.method} fits z itself")
+        return EXIT_ERROR
     try:
         radius = None if str(args.radius).lower() == "thesis" else float(args.radius)
         if radius is not None and not (0 < radius <= 16384):
@@ -229,7 +277,9 @@ def main_from_args(args) -> int:
         return EXIT_ERROR
     try:
         column_map = parse_column_map(args.columns) if args.columns else None
-        log = read_log(args.log, column_map, axes, args.delimiter, args.header_rows, args.skip_bad_lines)
+        log = read_log(args.log, column_map, axes, args.delimiter, args.header_rows, args.skip_bad_lines, optional)
+        flip = (read_log(args.flip, column_map, axes + ("z",), args.delimiter, args.header_rows, args.skip_bad_lines)
+                if args.flip is not None else None)
     except (LogError, OSError) as exc:
         err(str(exc))
         return EXIT_ERROR
@@ -248,12 +298,29 @@ def main_from_args(args) -> int:
     print(f"{log.path}: {len(log.data)} samples ({cols}; {log.header_lines} header line(s), "
           f"{len({b.line for b in log.bad})} bad line(s) skipped, {log.blank_lines} blank line(s), "
           f"{repeats} consecutive repeats collapsed)")
+    z_offset, rule = float(args.z_offset), None
     try:
-        cal = run_fit(points, args.method, radius)
+        if dims == 2:
+            z = points[:, 2] if points.shape[1] == 3 else None
+            if flip is not None:
+                if z is None:
+                    raise CalibrationError("--flip needs the z column in both logs")
+                z_offset = float(np.mean(z) + np.mean(flip.data[:, 2] * args.scale)) / 2.0
+            if z is not None and args.inclination is not None:
+                raise CalibrationError("--inclination is for logs without a z column: this one has "
+                                       f"'{log.columns['z'][1]}', which gives the vertical field")
+            cal, rule = level_fit(points[:, :2], args.method, radius, z, z_offset, args.inclination)
+            if rule.startswith("horizontal"):
+                print(f"note: {args.log}: no z column and no --inclination: the radius is cut to "
+                      f"{cal.radius:.0f} counts so that the z gain is 1 and no axis can saturate; log z or "
+                      "give --inclination for the full --radius", file=sys.stderr)
+        else:
+            cal = run_fit(points, args.method, radius)
     except CalibrationError as exc:
         err(str(exc))
         return EXIT_ERROR
     source = {"file": str(log.path.name), "rows": int(len(log.data)), "samples_fitted": int(len(points)),
+              "radius_rule": rule or "total field (3-D fit)", "z_offset_counts": z_offset,
               "bad_lines": sorted({b.line for b in log.bad}), "blank_lines": log.blank_lines,
               "repeats_collapsed": repeats, "scale_counts_per_unit": args.scale,
               "columns": {a: n for a, (c, n) in log.columns.items()}}

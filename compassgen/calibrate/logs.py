@@ -153,10 +153,12 @@ def axis_columns(names: list[str], axis: str) -> list[int]:
 
 
 def read_log(path, column_map: dict | None = None, axes=("x", "y", "z"), delimiter: str | None = None,
-             header_rows: int | None = None, skip_bad: bool = False) -> MagLog:
+             header_rows: int | None = None, skip_bad: bool = False, optional=()) -> MagLog:
     """Read the magnetometer columns of a CSV log (see the module doc), streaming: the file
     is read a line at a time and only the used columns are kept (8 bytes a value and 8 a
-    line number), so memory does not grow with the file's other columns or its text."""
+    line number), so memory does not grow with the file's other columns or its text.
+    `optional` axes are read when a column names them unambiguously (the z of a level
+    turn); the data columns follow `columns` (axes, then the optional ones found)."""
     path = Path(path)
     with path.open(encoding="utf-8-sig", errors="replace", newline="") as stream:
         lines = (line.rstrip("\r\n") for line in stream)
@@ -174,7 +176,12 @@ def read_log(path, column_map: dict | None = None, axes=("x", "y", "z"), delimit
         if not header and not column_map:
             raise LogError(f"{path}: no header row: name the columns by number with --columns x=1,y=2,z=3")
         columns = _resolve_columns(names, column_map, axes, path)
-        used = [columns[axis] for axis in axes]
+        for axis in optional:
+            try:
+                columns.update(_resolve_columns(names, column_map, (axis,), path))
+            except LogError:
+                pass                              # not in this log: read without it
+        used = list(columns.values())
         values, line_numbers, bad, blank = array("d"), array("q"), [], 0
         for number, line in enumerate(itertools.chain([delim.join(cells)], lines), start=number):
             cells = line.split(delim)
@@ -191,7 +198,7 @@ def read_log(path, column_map: dict | None = None, axes=("x", "y", "z"), delimit
         shown = "\n".join(b.format(path) for b in bad)
         raise LogError(f"{path}: {len(bad)} bad value(s) in {len({b.line for b in bad})} line(s) "
                        f"(use --skip-bad-lines to leave those lines out):\n{shown}")
-    data = np.frombuffer(values, dtype=np.float64).reshape(-1, len(axes)).copy()
+    data = np.frombuffer(values, dtype=np.float64).reshape(-1, len(used)).copy()
     return MagLog(path, delim, len(header), columns, data, np.frombuffer(line_numbers, dtype=np.int64).copy(),
                   bad, blank)
 

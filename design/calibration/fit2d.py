@@ -39,9 +39,18 @@ a number maps the fitted ellipse onto a circle of that radius (in output counts,
 8192 so that the corrected field uses a quarter of the int16 range, whatever the raw
 sensitivity).
 
-Level 2-D fits calibrate x and y only. z is not observed by a level turn: it keeps
-offset 0 and gets the geometric-mean gain sqrt(det M_xy), so a z axis whose sensitivity
-matches the x/y average stays consistent for tilt compensation (the C does the same).
+Level 2-D fits calibrate x and y only. z is not observed by a level turn: it gets the
+geometric-mean gain sqrt(det M_xy), so a z axis whose sensitivity matches the x/y average
+stays consistent for tilt compensation (the C does the same), and the offset `z_offset`
+(0 unless known: half the sum of the mean z of an upright and an upside-down turn, or the
+middle of the z range of a tumble; docs/calibration.md).
+
+Scale at any inclination: with the turn's raw z values given (`z`), `radius` is the TOTAL
+field's output magnitude, as in the C: V = the turn's z level (ellipse: the mean, min/max:
+the middle of the range) minus z_offset, and the horizontal circle gets radius
+radius / sqrt(1 + det(U) V^2) (U the unit map, ellipse -> unit circle), so that
+|corrected| = radius however steep the field; without z the radius is the horizontal one.
+The z values also check that the turn lies in the sensor's x-y plane (`check_level_plane`).
 
 Heading convention (body x forward, y right, z down; heading clockwise from magnetic
 north seen from above, 0 = north): a level sensor at heading psi measures the
@@ -58,6 +67,47 @@ import numpy as np
 from .quality import Calibration, CalibrationError, as_points, check_radius, finish
 
 ELLIPSE_ALGORITHMS = ("halir-flusser", "thesis-ls")
+PLANE_TILT_MAX_DEG = 30.0      # a level turn's plane may be tilted this much from the sensor's x-y plane
+
+
+def level_plane_tilt_deg(points_xyz) -> float:
+    """Angle between the sensor's z axis and the normal of the plane the (x, y, z) samples
+    of a level turn lie in (least squares: the smallest principal axis)."""
+    arr = np.asarray(points_xyz, float)
+    _, _, vt = np.linalg.svd(arr - arr.mean(axis=0), full_matrices=False)
+    return float(np.degrees(np.arccos(min(1.0, abs(vt[-1, 2])))))
+
+
+def check_level_plane(points_xyz, method: str) -> float:
+    """CalibrationError when a level turn's samples do not lie in the sensor's x-y plane
+    (a mount whose z axis is not vertical, or no level turn at all); else the tilt."""
+    tilt = level_plane_tilt_deg(points_xyz)
+    if tilt > PLANE_TILT_MAX_DEG:
+        raise CalibrationError(f"{method}: the samples lie in a plane tilted {tilt:.0f} degrees from the sensor's x-y "
+                               f"plane (at most {PLANE_TILT_MAX_DEG:.0f}): a 2-D fit needs a level turn with the "
+                               "sensor's z axis vertical; for another mount use a 3-D fit (sphere, ellipsoid)")
+    return tilt
+
+
+def _level_z(z, points_xy, method: str, how) -> float | None:
+    """The turn's z level (how: np.mean or the midrange), after the plane check."""
+    if z is None:
+        return None
+    zs = np.asarray(z, float).ravel()
+    if zs.shape[0] != points_xy.shape[0] or not np.all(np.isfinite(zs)):
+        raise CalibrationError(f"{method}: z must hold one finite value per sample")
+    check_level_plane(np.column_stack([points_xy, zs]), method)
+    return float(how(zs))
+
+
+def total_field_radius(radius: float, unit: np.ndarray, vertical: float) -> float:
+    """The horizontal radius that puts the total field at `radius`: radius / sqrt(1 +
+    det(U) V^2), U the 2 x 2 unit map (the z gain is sqrt(det) of the x, y map)."""
+    return radius / math.sqrt(1.0 + float(np.linalg.det(unit)) * vertical * vertical)
+
+
+def _midrange(v: np.ndarray) -> float:
+    return float((v.min() + v.max()) / 2.0)
 
 
 def level_heading_deg(x, y) -> np.ndarray:
@@ -73,14 +123,15 @@ def wrap_deg(angle) -> np.ndarray:
 
 # --- min/max (thesis 5-2, 5-3) --------------------------------------------------------
 
-def fit_minmax(points, radius: float | None = None) -> Calibration:
+def fit_minmax(points, radius: float | None = None, z=None, z_offset: float = 0.0) -> Calibration:
     """The thesis's min/max method on level (x, y) samples (N x 2) or, as its 3-D
     extension, on (x, y, z) samples (N x 3): offset = the centre of the bounding box,
     M = diag(radius / half-range). radius=None: the thesis's gains (5-2), the largest
-    half-range kept (every gain >= 1)."""
+    half-range kept (every gain >= 1). z, z_offset (2-D only): the module doc."""
     shape = np.shape(points)
     dims = shape[1] if len(shape) == 2 and shape[1] in (2, 3) else 2
     arr = as_points(points, dims, "minmax")
+    level = _level_z(z, arr, "minmax", _midrange) if dims == 2 else None
     lo, hi = arr.min(axis=0), arr.max(axis=0)
     half = (hi - lo) / 2.0
     zero = np.flatnonzero(half == 0)
@@ -89,12 +140,15 @@ def fit_minmax(points, radius: float | None = None) -> Calibration:
         raise CalibrationError(f"minmax: no spread on axis {names}: min == max")
     centre = (hi + lo) / 2.0
     r = float(half.max()) if radius is None else check_radius(radius)
-    gains = r / half
-    M = np.diag(gains)
     geometry = {"min": lo.tolist(), "max": hi.tolist(), "centre": centre.tolist(), "half_range": half.tolist(),
                 "thesis_scale_factors": (half.max() / half).tolist()}
+    if level is not None and radius is not None:
+        geometry["vertical_raw"] = level - z_offset
+        r = total_field_radius(r, np.diag(1.0 / half), level - z_offset)
+    gains = r / half
+    M = np.diag(gains)
     algorithm = "bounding box" if dims == 2 else "bounding box (3-D)"
-    return finish(arr, "minmax", centre, M, r, geometry, model=None, algorithm=algorithm)
+    return finish(arr, "minmax", centre, M, r, geometry, model=None, algorithm=algorithm, z_offset=z_offset)
 
 
 # --- best ellipse (thesis 5-4 .. 5-8) -------------------------------------------------
@@ -156,8 +210,10 @@ def rotation2(angle: float) -> np.ndarray:
     return np.array([[c, -s], [s, c]])
 
 
-def fit_ellipse(points, radius: float | None = None, algorithm: str = "halir-flusser") -> Calibration:
-    """Best-ellipse fit of level (x, y) samples (N x 2), mapped onto a circle.
+def fit_ellipse(points, radius: float | None = None, algorithm: str = "halir-flusser", z=None,
+                z_offset: float = 0.0) -> Calibration:
+    """Best-ellipse fit of level (x, y) samples (N x 2), mapped onto a circle (z,
+    z_offset: the module doc).
 
     algorithm: "halir-flusser" (default; ellipse-specific, stable) or "thesis-ls" (the
     thesis's (5-4) least squares with the x^2 coefficient fixed to 1: the estimator of
@@ -167,6 +223,7 @@ def fit_ellipse(points, radius: float | None = None, algorithm: str = "halir-flu
     if algorithm not in ELLIPSE_ALGORITHMS:
         raise CalibrationError(f"ellipse: unknown algorithm {algorithm!r}; choose one of {ELLIPSE_ALGORITHMS}")
     arr = as_points(points, 2, "ellipse")
+    level = _level_z(z, arr, "ellipse", np.mean)
     mean = arr.mean(axis=0)
     scale = float(np.sqrt(np.mean(np.sum((arr - mean) ** 2, axis=1))))
     xn, yn = ((arr - mean) / scale).T
@@ -183,10 +240,13 @@ def fit_ellipse(points, radius: float | None = None, algorithm: str = "halir-flu
     geo = EllipseGeometry((float(centre[0]), float(centre[1])), semi_major, semi_minor, geo_n.angle_rad,
                           tuple(tuple(float(v) for v in row) for row in unit), conic)
     r = semi_major if radius is None else check_radius(radius)
-    M2 = r * unit
     geometry = geo.as_dict()
     geometry["thesis_scale_factors"] = [1.0, semi_major / semi_minor]   # (5-8) along major, minor
-    return finish(arr, "ellipse", centre, M2, r, geometry, model="symmetric", algorithm=algorithm)
+    if level is not None and radius is not None:
+        geometry["vertical_raw"] = level - z_offset
+        r = total_field_radius(r, unit, level - z_offset)
+    M2 = r * unit
+    return finish(arr, "ellipse", centre, M2, r, geometry, model="symmetric", algorithm=algorithm, z_offset=z_offset)
 
 
 def _halir_flusser(D: np.ndarray) -> np.ndarray:

@@ -25,7 +25,7 @@ only:
 - Q in Q24 (|a|, |b| < 4, |d|, |e|, |f| < 8, else ERR_RANGE); positive definite by its
   leading minors (else ERR_NOT_ELLIPSE); det Q >= 1/16 (else ERR_RANGE: admits every
   ellipsoid with axis ratios up to 4:1, refuses all beyond 10.4:1, since lambda_min(Q) >=
-  4 det Q / 9 when trace Q = 3);
+  4 det Q / 9 when trace Q = 3; det Q > 4, impossible for trace 3, is refused too);
 - centre c = -adj(Q) l / (2 det Q) (l = (D, E, F), Q16 counts), k = -c.l / 2 - G (Q16
   counts^2; k <= 0 is ERR_NOT_ELLIPSE);
 - sqrtm(Q) by the coupled Newton-Schulz iteration on A = Q / 2 (eigenvalues in (0, 1.5)):
@@ -77,6 +77,7 @@ G_LIMIT = 1 << 46                              # |G| < 2^38 counts^2
 CENTRE_LIMIT = 1 << 32                         # |centre - box centre| < 2^16 counts
 K_LIMIT = 1 << 48                              # k < 2^32 counts^2
 DET_MIN_Q24 = 1 << 20                          # det Q >= 1/16
+DET_MAX_Q48 = 1 << 50                          # det Q <= 4 (a positive definite Q of trace 3 has det <= 1)
 NS_Q = 30
 NS_ITERATIONS = 14
 NS_LIMIT = 1 << 36                             # |Y|, |Z|, |T| entries (Q30) < 64: checked
@@ -244,7 +245,7 @@ def _fit(st: State3d, model: int, radius: int, tr: dict, rep: Report3d):
     tr["det_q48"] = det
     if q00 <= 0 or m2 <= 0 or det <= 0:
         return "ERR_NOT_ELLIPSE", None
-    if not f.ok or det < DET_MIN_Q24 << 24:
+    if not f.ok or det < DET_MIN_Q24 << 24 or det > DET_MAX_Q48:
         return "ERR_RANGE", None
     centre = [-f.add(f.add(f.md(adj[i][0], lin[0], 2 * det), f.md(adj[i][1], lin[1], 2 * det)),
                      f.md(adj[i][2], lin[2], 2 * det)) for i in range(3)]    # Q16, about the box centre

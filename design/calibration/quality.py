@@ -261,8 +261,10 @@ def _coverage_reason(method: str, dims: int, gap: float) -> str | None:
     return reason if gap > limit else None
 
 
-def finish(arr, method, centre, M_n, radius, geometry, model, algorithm, extra_reasons=()) -> Calibration:
-    """Quality, verdict and the 3-D parameters of a fit on N x n points (n = 2 or 3).
+def finish(arr, method, centre, M_n, radius, geometry, model, algorithm, extra_reasons=(),
+           z_offset: float = 0.0) -> Calibration:
+    """Quality, verdict and the 3-D parameters of a fit on N x n points (n = 2 or 3; a
+    2-D fit's z offset is z_offset).
     model: None (min/max: nothing solved) or the residual model of the geometric figures
     ("symmetric" matrix, "diagonal" matrix, or "isotropic": one scale, the sphere fit)."""
     n = arr.shape[1]
@@ -301,7 +303,7 @@ def finish(arr, method, centre, M_n, radius, geometry, model, algorithm, extra_r
         M3 = np.eye(3)
         M3[:2, :2] = M_n
         M3[2, 2] = math.sqrt(max(np.linalg.det(M_n), 0.0))
-        offset = (float(centre[0]), float(centre[1]), 0.0)
+        offset = (float(centre[0]), float(centre[1]), float(z_offset))
     else:
         M3 = M_n
         offset = tuple(float(v) for v in centre)

@@ -67,6 +67,9 @@ typedef struct {
 
 void lc_cal3d_init(lc_cal3d_t *state);
 
+/* The number of bits set in v (the coverage bins of a report). */
+uint32_t lc_cal3d_popcount(uint32_t v);
+
 /* Sum one sample (any int16 values). ERR_RANGE only when 2^32 - 1 samples are summed. */
 lc_cal_status_t lc_cal3d_add(lc_cal3d_t *state, const int16_t raw[3]);
 

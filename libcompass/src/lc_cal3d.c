@@ -17,13 +17,14 @@
 #define LC_CAL3D_CENTRE_LIMIT 4294967296LL
 #define LC_CAL3D_K_LIMIT 281474976710656LL
 #define LC_CAL3D_DET_MIN 17592186044416LL
+#define LC_CAL3D_DET_MAX 1125899906842624LL
 #define LC_CAL3D_NS_LIMIT 68719476736LL
 #define LC_CAL3D_NS_ITERATIONS 14u
 #define LC_CAL3D_SQRT2_Q30 1518500250LL
 #define LC_CAL3D_SQRT2_Q15 46341LL
 #define LC_CAL3D_OFFSET_LIMIT 8388608LL
 #define LC_CAL3D_SPHERE_PLAUSIBLE 6554u
-#define LC_CAL3D_AXES 13u
+#define LC_CAL3D_AXES (LC_CAL3D_DIRECTIONS / 2u)
 
 /* The coverage axes d (components -1, 0, 1): x, y, z, the face and the body diagonals. */
 static const int8_t lc_cal3d_axis[13][3] = {
@@ -40,21 +41,6 @@ static const int8_t lc_cal3d_axis[13][3] = {
     { 1, 1, -1 },
     { 1, -1, 1 },
     { 1, -1, -1 }
-};
-
-/* Basis of the trace-3 quadric: the deviations x^2 - z^2, y^2 - z^2, xy, xz, yz (Q24), then
-   x, y, z (Q16), 1 (Q8) and the target x^2 + y^2 + z^2. */
-static const lc_cal_basis_t lc_cal3d_basis[10] = {
-    { 2u, { { 2u, 0u, 0u }, { 0u, 0u, 2u }, { 0u, 0u, 0u } }, { 1, -1, 0 }, 24u },
-    { 2u, { { 0u, 2u, 0u }, { 0u, 0u, 2u }, { 0u, 0u, 0u } }, { 1, -1, 0 }, 24u },
-    { 1u, { { 1u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
-    { 1u, { { 1u, 0u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
-    { 1u, { { 0u, 1u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
-    { 1u, { { 1u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
-    { 1u, { { 0u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
-    { 1u, { { 0u, 0u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
-    { 1u, { { 0u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 8u },
-    { 3u, { { 2u, 0u, 0u }, { 0u, 2u, 0u }, { 0u, 0u, 2u } }, { 1, 1, 1 }, 0u }
 };
 
 /* v limited to [-limit, limit] (a no-op for every value a real fit reaches; it states the
@@ -257,7 +243,7 @@ static uint32_t lc_cal3d_coverage(const lc_cal3d_t *state, const int64_t box[3],
             for (m = 0u; m < 3u; m++) {
                 zd = zd + (z[(3u * i) + m] * (int64_t)lc_cal3d_axis[j][m]);
             }
-            zd = lc_round_shift64(zd, 15u);
+            zd = lc_cal3d_clamp(lc_round_shift64(zd, 15u), 16777216LL);
             w2 = w2 + (zd * zd);
         }
         {
@@ -278,17 +264,13 @@ static uint32_t lc_cal3d_coverage(const lc_cal3d_t *state, const int64_t box[3],
     return covered;
 }
 
-static uint8_t lc_cal3d_count_bits(uint32_t v)
+uint32_t lc_cal3d_popcount(uint32_t v)
 {
-    uint32_t rest = v;
-    uint8_t n = 0u;
-    while (rest != 0u) {
-        if ((rest & 1u) != 0u) {
-            n++;
-        }
-        rest = rest >> 1U;
-    }
-    return n;
+    /* the bit count of v without a loop (pairs, nibbles, then a multiply by 0x01010101) */
+    const uint32_t pairs = v - ((v >> 1U) & 0x55555555U);
+    const uint32_t quads = (pairs & 0x33333333U) + ((pairs >> 2U) & 0x33333333U);
+    const uint32_t bytes = (quads + (quads >> 4U)) & 0x0F0F0F0FU;
+    return (bytes * 0x01010101U) >> 24U;
 }
 
 /* The samples a model needs at least. */
@@ -335,9 +317,22 @@ static void lc_cal3d_adjugate(const int64_t q[3], const int64_t h[3], int64_t ad
 static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint16_t radius,
                                       lc_cal_params_t *params, lc_cal3d_report_t *report)
 {
+    /* Basis of the trace-3 quadric: the deviations x^2 - z^2, y^2 - z^2, xy, xz, yz (Q24), then
+       x, y, z (Q16), 1 (Q8) and the target x^2 + y^2 + z^2. */
+    static const lc_cal_basis_t table[10] = {
+        { 2u, { { 2u, 0u, 0u }, { 0u, 0u, 2u }, { 0u, 0u, 0u } }, { 1, -1, 0 }, 24u },
+        { 2u, { { 0u, 2u, 0u }, { 0u, 0u, 2u }, { 0u, 0u, 0u } }, { 1, -1, 0 }, 24u },
+        { 1u, { { 1u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
+        { 1u, { { 1u, 0u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
+        { 1u, { { 0u, 1u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
+        { 1u, { { 1u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
+        { 1u, { { 0u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
+        { 1u, { { 0u, 0u, 1u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
+        { 1u, { { 0u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 8u },
+        { 3u, { { 2u, 0u, 0u }, { 0u, 2u, 0u }, { 0u, 0u, 2u } }, { 1, 1, 1 }, 0u }
+    };
     lc_cal_basis_t basis[10];
     int64_t coef[9] = { 0 };
-    int64_t dev[5] = { 0 };
     int64_t box[3];
     int64_t pivot = 0;
     int32_t expo_last = 0;
@@ -355,7 +350,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
     }
     for (i = 0u; i < 10u; i++) {
         if ((i < deviations) || (i >= 5u)) {
-            basis[size] = lc_cal3d_basis[i];
+            basis[size] = table[i];
             size++;
         }
     }
@@ -366,6 +361,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
     if (status == LC_CAL_OK) {
         const int64_t *lin = &coef[deviations];
         const int64_t g = coef[deviations + 3u];
+        int64_t dev[5] = { 0 };
         for (i = 0u; i < deviations; i++) {
             dev[i] = coef[i];
         }
@@ -390,7 +386,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
                                   lc_cal_num_md(h[1], adj[2], 33554432, &ok), &ok);
             if ((q[0] <= 0) || (adj[5] <= 0) || (det <= 0)) {
                 status = LC_CAL_ERR_NOT_ELLIPSE;
-            } else if ((ok == 0u) || (det < LC_CAL3D_DET_MIN)) {
+            } else if ((ok == 0u) || (det < LC_CAL3D_DET_MIN) || (det > LC_CAL3D_DET_MAX)) {
                 status = LC_CAL_ERR_RANGE;
             } else {
                 /* centre about the box centre: c = -adj(Q) l / (2 det Q), Q16 counts */
@@ -473,7 +469,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
                         status = LC_CAL_ERR_RANGE;
                     } else {
                         report->covered = lc_cal3d_coverage(state, box, centre, z, root_k);
-                        report->directions = lc_cal3d_count_bits(report->covered);
+                        report->directions = (uint8_t)lc_cal3d_popcount(report->covered);
                         if (report->directions < lc_cal3d_min_directions(model)) {
                             status = LC_CAL_ERR_COVERAGE;
                         } else {

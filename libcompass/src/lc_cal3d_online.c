@@ -15,14 +15,14 @@
 #define LC_CAL3D_BLEND_STEPS 8u
 #define LC_CAL3D_ERROR_NONE 65535u
 
-/* v limited to the int32 range (a no-op for the values reached; stated for analysers). */
+/* v limited to +-(2^31 - 1) (a no-op for the values reached; stated for analysers). */
 static int32_t lc_cal3d_online_int32(int64_t v)
 {
     int32_t r;
-    if (v > (int64_t)INT32_MAX) {
-        r = INT32_MAX;
-    } else if (v < (int64_t)INT32_MIN) {
-        r = INT32_MIN;
+    if (v > 2147483647LL) {
+        r = 2147483647;
+    } else if (v < -2147483647LL) {
+        r = -2147483647;
     } else {
         r = (int32_t)v;
     }
@@ -34,13 +34,7 @@ static uint32_t lc_cal3d_online_bits(const uint32_t set[3])
     uint32_t n = 0u;
     uint32_t w;
     for (w = 0u; w < 3u; w++) {
-        uint32_t rest = set[w];
-        while (rest != 0u) {
-            if ((rest & 1u) != 0u) {
-                n++;
-            }
-            rest = rest >> 1U;
-        }
+        n = n + lc_cal3d_popcount(set[w]);
     }
     return n;
 }
@@ -124,7 +118,7 @@ static uint32_t lc_cal3d_online_bin(const int32_t v[3])
     return bin;
 }
 
-uint8_t lc_cal3d_online_due(const lc_cal3d_online_t *state)
+static uint8_t lc_cal3d_online_is_due(const lc_cal3d_online_t *state)
 {
     uint8_t due = 0u;
     if ((lc_cal3d_online_bits(state->fresh) >= LC_CAL3D_REFIT_FRESH)
@@ -132,6 +126,11 @@ uint8_t lc_cal3d_online_due(const lc_cal3d_online_t *state)
         due = 1u;
     }
     return due;
+}
+
+uint8_t lc_cal3d_online_due(const lc_cal3d_online_t *state)
+{
+    return lc_cal3d_online_is_due(state);
 }
 
 uint8_t lc_cal3d_online_add(lc_cal3d_online_t *state, const int16_t raw[3])
@@ -174,7 +173,7 @@ uint8_t lc_cal3d_online_add(lc_cal3d_online_t *state, const int16_t raw[3])
         state->filled[word] = state->filled[word] | bit;
         state->fresh[word] = state->fresh[word] | bit;
     }
-    return lc_cal3d_online_due(state);
+    return lc_cal3d_online_is_due(state);
 }
 
 /* sqrt(mean (|C(p)| - radius)^2) / radius over the buffer, Q16, saturating. */
@@ -192,10 +191,13 @@ static uint16_t lc_cal3d_online_error(const lc_cal3d_online_t *state, const lc_c
             uint32_t i;
             int64_t dev;
             lc_cal_correct(params, state->sample[b], c);
+            uint64_t magnitude;
             for (i = 0u; i < 3u; i++) {
-                norm2 = norm2 + (uint64_t)((int64_t)c[i] * (int64_t)c[i]);
+                const int64_t square = (int64_t)c[i] * (int64_t)c[i];
+                norm2 = norm2 + (uint64_t)square;
             }
-            dev = (int64_t)(lc_cal_num_isqrt(norm2) & 0xFFFFU) - (int64_t)state->radius;
+            magnitude = lc_cal_num_isqrt(norm2) & 0xFFFFU;
+            dev = (int64_t)magnitude - (int64_t)state->radius;
             total = total + (dev * dev);
             n++;
         }
@@ -221,15 +223,18 @@ static uint32_t lc_cal3d_online_change(const lc_cal3d_online_t *state, const lc_
             int16_t ca[3];
             int16_t cb[3];
             uint64_t d2 = 0U;
+            uint64_t root;
             uint32_t i;
             uint32_t d;
             lc_cal_correct(a, state->sample[bin], ca);
             lc_cal_correct(b, state->sample[bin], cb);
             for (i = 0u; i < 3u; i++) {
                 const int64_t e = (int64_t)ca[i] - (int64_t)cb[i];
-                d2 = d2 + (uint64_t)(e * e);
+                const int64_t square = e * e;
+                d2 = d2 + (uint64_t)square;
             }
-            d = (uint32_t)(lc_cal_num_isqrt(d2) & 0x3FFFFU);
+            root = lc_cal_num_isqrt(d2) & 0x3FFFFU;
+            d = (uint32_t)root;
             if (d > worst) {
                 worst = d;
             }
@@ -241,9 +246,10 @@ static uint32_t lc_cal3d_online_change(const lc_cal3d_online_t *state, const lc_
 /* An entry of a matrix at shift `from` expressed at shift `to` >= from (shifts 0..15). */
 static int64_t lc_cal3d_online_at(int16_t entry, uint32_t from, uint32_t to)
 {
+    const uint32_t d = to - from;            /* 1..15 exactly when to > from (shifts 0..15) */
     int64_t r = (int64_t)entry;
-    if (to > from) {
-        r = lc_round_shift64(r, to - from);
+    if ((d >= 1u) && (d <= 15u)) {
+        r = (int64_t)lc_cal3d_online_int32(lc_round_shift64(r, d));
     }
     return r;
 }
@@ -265,12 +271,12 @@ static void lc_cal3d_online_blend(const lc_cal_params_t *cur, const lc_cal_param
     for (i = 0u; i < 9u; i++) {
         const int64_t c = lc_cal3d_online_at(cur->matrix[i], from_cur, shift);
         const int64_t n = lc_cal3d_online_at(next->matrix[i], from_next, shift);
-        const int64_t m = c + lc_round_shift64(n - c, j);
+        const int64_t m = c + (int64_t)lc_cal3d_online_int32(lc_round_shift64(n - c, j));
         out->matrix[i] = lc_sat16(lc_cal3d_online_int32(m));
     }
     for (i = 0u; i < 3u; i++) {
         const int64_t c = (int64_t)cur->offset[i];
-        const int64_t m = c + lc_round_shift64((int64_t)next->offset[i] - c, j);
+        const int64_t m = c + (int64_t)lc_cal3d_online_int32(lc_round_shift64((int64_t)next->offset[i] - c, j));
         out->offset[i] = lc_cal3d_online_int32(m);
     }
     lc_cal_params_seal(out);
@@ -303,6 +309,7 @@ lc_cal_status_t lc_cal3d_online_refit(lc_cal3d_online_t *state, lc_cal3d_online_
     uint8_t found = 0u;
     uint32_t i;
     lc_cal3d_online_report_init(report, bins);
+    lc_cal_params_identity(&fit);
     lc_cal3d_init(&sums);
     for (i = 0u; i < LC_CAL3D_BINS; i++) {
         if (lc_cal3d_online_has(state->filled, i) != 0u) {

@@ -153,7 +153,7 @@ void lc_cal_ellipse_init(lc_cal_ellipse_t *state)
 lc_cal_status_t lc_cal_ellipse_add(lc_cal_ellipse_t *state, const int16_t raw[3])
 {
     lc_cal_status_t status = LC_CAL_OK;
-    if (state->count >= 0xFFFFFFFFu) {
+    if (state->count >= LC_CAL_ELLIPSE_MAX_SAMPLES) {
         if (state->rejected < 0xFFFFFFFFu) {
             state->rejected++;
         }
@@ -216,16 +216,6 @@ int32_t lc_cal_ellipse_z_mean(const lc_cal_ellipse_t *state)
     }
     return result;
 }
-
-/* The basis of the thesis's (5-4) conic: xy, y^2, x, y, 1 | x^2 (the target). */
-static const lc_cal_basis_t lc_cal_fit_basis[6] = {
-    { 1u, { { 1u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
-    { 1u, { { 0u, 2u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
-    { 1u, { { 1u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
-    { 1u, { { 0u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
-    { 1u, { { 0u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 8u },
-    { 1u, { { 2u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 0u }
-};
 
 /* Centre, shape, level check, scale and coverage of the conic; params on success.
    box[] = xlo, xhi, ylo, yhi, cx, cy (the integer box centre), zrange = z max - min;
@@ -378,6 +368,15 @@ lc_cal_status_t lc_cal_ellipse_finish(const lc_cal_ellipse_t *state, uint16_t ra
     } else if (state->count < 6u) {
         status = LC_CAL_ERR_TOO_FEW;
     } else {
+        /* The basis of the thesis's (5-4) conic: xy, y^2, x, y, 1 | x^2 (the target). */
+        static const lc_cal_basis_t basis[6] = {
+            { 1u, { { 1u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
+            { 1u, { { 0u, 2u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 24u },
+            { 1u, { { 1u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
+            { 1u, { { 0u, 1u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 16u },
+            { 1u, { { 0u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 8u },
+            { 1u, { { 2u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, 0u }
+        };
         int64_t conic[5];
         int64_t pivot = 0;
         int32_t expo_last = 0;
@@ -391,7 +390,7 @@ lc_cal_status_t lc_cal_ellipse_finish(const lc_cal_ellipse_t *state, uint16_t ra
         box[5] = box[2] + ((box[3] - box[2]) / 2);
         centre[0] = box[4];
         centre[1] = box[5];
-        status = lc_cal_num_solve(state->moment, 2u, centre, lc_cal_fit_basis, 6u, conic, &pivot, &expo_last);
+        status = lc_cal_num_solve(state->moment, 2u, centre, basis, 6u, conic, &pivot, &expo_last);
         if (status == LC_CAL_OK) {
             const int64_t zrange = (int64_t)state->max[2] - (int64_t)state->min[2];
             status = lc_cal_fit_map(conic, box, zrange, state, radius, params);

@@ -36,12 +36,11 @@ static void lc_cal_num_mul128(uint64_t a, uint64_t b, uint64_t *hi, uint64_t *lo
 /* -w modulo 2^128. */
 static void lc_cal_num_negate(lc_cal_wide_t *w)
 {
-    const uint64_t lo = (~w->lo) + 1U;
     uint64_t hi = ~w->hi;
-    if (lo == 0U) {
+    if (w->lo == 0U) {
         hi = hi + 1U;
     }
-    w->lo = lo;
+    w->lo = 0U - w->lo;
     w->hi = hi;
 }
 
@@ -123,9 +122,11 @@ uint8_t lc_cal_num_wide_scale(const lc_cal_wide_t *value, int32_t e, int64_t lim
         half.lo = 0U;
         half.hi = 0U;
         if (s <= 64U) {
-            half.lo = 1ULL << (s - 1U);
+            const uint32_t bit = s - 1U;
+            half.lo = 1ULL << bit;
         } else {
-            half.hi = 1ULL << (s - 65U);
+            const uint32_t bit = s - 65U;
+            half.hi = 1ULL << bit;
         }
         lc_cal_num_wide_add(&v, &half);
         if (s < 64U) {
@@ -139,11 +140,12 @@ uint8_t lc_cal_num_wide_scale(const lc_cal_wide_t *value, int32_t e, int64_t lim
     } else if (e <= 0) {
         /* an exact left shift, meaningful only for |value| <= 2^31 and e > -32 */
         const uint64_t sign = lc_cal_num_sar(value->lo, 63U);
-        if ((value->hi == sign) && (lc_magnitude64(lc_as_int64(value->lo)) <= 2147483648U) && (e > -32)) {
+        const int64_t v = lc_as_int64(value->lo);
+        if ((value->hi == sign) && (v <= 2147483648LL) && (v >= -2147483648LL) && (e > -32)) {
             const int32_t negated = -e;
             const uint32_t s = (uint32_t)negated;
             const uint64_t factor = 1ULL << s;
-            const int64_t scaled = lc_as_int64(value->lo) * (int64_t)factor;
+            const int64_t scaled = v * (int64_t)factor;
             low = (uint64_t)scaled;
             high = lc_cal_num_sar(low, 63U);
             ok = 1u;
@@ -168,6 +170,57 @@ uint8_t lc_cal_num_wide_scale(const lc_cal_wide_t *value, int32_t e, int64_t lim
 
 /* ---- 64-bit helpers --------------------------------------------------------------------- */
 
+/* One 32-bit quotient digit of (un 2^32 + next) / vn (vn normalised: top bit set, un < vn):
+   Knuth's estimate from the top digits, too large by at most 2 (Knuth, TAOCP 4.3.1,
+   Theorem B), so two guarded corrections; *rest = the new remainder. */
+static uint64_t lc_cal_num_digit(uint64_t un, uint64_t next, uint64_t vn, uint64_t *rest)
+{
+    const uint64_t vn1 = vn >> 32U;
+    const uint64_t vn0 = vn & 0xFFFFFFFFU;
+    uint64_t q = 0U;
+    uint64_t rhat = 0U;
+    uint32_t k;
+    if (vn1 != 0U) {                 /* always: vn is normalised; stated for analysers */
+        q = un / vn1;
+        rhat = un - (q * vn1);
+    }
+    for (k = 0u; k < 2u; k++) {
+        if ((rhat <= 0xFFFFFFFFU) && ((q > 0xFFFFFFFFU) || ((q * vn0) > ((rhat << 32U) | next)))) {
+            q = q - 1U;
+            rhat = rhat + vn1;
+        }
+    }
+    *rest = ((un << 32U) | next) - (q * vn);
+    return q;
+}
+
+/* floor((u1 2^64 + u0) / v) for v > 0 and u1 < v (the quotient fits 64 bits): Knuth's
+   algorithm D on 32-bit digits (Hacker's Delight, divlu), two digits. The 64 / 64-bit
+   divisions of the estimates are the compiler's helper on targets without a 64-bit divide
+   (__aeabi_uldivmod on Arm; every estimate divisor is >= 2^31). */
+static uint64_t lc_cal_num_divide(uint64_t u1, uint64_t u0, uint64_t v)
+{
+    const uint32_t bits = lc_bit_length64(v);
+    uint64_t q = 0U;
+    if (bits != 0U) {
+        const uint32_t s = 64U - bits;              /* 0..63: v << s has its top bit set */
+        const uint64_t vn = v << s;
+        const uint64_t un10 = u0 << s;
+        uint64_t un32 = u1 << s;
+        uint64_t rest = 0U;
+        uint64_t q1;
+        uint64_t q0;
+        if (s != 0U) {
+            const uint32_t down = 64U - s;
+            un32 = un32 | (u0 >> down);
+        }
+        q1 = lc_cal_num_digit(un32, un10 >> 32U, vn, &rest);
+        q0 = lc_cal_num_digit(rest, un10 & 0xFFFFFFFFU, vn, &rest);
+        q = ((q1 & 0xFFFFFFFFU) << 32U) | (q0 & 0xFFFFFFFFU);
+    }
+    return q;
+}
+
 uint8_t lc_cal_num_muldiv(int64_t a, int64_t b, int64_t c, int64_t *result)
 {
     const uint64_t d = (uint64_t)c;
@@ -184,20 +237,7 @@ uint8_t lc_cal_num_muldiv(int64_t a, int64_t b, int64_t c, int64_t *result)
     }
     *result = 0;
     if ((c > 0) && (hi < d)) {
-        uint64_t rem = hi;
-        uint64_t quo = 0U;
-        uint32_t i;
-        for (i = 0u; i < 64u; i++) {
-            const uint64_t top = rem >> 63U;
-            const uint32_t position = 63U - i;
-            const uint64_t next = (lo >> position) & 1U;
-            rem = (rem << 1U) | next;
-            quo = quo << 1U;
-            if ((top != 0U) || (rem >= d)) {
-                rem = rem - d;
-                quo = quo | 1U;
-            }
-        }
+        const uint64_t quo = lc_cal_num_divide(hi, lo, d);
         if (quo <= 0x7FFFFFFFFFFFFFFFU) {
             if ((a < 0) != (b < 0)) {
                 *result = -(int64_t)quo;
@@ -309,19 +349,21 @@ uint8_t lc_cal_num_quantise(const int64_t *gain, uint32_t count, uint8_t *shift,
     uint32_t s;
     *shift = 0u;
     for (s = 0u; s <= 15u; s++) {
-        if (found == 0u) {
+        if ((found == 0u) && (count <= 6u)) {
+            int16_t candidate[6] = { 0 };
             uint8_t fits = 1u;
             uint32_t i;
             for (i = 0u; i < count; i++) {
                 const int64_t q = lc_round_shift64(gain[i], 9u + s);
                 if ((q > 32767) || (q < -32768)) {
                     fits = 0u;
+                } else {
+                    candidate[i] = (int16_t)q;
                 }
             }
             if (fits != 0u) {
                 for (i = 0u; i < count; i++) {
-                    const int64_t q = lc_round_shift64(gain[i], 9u + s);
-                    entry[i] = (int16_t)q;
+                    entry[i] = candidate[i];
                 }
                 *shift = (uint8_t)s;
                 found = 1u;
@@ -367,6 +409,63 @@ static uint32_t lc_cal_num_index(uint32_t nvar, uint32_t p, uint32_t q, uint32_t
     return index;
 }
 
+/* Exponents (p, q, r) of the moment sums in their order (3 variables; the 2-variable
+   order is the same with r = 0). */
+static const uint8_t lc_cal_num_exponent3[35][3] = {
+    { 0u, 0u, 0u },
+    { 1u, 0u, 0u },
+    { 0u, 1u, 0u },
+    { 0u, 0u, 1u },
+    { 2u, 0u, 0u },
+    { 1u, 1u, 0u },
+    { 1u, 0u, 1u },
+    { 0u, 2u, 0u },
+    { 0u, 1u, 1u },
+    { 0u, 0u, 2u },
+    { 3u, 0u, 0u },
+    { 2u, 1u, 0u },
+    { 2u, 0u, 1u },
+    { 1u, 2u, 0u },
+    { 1u, 1u, 1u },
+    { 1u, 0u, 2u },
+    { 0u, 3u, 0u },
+    { 0u, 2u, 1u },
+    { 0u, 1u, 2u },
+    { 0u, 0u, 3u },
+    { 4u, 0u, 0u },
+    { 3u, 1u, 0u },
+    { 3u, 0u, 1u },
+    { 2u, 2u, 0u },
+    { 2u, 1u, 1u },
+    { 2u, 0u, 2u },
+    { 1u, 3u, 0u },
+    { 1u, 2u, 1u },
+    { 1u, 1u, 2u },
+    { 1u, 0u, 3u },
+    { 0u, 4u, 0u },
+    { 0u, 3u, 1u },
+    { 0u, 2u, 2u },
+    { 0u, 1u, 3u },
+    { 0u, 0u, 4u }
+};
+static const uint8_t lc_cal_num_exponent2[15][3] = {
+    { 0u, 0u, 0u },
+    { 1u, 0u, 0u },
+    { 0u, 1u, 0u },
+    { 2u, 0u, 0u },
+    { 1u, 1u, 0u },
+    { 0u, 2u, 0u },
+    { 3u, 0u, 0u },
+    { 2u, 1u, 0u },
+    { 1u, 2u, 0u },
+    { 0u, 3u, 0u },
+    { 4u, 0u, 0u },
+    { 3u, 1u, 0u },
+    { 2u, 2u, 0u },
+    { 1u, 3u, 0u },
+    { 0u, 4u, 0u }
+};
+
 /* Sums about the centre, in place: axis by axis the binomial shift sum_i C(e, i) (-c)^(e-i)
    S[.., i, ..], evaluated modulo 2^128 (exact: every result fits), exponents descending so
    that each sum is read before it is replaced. */
@@ -376,6 +475,7 @@ static void lc_cal_num_recentre(lc_cal_wide_t *s, uint32_t nvar, const int64_t c
         { 1u, 0u, 0u, 0u, 0u }, { 1u, 1u, 0u, 0u, 0u }, { 1u, 2u, 1u, 0u, 0u },
         { 1u, 3u, 3u, 1u, 0u }, { 1u, 4u, 6u, 4u, 1u }
     };
+    const uint32_t sums = 15u + (20u * (nvar - 2u));
     uint32_t axis;
     for (axis = 0u; axis < nvar; axis++) {
         int64_t power[5];
@@ -394,31 +494,24 @@ static void lc_cal_num_recentre(lc_cal_wide_t *s, uint32_t nvar, const int64_t c
         power[3] = power[2] * power[1];
         power[4] = power[2] * power[2];
         for (e = 4u; e >= 1u; e--) {
-            uint32_t p;
-            for (p = 0u; p <= 4u; p++) {
-                uint32_t q;
-                for (q = 0u; (p + q) <= 4u; q++) {
-                    uint32_t r;
-                    uint32_t r_top = 0u;
-                    if (nvar == 3u) {
-                        r_top = 4u - (p + q);
+            uint32_t m;
+            for (m = 0u; m < sums; m++) {
+                uint32_t exponent[3];
+                uint32_t k;
+                for (k = 0u; k < 3u; k++) {
+                    exponent[k] = (uint32_t)lc_cal_num_exponent3[m][k];
+                    if (nvar == 2u) {
+                        exponent[k] = (uint32_t)lc_cal_num_exponent2[m % 15u][k];
                     }
-                    for (r = 0u; r <= r_top; r++) {
-                        uint32_t exponent[3];
-                        exponent[0] = p;
-                        exponent[1] = q;
-                        exponent[2] = r;
-                        if (exponent[axis] == e) {
-                            const uint32_t target = lc_cal_num_index(nvar, p, q, r);
-                            uint32_t i;
-                            for (i = 0u; i < e; i++) {
-                                lc_cal_wide_t term;
-                                exponent[axis] = i;
-                                term = s[lc_cal_num_index(nvar, exponent[0], exponent[1], exponent[2])];
-                                lc_cal_num_wide_times(&term, (int64_t)binomial[e][i] * power[e - i]);
-                                lc_cal_num_wide_add(&s[target], &term);
-                            }
-                        }
+                }
+                if (exponent[axis] == e) {
+                    uint32_t i;
+                    for (i = 0u; i < e; i++) {
+                        lc_cal_wide_t term;
+                        exponent[axis] = i;
+                        term = s[lc_cal_num_index(nvar, exponent[0], exponent[1], exponent[2])];
+                        lc_cal_num_wide_times(&term, (int64_t)binomial[e][i] * power[e - i]);
+                        lc_cal_num_wide_add(&s[m], &term);
                     }
                 }
             }
@@ -591,6 +684,12 @@ lc_cal_status_t lc_cal_num_solve(const lc_cal_wide_t *moment, uint32_t nvar, con
     uint32_t i;
     *pivot = 0;
     *expo_last = 0;
+    for (i = 0u; i < LC_CAL_NUM_MAX_BASIS; i++) {
+        expo[i] = 0;
+        if (i < (LC_CAL_NUM_MAX_BASIS - 1u)) {
+            y[i] = 0;
+        }
+    }
     for (i = 0u; i < 35u; i++) {
         centred[i].lo = 0U;
         centred[i].hi = 0U;
