@@ -88,7 +88,7 @@ def emit_calibration3d(design, prefix: str, spec_name: str) -> EmittedKernel:
         "radius": f"1..{design.max_radius} output counts: the total field",
         "newton_schulz_iterations": design.ns_iterations,
         "agreement_with_float64": "matrix entries within 1 LSB, offsets within 1/256 count of "
-                                  "fit_sphere/fit_ellipsoid(algorithm='algebraic') (tests/test_calibration3d_c.py)",
+                                  "fit_sphere/fit_ellipsoid(algorithm='algebraic') (tests/design/calibration/test_calibration3d_c.py)",
         "state_bytes": 672,
         "online": {"bins": on.BINS, "cube_map_cells": on.CELLS, "refit_after_new_bins": on.REFIT_FRESH,
                    "model_bins": {str(m): n for m, n in on.MODEL_BINS.items()},

@@ -73,7 +73,7 @@ def _fit_values(design, prefix: str) -> dict:
 
 
 def _exponent_rows(nvar: int) -> str:
-    return ",\n".join("    { " + ", ".join(f"{e}u" for e in m) + " }" for m in monomials(nvar))
+    return ",\n".join("        { " + ", ".join(f"{e}u" for e in m) + " }" for m in monomials(nvar))
 
 
 def _num_values(design) -> dict:
@@ -168,7 +168,7 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
                 "coverage": f"samples reach {design.coverage_num}/{design.coverage_den} of the fitted "
                             "half-extent on all four sides",
                 "agreement_with_float64": "matrix entries within 1 LSB, offsets within 1/256 count "
-                                          "(tests/test_calibration_c.py)",
+                                          "(tests/design/calibration/test_calibration_c.py)",
                 "state_bytes": 272,
             },
             "radius": f"1..{design.max_radius} output counts of the TOTAL field (2-D fits: the horizontal radius "

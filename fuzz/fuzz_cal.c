@@ -14,6 +14,7 @@
    for fit states whose bytes are the input's last ones (corrupted RAM). */
 #include "fuzz_common.h"
 #include "lc_cal.h"
+#include "fuzz_cal_check.h"
 
 #define HEAD 49u
 #define MAX_SAMPLES 2048u
@@ -43,14 +44,8 @@ static int params_valid(const lc_cal_params_t *p)
 
 static void check_finish(lc_cal_status_t st, const lc_cal_params_t *p, const char *what)
 {
-    static const uint8_t sentinel[sizeof(lc_cal_params_t)] = {0};
     FUZZ_CHECK(st <= LC_CAL_ERR_PLANE, "%s: status %u", what, st);
-    if (st == LC_CAL_OK) {
-        FUZZ_CHECK(lc_cal_params_check(p) == LC_CAL_OK, "%s: OK but params fail the check (%u)", what,
-                   lc_cal_params_check(p));
-    } else {
-        FUZZ_CHECK(memcmp(p, sentinel, sizeof *p) == 0, "%s: status %u but params written", what, st);
-    }
+    check_params_written(st, p, what);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

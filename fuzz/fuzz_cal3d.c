@@ -14,13 +14,13 @@
    statuses. */
 #include "fuzz_common.h"
 #include "lc_cal3d.h"
+#include "fuzz_cal_check.h"
 
 #define HEAD 5u
 #define MAX_SAMPLES 4096u
 
 static void check_finish(lc_cal_status_t st, const lc_cal_params_t *p, const lc_cal3d_report_t *r, const char *what)
 {
-    static const uint8_t sentinel[sizeof(lc_cal_params_t)] = {0};
     uint32_t bits = 0u, v = r->covered;
     FUZZ_CHECK(st <= LC_CAL_ERR_PLANE && st != LC_CAL_ERR_VERSION && st != LC_CAL_ERR_CHECKSUM && st != LC_CAL_ERR_PLANE,
                "%s: status %u", what, st);
@@ -29,12 +29,7 @@ static void check_finish(lc_cal_status_t st, const lc_cal_params_t *p, const lc_
         v >>= 1u;
     }
     FUZZ_CHECK(bits == r->directions && r->directions <= LC_CAL3D_DIRECTIONS, "%s: report bins", what);
-    if (st == LC_CAL_OK) {
-        FUZZ_CHECK(lc_cal_params_check(p) == LC_CAL_OK, "%s: OK but params fail the check (%u)", what,
-                   lc_cal_params_check(p));
-    } else {
-        FUZZ_CHECK(memcmp(p, sentinel, sizeof *p) == 0, "%s: status %u but params written", what, st);
-    }
+    check_params_written(st, p, what);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

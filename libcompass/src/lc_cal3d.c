@@ -27,7 +27,7 @@
 #define LC_CAL3D_AXES (LC_CAL3D_DIRECTIONS / 2u)
 
 /* The coverage axes d (components -1, 0, 1): x, y, z, the face and the body diagonals. */
-static const int8_t lc_cal3d_axis[13][3] = {
+static const LC_ROM int8_t lc_cal3d_axis[13][3] = {
     { 1, 0, 0 },
     { 0, 1, 0 },
     { 0, 0, 1 },
@@ -390,7 +390,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
                 status = LC_CAL_ERR_RANGE;
             } else {
                 /* centre about the box centre: c = -adj(Q) l / (2 det Q), Q16 counts */
-                static const uint8_t row[9] = { 0u, 1u, 2u, 1u, 3u, 4u, 2u, 4u, 5u };
+                static const LC_ROM uint8_t row[9] = { 0u, 1u, 2u, 1u, 3u, 4u, 2u, 4u, 5u };
                 int64_t centre[3];
                 int64_t k = 0;
                 for (i = 0u; i < 3u; i++) {
@@ -449,7 +449,7 @@ static lc_cal_status_t lc_cal3d_fit(const lc_cal3d_t *state, uint8_t model, uint
                     a[7] = a[5];
                     lc_cal3d_newton_schulz(a, y, z, &ok);
                     {
-                        static const uint8_t at[6] = { 0u, 1u, 2u, 4u, 5u, 8u };
+                        static const LC_ROM uint8_t at[6] = { 0u, 1u, 2u, 4u, 5u, 8u };
                         for (i = 0u; i < 6u; i++) {
                             const int64_t s = lc_cal_num_md(y[at[i]], LC_CAL3D_SQRT2_Q30, LC_CAL3D_Q30, &ok);
                             gain[i] = lc_cal_num_md((int64_t)radius * lc_cal3d_clamp(s, LC_CAL3D_NS_LIMIT * 2),

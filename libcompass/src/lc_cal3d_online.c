@@ -301,8 +301,8 @@ static void lc_cal3d_online_report_init(lc_cal3d_online_report_t *report, uint32
 
 lc_cal_status_t lc_cal3d_online_refit(lc_cal3d_online_t *state, lc_cal3d_online_report_t *report)
 {
-    static const uint8_t models[3] = { LC_CAL3D_ELLIPSOID10, LC_CAL3D_ELLIPSOID7, LC_CAL3D_SPHERE };
-    static const uint8_t needs[3] = { 56u, 40u, 24u };
+    static const LC_ROM uint8_t models[3] = { LC_CAL3D_ELLIPSOID10, LC_CAL3D_ELLIPSOID7, LC_CAL3D_SPHERE };
+    static const LC_ROM uint8_t needs[3] = { 56u, 40u, 24u };
     const uint32_t bins = lc_cal3d_online_bits(state->filled);
     lc_cal3d_t sums;
     lc_cal_params_t fit;

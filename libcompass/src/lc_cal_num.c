@@ -377,8 +377,8 @@ void lc_cal_num_store(lc_cal_params_t *params, uint8_t method, uint8_t shift, co
                        const int16_t upper[6])
 {
     /* row-major position of each upper-triangle entry, and of its mirror */
-    static const uint8_t at[6] = { 0u, 1u, 2u, 4u, 5u, 8u };
-    static const uint8_t mirror[6] = { 0u, 3u, 6u, 4u, 7u, 8u };
+    static const LC_ROM uint8_t at[6] = { 0u, 1u, 2u, 4u, 5u, 8u };
+    static const LC_ROM uint8_t mirror[6] = { 0u, 3u, 6u, 4u, 7u, 8u };
     uint32_t i;
     params->version = LC_CAL_PARAMS_VERSION;
     params->shift = shift;
@@ -409,69 +409,68 @@ static uint32_t lc_cal_num_index(uint32_t nvar, uint32_t p, uint32_t q, uint32_t
     return index;
 }
 
-/* Exponents (p, q, r) of the moment sums in their order (3 variables; the 2-variable
-   order is the same with r = 0). */
-static const uint8_t lc_cal_num_exponent3[35][3] = {
-    { 0u, 0u, 0u },
-    { 1u, 0u, 0u },
-    { 0u, 1u, 0u },
-    { 0u, 0u, 1u },
-    { 2u, 0u, 0u },
-    { 1u, 1u, 0u },
-    { 1u, 0u, 1u },
-    { 0u, 2u, 0u },
-    { 0u, 1u, 1u },
-    { 0u, 0u, 2u },
-    { 3u, 0u, 0u },
-    { 2u, 1u, 0u },
-    { 2u, 0u, 1u },
-    { 1u, 2u, 0u },
-    { 1u, 1u, 1u },
-    { 1u, 0u, 2u },
-    { 0u, 3u, 0u },
-    { 0u, 2u, 1u },
-    { 0u, 1u, 2u },
-    { 0u, 0u, 3u },
-    { 4u, 0u, 0u },
-    { 3u, 1u, 0u },
-    { 3u, 0u, 1u },
-    { 2u, 2u, 0u },
-    { 2u, 1u, 1u },
-    { 2u, 0u, 2u },
-    { 1u, 3u, 0u },
-    { 1u, 2u, 1u },
-    { 1u, 1u, 2u },
-    { 1u, 0u, 3u },
-    { 0u, 4u, 0u },
-    { 0u, 3u, 1u },
-    { 0u, 2u, 2u },
-    { 0u, 1u, 3u },
-    { 0u, 0u, 4u }
-};
-static const uint8_t lc_cal_num_exponent2[15][3] = {
-    { 0u, 0u, 0u },
-    { 1u, 0u, 0u },
-    { 0u, 1u, 0u },
-    { 2u, 0u, 0u },
-    { 1u, 1u, 0u },
-    { 0u, 2u, 0u },
-    { 3u, 0u, 0u },
-    { 2u, 1u, 0u },
-    { 1u, 2u, 0u },
-    { 0u, 3u, 0u },
-    { 4u, 0u, 0u },
-    { 3u, 1u, 0u },
-    { 2u, 2u, 0u },
-    { 1u, 3u, 0u },
-    { 0u, 4u, 0u }
-};
-
 /* Sums about the centre, in place: axis by axis the binomial shift sum_i C(e, i) (-c)^(e-i)
    S[.., i, ..], evaluated modulo 2^128 (exact: every result fits), exponents descending so
    that each sum is read before it is replaced. */
 static void lc_cal_num_recentre(lc_cal_wide_t *s, uint32_t nvar, const int64_t centre[3])
 {
-    static const uint8_t binomial[5][5] = {
+    /* Exponents (p, q, r) of the moment sums in their order (3 variables; the 2-variable
+       order is the same with r = 0). */
+    static const LC_ROM uint8_t exponent3[35][3] = {
+        { 0u, 0u, 0u },
+        { 1u, 0u, 0u },
+        { 0u, 1u, 0u },
+        { 0u, 0u, 1u },
+        { 2u, 0u, 0u },
+        { 1u, 1u, 0u },
+        { 1u, 0u, 1u },
+        { 0u, 2u, 0u },
+        { 0u, 1u, 1u },
+        { 0u, 0u, 2u },
+        { 3u, 0u, 0u },
+        { 2u, 1u, 0u },
+        { 2u, 0u, 1u },
+        { 1u, 2u, 0u },
+        { 1u, 1u, 1u },
+        { 1u, 0u, 2u },
+        { 0u, 3u, 0u },
+        { 0u, 2u, 1u },
+        { 0u, 1u, 2u },
+        { 0u, 0u, 3u },
+        { 4u, 0u, 0u },
+        { 3u, 1u, 0u },
+        { 3u, 0u, 1u },
+        { 2u, 2u, 0u },
+        { 2u, 1u, 1u },
+        { 2u, 0u, 2u },
+        { 1u, 3u, 0u },
+        { 1u, 2u, 1u },
+        { 1u, 1u, 2u },
+        { 1u, 0u, 3u },
+        { 0u, 4u, 0u },
+        { 0u, 3u, 1u },
+        { 0u, 2u, 2u },
+        { 0u, 1u, 3u },
+        { 0u, 0u, 4u }
+    };
+    static const LC_ROM uint8_t exponent2[15][3] = {
+        { 0u, 0u, 0u },
+        { 1u, 0u, 0u },
+        { 0u, 1u, 0u },
+        { 2u, 0u, 0u },
+        { 1u, 1u, 0u },
+        { 0u, 2u, 0u },
+        { 3u, 0u, 0u },
+        { 2u, 1u, 0u },
+        { 1u, 2u, 0u },
+        { 0u, 3u, 0u },
+        { 4u, 0u, 0u },
+        { 3u, 1u, 0u },
+        { 2u, 2u, 0u },
+        { 1u, 3u, 0u },
+        { 0u, 4u, 0u }
+    };
+    static const LC_ROM uint8_t binomial[5][5] = {
         { 1u, 0u, 0u, 0u, 0u }, { 1u, 1u, 0u, 0u, 0u }, { 1u, 2u, 1u, 0u, 0u },
         { 1u, 3u, 3u, 1u, 0u }, { 1u, 4u, 6u, 4u, 1u }
     };
@@ -499,9 +498,9 @@ static void lc_cal_num_recentre(lc_cal_wide_t *s, uint32_t nvar, const int64_t c
                 uint32_t exponent[3];
                 uint32_t k;
                 for (k = 0u; k < 3u; k++) {
-                    exponent[k] = (uint32_t)lc_cal_num_exponent3[m][k];
+                    exponent[k] = (uint32_t)exponent3[m][k];
                     if (nvar == 2u) {
-                        exponent[k] = (uint32_t)lc_cal_num_exponent2[m % 15u][k];
+                        exponent[k] = (uint32_t)exponent2[m % 15u][k];
                     }
                 }
                 if (exponent[axis] == e) {
