@@ -13,7 +13,7 @@ from ..design.calibration.intmath import monomials
 from . import cfmt
 from .common_c import fixed_header_name
 from .kernel import EmittedKernel
-from .render import render
+from .render import placeholders, render
 
 KERNEL_NAME = "calibration"
 
@@ -41,7 +41,20 @@ def bullet_doc(text: str) -> str:
                      for line in text.split("\n"))
 
 
-def _header_values(design) -> dict:
+def _kind_method_defines(design, prefix: str, on_device_fit: bool) -> list[str]:
+    """The method codes beyond identity, min/max and ellipse, each named only where used:
+    ellipsoid and sphere when the on-device 3-D fits (<prefix>_cal3d.c) store them, all of
+    them when <prefix>_frame.c checks struct kinds."""
+    others = [k for k, _ in design.method_codes if k not in ("identity", "minmax", "ellipse")]
+    names = others if design.kind_methods else (others[:2] if on_device_fit else [])
+    lines = [f"#define {prefix.upper()}_CAL_METHOD_{k.upper()} {v}u" for k, v in design.method_codes if k in names]
+    if not design.kind_methods:
+        return lines
+    return lines[:2] + [f"/* The same struct holds the accelerometer calibration and the mounting alignment",
+                        f"   ({prefix}_frame.h: {prefix}_frame_check tells the kinds apart). */"] + lines[2:]
+
+
+def _header_values(design, prefix: str, on_device_fit: bool) -> dict:
     """The numbers of <prefix>_cal.h: limits, status and method codes."""
     status = dict(design.status_codes)
     methods = dict(design.method_codes)
@@ -50,7 +63,9 @@ def _header_values(design) -> dict:
         "max_radius": design.max_radius,
         "ellipse_max_samples": design.ellipse_max_samples,
         "method_count": len(methods),
-        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse", "ellipsoid", "sphere")},
+        "method_last": len(methods) - 1,
+        **{f"method_{k}": methods[k] for k in ("identity", "minmax", "ellipse")},
+        "kind_methods": _kind_method_defines(design, prefix, on_device_fit),
         **{f"status_{k.lower()}": v for k, v in status.items()},
     }
 
@@ -83,12 +98,16 @@ def _num_values(design) -> dict:
             "exponents3": _exponent_rows(3), "exponents2": _exponent_rows(2)}
 
 
-def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
+def emit_calibration(design, prefix: str, spec_name: str, on_device_fit: bool = True) -> EmittedKernel:
+    """on_device_fit=False (spec target.on_device_fit = false): no <prefix>_cal_fit.c and no
+    <prefix>_cal_num.h / .c; the header and the manifest then declare the correction only."""
     base = f"{prefix}_cal"
     header_name = f"{base}.h"
     doc = bullet_doc(render("cal_doc.txt.in", prefix, max_radius=design.max_radius))
+    if not on_device_fit:
+        doc = render("cal_no_fit.txt.in", prefix) + "\n\n" + doc
     header = cfmt.header("cal", prefix, spec_name, doc, ["<stdint.h>"],
-                         render("cal.h.in", prefix, **_header_values(design)))
+                         _header_body(prefix, _header_values(design, prefix, on_device_fit), on_device_fit))
     num_header = f"{base}_num.h"
     num_doc = (f"{base}_num: the integer steps the on-device fits share (128-bit moment sums, the exact "
                "re-centring, the equilibrated Gram matrix, Cholesky and back substitution in Q30, muldiv, "
@@ -107,15 +126,17 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
     cdef = [
         f"typedef struct {{ uint16_t version; uint8_t shift; uint8_t method; int32_t offset[3]; "
         f"int16_t matrix[9]; uint16_t reserved; uint32_t checksum; }} {params_type};",
-        f"typedef struct {{ uint64_t lo; uint64_t hi; }} {base}_wide_t;",
-        f"typedef struct {{ int16_t min[3]; int16_t max[3]; int32_t z_offset; uint32_t count; }} {base}_minmax_t;",
-        f"typedef struct {{ {base}_wide_t moment[15]; int64_t sum_z; int32_t z_offset; int16_t min[3]; "
-        f"int16_t max[3]; uint32_t count; uint32_t rejected; }} {base}_ellipse_t;",
         f"uint32_t {base}_params_checksum(const {params_type} *params);",
         f"void {base}_params_seal({params_type} *params);",
         f"void {base}_params_identity({params_type} *params);",
         f"uint8_t {base}_params_check(const {params_type} *params);",
         f"void {base}_correct(const {params_type} *params, const int16_t raw[3], int16_t out[3]);",
+    ]
+    fit_cdef = [
+        f"typedef struct {{ uint64_t lo; uint64_t hi; }} {base}_wide_t;",
+        f"typedef struct {{ int16_t min[3]; int16_t max[3]; int32_t z_offset; uint32_t count; }} {base}_minmax_t;",
+        f"typedef struct {{ {base}_wide_t moment[15]; int64_t sum_z; int32_t z_offset; int16_t min[3]; "
+        f"int16_t max[3]; uint32_t count; uint32_t rejected; }} {base}_ellipse_t;",
         f"void {base}_minmax_init({base}_minmax_t *state);",
         f"void {base}_minmax_add({base}_minmax_t *state, const int16_t raw[3]);",
         f"uint8_t {base}_minmax_finish(const {base}_minmax_t *state, uint8_t axes, uint16_t radius, "
@@ -125,6 +146,8 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
         f"uint8_t {base}_ellipse_finish(const {base}_ellipse_t *state, uint16_t radius, {params_type} *params);",
         f"int32_t {base}_ellipse_z_mean(const {base}_ellipse_t *state);",
     ]
+    if on_device_fit:
+        cdef += fit_cdef
     manifest = {
         "kind": "calibration",
         "c": {"header": header_name, "params_type": params_type, "cdef": cdef,
@@ -177,9 +200,22 @@ def emit_calibration(design, prefix: str, spec_name: str) -> EmittedKernel:
             "proofs": design.proofs(),
         },
     }
-    files = {f"include/{header_name}": header, f"include/{num_header}": num_h, f"src/{base}.c": correct,
-             f"src/{base}_fit.c": fit, f"src/{base}_num.c": num}
+    files = {f"include/{header_name}": header, f"src/{base}.c": correct}
+    if on_device_fit:
+        files.update({f"include/{num_header}": num_h, f"src/{base}_fit.c": fit, f"src/{base}_num.c": num})
+    else:
+        manifest["on_device"] = {"generated": False, "why": "spec target.on_device_fit = false: fit offline "
+                                                              "(compassgen calibrate), compile the parameters in"}
     return EmittedKernel(KERNEL_NAME, files, manifest)
+
+
+def _header_body(prefix: str, values: dict, on_device_fit: bool) -> str:
+    """cal.h.in, with templates/cal_fit.h.in (everything only the on-device fits use) at
+    its {{fit_api}} when they are generated; each template takes the values it names."""
+    fit_names = placeholders("cal_fit.h.in")
+    fit = (render("cal_fit.h.in", prefix, **{k: v for k, v in values.items() if k in fit_names})
+           if on_device_fit else [])
+    return render("cal.h.in", prefix, fit_api=fit, **{k: v for k, v in values.items() if k not in fit_names})
 
 
 def emit_params_header(params, prefix: str, name: str, note: str) -> str:

@@ -63,7 +63,7 @@ def emit_heading(design, prefix: str, spec_name: str, name: str = "heading") -> 
 
 Axes and signs: body x forward, y right, z down. Heading is the direction of the body x axis projected on the horizontal plane, clockwise from magnetic north seen from above: 0 = north, 16384 = east (90 deg), 32768 = south, 49152 = west. The spec maps the sensors to body axes: magnetometer {_axis_text(design.mag_map.axes)}; accelerometer {_axis_text(design.accel_map.axes)}. The accelerometer value is the specific force a MEMS accelerometer reports: at rest it points up, so a level device reads about (0, 0, -1 g) in body axes. Down = -accelerometer.
 
-Inputs: mag[3] and acc[3], int16_t raw sensor counts, any scale (only directions matter; each vector is scaled by a power of two internally), -32768 included. Calibrate (offset, scale) before calling.
+Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3] and acc[3] are in sensor axes, calibrated (in {prefix}_compass_step also turned by the mounting rotation), int16_t counts, any scale (only directions matter; each vector is scaled by a power of two internally), -32768 included.
 
 Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross products are exact (int32 products, int64 sums) on the normalised vectors (largest |component| in [2^14, 2^15]); |down| is a rounded integer square root; the final pair is reduced to 16 bits and goes to {atan2_32}.
 
@@ -83,7 +83,7 @@ Status (the return value; heading fields are 0 unless OK):
 
 Error against the float64 evaluation of the same algorithm on the same inputs, proven for every input where the status is OK (independent of tilt, inclination and field magnitude, because everything before the final atan2 is exact): magnetic heading <= {cfmt.number(bound)} LSB = {cfmt.number(design.heading_bound_deg)} deg ({cfmt.number(design.atan2.bound32_lsb)} LSB atan2 incl. truncation to 16 bits, {cfmt.number(design.sqrt_term_lsb)} LSB square root); true heading <= {cfmt.number(design.true_heading_bound_deg)} deg (declination rounding {cfmt.number(design.declination_rounding_lsb)} LSB); pitch and roll <= {cfmt.number(design.tilt_bound_lsb)} LSB = {cfmt.number(design.tilt_bound_deg)} deg. Spec targets: {targets}. Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
 
-No state; reentrant; no division except inside {atan2_32}."""
+No state; reentrant; divisions only inside {atan2_32} and, for a target with a hardware divide, {prefix}_sqrt_round32 ({fixed_header_name(prefix)} says which square root this library has)."""
 
     status_defines = [f"#define {status[s]} {design.status_codes[s]}u" for s in design.status_codes]
     header_body = render("heading.h.in", status_defines=status_defines, htype=htype, heading=names["heading"],
@@ -138,8 +138,8 @@ No state; reentrant; no division except inside {atan2_32}."""
         "fixed_point": {
             "normalisation": "each vector scaled by 2^k (exact) so max |component| is in [2^14, 2^15]",
             "ranges": design.ranges,
-            "sqrt": "round(sqrt(|d|^2)): Newton's iteration (three UDIVs) with a final correction, "
-                    "equal to round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt)",
+            "sqrt": "round(sqrt(|d|^2)) by the fixed-point header's square root (its method: the manifest's "
+                    "target.choices.sqrt), equal to round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt)",
             "final_reduction": "magnitudes truncated to their top 16 bits before atan2",
         },
         "error_bound_deg": {

@@ -23,7 +23,7 @@ def seeds() -> dict[str, dict[str, bytes]]:
     t = np.arange(64)
     sine = np.round(30000 * np.sin(t / 5)).astype(int)
     zero_state = bytes(84)
-    filters = {f"k{k}_sine": bytes([k]) + zero_state + i16(sine) for k in range(7)}
+    filters = {f"k{k}_sine": bytes([k]) + zero_state + i16(sine) for k in range(8)}
     filters["k3_extremes"] = bytes([3]) + zero_state + i16([32767, -32768] * 16)
     atan2 = {"edges": i16([0, 0, 0, 1, 1, 0, 0, -1, -1, 0, -32768, -32768, 32767, -32768, -32768, 32767, 12345, 12346]),
              "sine": i16(np.ravel(np.c_[sine, np.round(30000 * np.cos(t / 5)).astype(int)]))}
@@ -35,8 +35,23 @@ def seeds() -> dict[str, dict[str, bytes]]:
            "shifted": params(shift=3, method=2, offset=(256, -512, 1 << 23)) + tail + i16(np.ravel(ring[:20]))}
     walk = np.ravel(np.c_[np.round(20000 * np.cos(t / 8)), np.round(20000 * np.sin(t / 8)), np.full(64, 15000),
                           np.zeros(64), np.zeros(64), np.full(64, -16384)])
+    # an accelerometer calibration (256 -> 8192 counts/g, shift 6) and a 3-degree alignment (Q14)
+    accel = params(shift=6, method=5, offset=(256 * 4, -256 * 3, 256 * 10),
+                   matrix=(16384, 60, -40, 60, 16200, 20, -40, 20, 16500))
+    c, s = round(16384 * np.cos(np.radians(3))), round(16384 * np.sin(np.radians(3)))
+    alignment = params(shift=1, method=7, matrix=(c, 0, s, 0, 16384, 0, -s, 0, c))
     compass = {"identity_turn": b"\x00" + i16(walk[:12 * 24]),
-               "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24])}
+               "sealed_turn": b"\x01" + params(shift=1)[:40] + i16(walk[:12 * 24]),
+               "front_end_turn": b"\x07" + params(shift=1)[:40] + accel[:40] + alignment[:40] + i16(walk[:12 * 24])}
+    frame = {"rotation": bytes([0x04, 20, 30, 251]), "accel": bytes([0x09, 10, 246, 3, 5, 250, 2, 1, 255, 4]),
+             "alignment_image": bytes([0x12]) + alignment[:40] + i16([100, -200, 300]),
+             "accel_image": bytes([0x11]) + accel[:40]}
+    ramp = np.arange(16)
+    pairs = [bytes([0]) + i16([5000 + 3 * k, -2000, 7000]) + i16([-3000 + 3 * k, 2500, -500]) for k in ramp]
+    samples = [bytes([3]) + i16([4000, -1000, 3000, 0, 0, 0]) for _ in range(4)]
+    setreset = {"pairs_and_samples": b"\x00" + b"".join(pairs + samples),
+                "corrupted_state": b"\x01" + np.asarray([2**30, -2**31, 7, 3], dtype="<i4").tobytes()
+                + b"".join(samples + pairs[:3])}
     # cal3d: [model, radius, max_step] then a tumble (golden-angle spiral of directions)
     k = np.arange(300) + 0.5
     zs = 1 - 2 * k / 300
@@ -46,7 +61,8 @@ def seeds() -> dict[str, dict[str, bytes]]:
     cal3d = {"ellipsoid_tumble": bytes([2]) + struct.pack("<HH", 8192, 64) + i16(np.ravel(tumble)),
              "sphere_full_scale": bytes([0]) + struct.pack("<HH", 16384, 0) + i16(np.ravel(np.clip(
                  np.round(32767 * sphere[:120]), -32768, 32767)))}
-    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass, "cal3d": cal3d}
+    return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass, "frame": frame,
+            "setreset": setreset, "cal3d": cal3d}
 
 
 def main() -> int:

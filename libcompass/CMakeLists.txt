@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 8acafbb58c16503dc3c5e1df6be6eff00b9307f010608d70022f82861bad16d5). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -8,9 +8,10 @@
 #   target_link_libraries(your_firmware PRIVATE lc::compass)
 #
 # The target is named after the prefix (lc_compass), so libraries generated with
-# different prefixes build side by side in one firmware. C99 applies to this library's
-# own sources only (a target property); no optimisation, warning or target flags are set
-# here: yours apply.
+# different prefixes build side by side in one firmware. The C standard below (C99; GNU99
+# for AVR, whose __flash keeps the tables in program memory) applies to this library's own
+# sources only (a target property); no optimisation, warning or target flags are set here:
+# yours apply.
 cmake_minimum_required(VERSION 3.13)
 project(lc_compass LANGUAGES C)
 
@@ -23,13 +24,16 @@ add_library(lc_compass STATIC
     src/lc_cal_num.c
     src/lc_compass.c
     src/lc_fir.c
+    src/lc_frame.c
     src/lc_heading.c
     src/lc_iir.c
     src/lc_limit.c
     src/lc_mean.c
     src/lc_median.c
     src/lc_median_average.c
+    src/lc_median_average_block.c
     src/lc_moving_average.c
+    src/lc_setreset.c
 )
 add_library(lc::compass ALIAS lc_compass)
 target_include_directories(lc_compass PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

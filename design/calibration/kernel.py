@@ -73,7 +73,11 @@ OFFSET_FRAC_BITS = 8
 MATRIX_BITS = 16
 PARAMS_FORMAT = "<HBB3i9hH"          # the checksummed fields, little-endian
 PARAMS_CHECKED_BYTES = struct.calcsize(PARAMS_FORMAT)
-METHOD_CODES = {"identity": 0, "minmax": 1, "ellipse": 2, "ellipsoid": 3, "sphere": 4}
+# The same struct holds the magnetometer calibration (1..4), the accelerometer
+# calibration (5, 6) and the mounting alignment (7, a rotation): <prefix>_frame_check
+# tells which kinds a use accepts (design/frame.py).
+METHOD_CODES = {"identity": 0, "minmax": 1, "ellipse": 2, "ellipsoid": 3, "sphere": 4,
+                "accel_six_position": 5, "accel_tumble": 6, "alignment": 7}
 METHOD_COUNT = len(METHOD_CODES)
 # Valid offsets: the whole int16 range of raw counts, in Q8.
 OFFSET_LIMIT = 32768 << OFFSET_FRAC_BITS
@@ -412,6 +416,9 @@ class CalibrationKernelDesign:
     k_total_limit: int = K_TOTAL_LIMIT
     coverage_num: int = COVERAGE_NUM
     coverage_den: int = COVERAGE_DEN
+    # The library checks struct kinds (<prefix>_frame.c, with [compass]): the header then
+    # names every method code, each used there.
+    kind_methods: bool = False
 
     @property
     def correction_acc_max_abs(self) -> int:
@@ -431,7 +438,7 @@ class CalibrationKernelDesign:
         }
 
 
-def design_calibration_kernel() -> CalibrationKernelDesign:
-    d = CalibrationKernelDesign()
+def design_calibration_kernel(kind_methods: bool = False) -> CalibrationKernelDesign:
+    d = CalibrationKernelDesign(kind_methods=kind_methods)
     d.proofs()
     return d

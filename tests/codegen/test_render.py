@@ -12,9 +12,11 @@ from compassgen.codegen.calibration_c import emit_calibration, emit_params_heade
 from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.codegen.compass_c import emit_compass
 from compassgen.codegen.fir_c import emit_fir
+from compassgen.codegen.frame_c import emit_frame
 from compassgen.codegen.heading_c import emit_heading
 from compassgen.codegen.iir_c import emit_iir
 from compassgen.codegen.render import PLACEHOLDER, fill, render, template_names
+from compassgen.codegen.setreset_c import emit_setreset
 from compassgen.codegen.smoothing_c import emit_smoothing
 from compassgen.design.atan2 import design_atan2
 from compassgen.design.calibration.kernel import identity_params
@@ -74,19 +76,24 @@ def test_stray_braces_and_wrong_types_are_errors():
 
 def every_emitted_text(designs) -> dict[str, str]:
     """Every emitter's output for the thesis design, plus what the thesis does not
-    exercise: the polynomial atan2 and a device parameter header."""
+    exercise: the polynomial atan2, a device parameter header and other targets' choices."""
     prefix, spec_name = designs.prefix, "compass.toml"
     kernels = [emit_fir(designs.fir, prefix, spec_name), emit_iir(designs.iir, prefix, spec_name),
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
                emit_atan2(designs.atan2, prefix, spec_name), emit_heading(designs.heading, prefix, spec_name),
                emit_calibration(designs.calibration, prefix, spec_name),
                emit_calibration3d(designs.calibration3d, prefix, spec_name),
+               emit_setreset(designs.setreset, prefix, spec_name), emit_frame(designs.frame, prefix, spec_name),
                emit_compass(designs.compass, prefix, spec_name)]
     polynomial = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},
                              "atan2": {"method": "polynomial"}})
     kernels.append(emit_atan2(design_atan2(polynomial.atan2), "lc", "polynomial.toml"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, rom_tables=True)
+    # what other [target] tables choose: the bit-by-bit square root, the correction without the fits
+    texts["fixed_bitwise"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, sqrt="bitwise")
+    texts.update({f"no_fit:{path}": text for path, text in
+                  emit_calibration(designs.calibration, prefix, spec_name, on_device_fit=False).files.items()})
     texts.update(emit_build_files(prefix, ["src/lc_fir.c", "src/lc_iir.c"], spec_name))
     texts["params"] = emit_params_header(identity_params(), prefix, "device", "Device calibration.")
     return texts
