@@ -23,6 +23,7 @@ import numpy as np
 
 from .bindings.api import Atan2, Compass, Disturbance, Filter, Heading, SetReset, WmmTable
 from .codegen.atan2_c import emit_atan2
+from .codegen.calibration3d_c import emit_calibration3d
 from .codegen.calibration_c import emit_calibration
 from .codegen.compass_c import emit_compass
 from .codegen.disturbance_c import emit_disturbance
@@ -35,6 +36,7 @@ from .codegen.smoothing_c import emit_smoothing
 from .codegen.wmm_table_c import emit_wmm_table
 from .design.atan2 import atan2_oracle, design_atan2
 from .design.calibration.kernel import check_model, correct_model, design_calibration_kernel, identity_params
+from .design.calibration.kernel3d import design_calibration3d_kernel
 from .design.compass import design_compass, status_oracle
 from .design.declination import design_declination, design_wmm_table, wmm_table_oracle
 from .design.disturbance import FLAGS as DISTURBANCE_FLAGS
@@ -46,13 +48,15 @@ from .design.iir import design_iir, iir_float_reference, iir_oracle
 from .design.setreset import design_setreset, setreset_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
 from .design.spec import Spec
+from .design.target import design_target
 from .report.calibration_section import calibration_section
 from .report.disturbance_section import disturbance_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
 from .report.wmm_table_section import wmm_table_section
-from .report.summary import (atan2_summary, calibration_summary, compass_summary, disturbance_summary, filter_summary,
-                             frame_summary, heading_summary, setreset_summary, smoothing_summary, wmm_table_summary)
+from .report.summary import (atan2_summary, calibration3d_summary, calibration_summary, compass_summary,
+                             disturbance_summary, filter_summary, frame_summary, heading_summary, setreset_summary,
+                             smoothing_summary, wmm_table_summary)
 from .verify.measure import fir_worst_cases, iir_worst_cases
 
 
@@ -68,6 +72,7 @@ class ProofAnalysis:
     driver: str
     cpp: tuple[str, ...] = ()
     precision: int = 3
+    eva: tuple[str, ...] = ()     # extra Eva options (`{p}` / `{P}` filled as in cpp)
 
 
 def filter_proof(name: str, run: str, analysis: str | None = None, cpp: tuple[str, ...] = (),
@@ -173,7 +178,7 @@ def _design_frame(spec: Spec, designed: Mapping[str, Any]):
 
 
 def _calibration_options(target) -> dict:
-    # target.on_device_fit = false: the correction only, no <prefix>_cal_fit.c
+    # target.on_device_fit = false: the correction only, no <prefix>_cal_fit.c / _cal_num.c
     return {"on_device_fit": target.on_device_fit}
 
 
@@ -181,6 +186,12 @@ def _design_disturbance(spec: Spec, designed: Mapping[str, Any]):
     if spec.disturbance is None:
         return None
     return design_disturbance(spec.disturbance, designed["heading"], spec.sample_rate_hz)
+
+
+def _design_calibration3d(spec: Spec, designed: Mapping[str, Any]):
+    # On-device sphere/ellipsoid fits and their online mode: generated with the 2-D fits
+    # (left out, like them, when target.on_device_fit = false).
+    return design_calibration3d_kernel() if design_target(spec.target).on_device_fit else None
 
 
 def _design_compass(spec: Spec, designed: Mapping[str, Any]):
@@ -277,8 +288,21 @@ REGISTRY: tuple[KernelFamily, ...] = (
         emit=emit_calibration, oracle=correct_model, summary=calibration_summary,
         report=calibration_section,
         proof=(ProofAnalysis("cal", ("cal",), "lc_cal_main.c"),
-               ProofAnalysis("cal_fit", ("cal_fit", "cal"), "lc_cal_fit_main.c")),
+               ProofAnalysis("cal_fit", ("cal_fit", "cal_num", "cal"), "lc_cal_fit_main.c")),
         fuzz=FuzzHarness("cal", "fuzz_cal.c", 49 + 6 * 2048), target_options=_calibration_options),
+    KernelFamily(
+        name="calibration3d", spec_table="(always generated)", design=_design_calibration3d,
+        emit=emit_calibration3d, summary=calibration3d_summary,
+        # A short widening delay: these loops have no ring heads to settle (the filters' reason
+        # for 60), and it keeps the analyses within the test's time limit.
+        proof=(ProofAnalysis("cal3d", ("cal3d", "cal_num", "cal"), "lc_cal3d_main.c",
+                             eva=("-eva-widening-delay", "3")),
+               # the online mode on the contracts of the functions the analyses "cal" and
+               # "cal3d" prove for every argument (proof/lc_cal3d_online_main.c says why)
+               ProofAnalysis("cal3d_online", ("cal3d_online", "cal3d", "cal_num", "cal"), "lc_cal3d_online_main.c",
+                             eva=("-eva-widening-delay", "3",
+                                  "-eva-use-spec", "{p}_cal3d_finish,{p}_cal3d_add,{p}_cal_correct"))),
+        fuzz=FuzzHarness("cal3d", "fuzz_cal3d.c", 5 + 6 * 4096)),
     KernelFamily(
         name="setreset", spec_table="setreset", design=_design_setreset, emit=emit_setreset,
         oracle=setreset_oracle, binding=SetReset, summary=setreset_summary,

@@ -167,7 +167,8 @@ SCHEMA: tuple[Table, ...] = (
             "state of every stateful kernel), checked like flash_bytes.", default=None, minimum=1,
             maximum=BUDGET_BYTES_MAX, unit="bytes"),
         Key("on_device_fit", "boolean", "Generate the on-device calibration fits (<prefix>_cal_fit.c: min/max "
-            "and ellipse); false leaves them out, for parts that calibrate offline with `compassgen calibrate` "
+            "and ellipse; <prefix>_cal3d.c and <prefix>_cal3d_online.c: sphere and ellipsoid; the integer steps "
+            "they share, <prefix>_cal_num.c); false leaves them out, for parts that calibrate offline with `compassgen calibrate` "
             "and keep only the correction.", default=True),
     )),
     Table("sampling", "The sensor samples every kernel processes.", (

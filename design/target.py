@@ -16,8 +16,9 @@ cheaper one for the core, and the C dialect the build files ask for:
 - the build files' C dialect: gnu99 for AVR, so that avr-gcc knows the `__flash` address
   space and <PREFIX>_ROM puts the constant tables in program memory (the sources are
   strict C99 either way; in c99 mode the tables are copied to SRAM); c99 elsewhere;
-- on_device_fit: whether <prefix>_cal_fit.c (the on-device min/max and ellipse fits) is
-  generated at all.
+- on_device_fit: whether the on-device fits (<prefix>_cal_fit.c: min/max and ellipse;
+  <prefix>_cal3d.c, <prefix>_cal3d_online.c: sphere and ellipsoid; <prefix>_cal_num.c,
+  their shared integer steps) are generated at all.
 
 Left alone on every target, measured: atan2's one division per call. On the Cortex-M0+
 libgcc's __aeabi_uidiv (123 estimated cycles with its call) beats a 16-step restoring

@@ -63,8 +63,17 @@ def seeds() -> dict[str, dict[str, bytes]]:
     positions = np.array([[0, 0], [306700000, 1040600000], [-337000000, 1512000000], [-600000000, 1800000000],
                           [750000000, -1800000000], [900000000, 0], [-900000000, 0], [2**31 - 1, -2**31]])
     wmm_table = {"cities_and_edges": positions.astype("<i4").tobytes()}
+    # cal3d: [model, radius, max_step] then a tumble (golden-angle spiral of directions)
+    k = np.arange(300) + 0.5
+    zs = 1 - 2 * k / 300
+    phi = np.pi * (1 + 5**0.5) * k
+    sphere = np.c_[np.sqrt(1 - zs * zs) * np.cos(phi), np.sqrt(1 - zs * zs) * np.sin(phi), zs]
+    tumble = np.round(np.array([-1770, 1925, -4853]) + sphere @ np.diag([3000.0, 3100.0, 2800.0])).astype(int)
+    cal3d = {"ellipsoid_tumble": bytes([2]) + struct.pack("<HH", 8192, 64) + i16(np.ravel(tumble)),
+             "sphere_full_scale": bytes([0]) + struct.pack("<HH", 16384, 0) + i16(np.ravel(np.clip(
+                 np.round(32767 * sphere[:120]), -32768, 32767)))}
     return {"filters": filters, "atan2": atan2, "heading": heading, "cal": cal, "compass": compass, "frame": frame,
-            "setreset": setreset, "disturbance": disturbance, "wmm_table": wmm_table}
+            "setreset": setreset, "disturbance": disturbance, "wmm_table": wmm_table, "cal3d": cal3d}
 
 
 def main() -> int:

@@ -121,7 +121,9 @@ TARGETS: tuple[Target, ...] = (
            note="QEMU mps2-an505, secure state; the FIR's SMLAD path"),
     Target("rv32imc", "RISC-V RV32IMC", "riscv64-unknown-elf-gcc",
            ("-march=rv32imc_zicsr", "-mabi=ilp32", "--specs=picolibc.specs"), 32, io=RISCV_IO, board=RISCV_BOARD,
-           link=("-nostdlib", "-nostartfiles", "-lgcc"), emulator=_qemu_riscv("rv32"), counter="instructions",
+           # libgcc by path: -lgcc finds the rv64 default (no multilib matches rv32imc_zicsr)
+           link=("-nostdlib", "-nostartfiles"), extra_lib=("-march=rv32im", "-mabi=ilp32"),
+           emulator=_qemu_riscv("rv32"), counter="instructions",
            binutils="riscv64-unknown-elf-", packages=RISCV_PACKAGES,
            note="QEMU virt; instruction counts from minstret under -icount"),
     Target("rv32ec", "RISC-V RV32EC (16 registers, no multiply/divide)", "riscv64-unknown-elf-gcc",
@@ -153,7 +155,7 @@ BY_NAME = {t.name: t for t in TARGETS}
 
 @lru_cache(maxsize=None)
 def libgcc(target: Target) -> tuple[str, ...]:
-    """The libgcc of a multilib that `-lgcc` would not find (rv32e), as a path."""
+    """The libgcc of a multilib that `-lgcc` would not find (rv32e, rv32imc), as a path."""
     if not target.extra_lib:
         return ()
     out = subprocess.run([target.cc, *target.extra_lib, "-print-libgcc-file-name"], capture_output=True,

@@ -19,6 +19,7 @@ DRIVERS = {
     "atan2": "atan2.c.in",
     "heading": "heading.c.in",
     "calibration": "calibration.c.in",
+    "calibration3d": "calibration3d.c.in",  # uses probe_hash_params (calibration)
     "setreset": "setreset.c.in",
     "frame": "frame.c.in",  # uses probe_hash_params and probe_hash_corrected (calibration)
     # uses probe_ring (calibration), probe_hash_heading (heading), probe_alignment and

@@ -23,6 +23,8 @@ COSTS = (("fir_block", "FIR, a sample of a 64-sample block"), ("fir_step", "FIR,
          ("disturbance_update", "disturbance check, one sample"), ("wmm_table_lookup", "WMM table, one lookup"),
          ("calibration_correct", "calibration correct, one sample"),
          ("calibration_ellipse_finish", "ellipse fit finish"),
+         ("calibration3d_add", "3-D fit, one sample"), ("calibration3d_finish10", "3-D ellipsoid (10) fit finish"),
+         ("calibration3d_online_refit", "3-D online refit"),
          ("setreset_update", "set/reset, one pulse pair"), ("setreset_correct", "set/reset, one sample between pulses"),
          ("frame_check_alignment", "mounting alignment check"))
 MARKERS = ("<!-- targets:begin -->", "<!-- targets:end -->")

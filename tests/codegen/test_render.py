@@ -7,6 +7,7 @@ import pytest
 from compassgen.codegen import render as render_module
 from compassgen.codegen.atan2_c import emit_atan2
 from compassgen.codegen.build_files import emit_build_files
+from compassgen.codegen.calibration3d_c import emit_calibration3d
 from compassgen.codegen.calibration_c import emit_calibration, emit_params_header
 from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.codegen.compass_c import emit_compass
@@ -85,6 +86,7 @@ def every_emitted_text(designs) -> dict[str, str]:
                emit_calibration(designs.calibration, prefix, spec_name),
                emit_disturbance(designs.disturbance, prefix, spec_name),
                emit_wmm_table(designs.wmm_table, prefix, spec_name),
+               emit_calibration3d(designs.calibration3d, prefix, spec_name),
                emit_setreset(designs.setreset, prefix, spec_name), emit_frame(designs.frame, prefix, spec_name),
                emit_compass(designs.compass, prefix, spec_name)]
     polynomial = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},

@@ -5,8 +5,9 @@ calibrated as a user would (tests/helpers/frontend_sim.py has the models):
 
 1. magnetometer: a slow tumble through every orientation (the device held still for a
    moment in each of 400), the filtered field of the compass step at the end of each
-   hold fitted by `mag_fit` (a parameter: the design-time ellipsoid fit here; an
-   on-device fit can be added to MAG_FITS) into the magnetometer struct;
+   hold fitted by `mag_fit` (a parameter, MAG_FITS: the design-time ellipsoid fit, or the
+   on-device 10-parameter ellipsoid fit lc_cal3d.c run through the C) into the
+   magnetometer struct;
 2. accelerometer: 13 s of static readings (2600 samples): 26 orientations spread evenly
    over the sphere (tumble, 100 readings each) or the six faces (433 each), fitted (design/calibration/accel.py) into the accelerometer struct;
 3. alignment: 200 readings with the body level, corrected by 2., give the mounting
@@ -34,7 +35,8 @@ from tests.helpers.frontend_sim import (Device, heading_error_deg, heading_of, o
 from compassgen.design.calibration import fit_ellipsoid
 from compassgen.design.calibration.accel import fit_accel
 from compassgen.design.calibration.alignment import alignment_from_level, quantize_alignment
-from compassgen.design.calibration.kernel import identity_params, quantize
+from compassgen.design.calibration.kernel import STATUS, CalParams, identity_params, quantize
+from compassgen.design.calibration.kernel3d import ELLIPSOID10
 from compassgen.design.calibration.quality import fibonacci_directions
 
 INCLINATIONS = (0.0, 20.0, 40.0, 55.0, 70.0, 78.0, 85.0)
@@ -43,12 +45,26 @@ MAG_RADIUS = 8192                      # |corrected field| in counts (the total 
 STATIC_SAMPLES = 2600                  # 13 s of static accelerometer readings, however many positions
 
 
-def ellipsoid_design_time(samples: np.ndarray, radius: int):
+def ellipsoid_design_time(library, samples: np.ndarray, radius: int):
     """The design-time ellipsoid fit (design/calibration/fit3d.py), quantised to the C struct."""
     return quantize(fit_ellipsoid(samples, radius))
 
 
-MAG_FITS = {"ellipsoid (design time)": ellipsoid_design_time}
+def ellipsoid_on_device(library, samples: np.ndarray, radius: int):
+    """The on-device fit (lc_cal3d.c, 10 parameters: hard + symmetric soft iron) on the
+    same samples, as the firmware would run it: every sample added, one finish."""
+    ffi, lib = library.ffi, library.lib
+    state = ffi.new("lc_cal3d_t *")
+    lib.lc_cal3d_init(state)
+    for sample in samples:
+        assert lib.lc_cal3d_add(state, ffi.new("int16_t[3]", [int(v) for v in sample])) == STATUS["OK"]
+    c, report = ffi.new("lc_cal_params_t *"), ffi.new("lc_cal3d_report_t *")
+    status = lib.lc_cal3d_finish(state, ELLIPSOID10, radius, c, report)
+    assert status == STATUS["OK"], (status, report.directions, report.fit_error)
+    return CalParams(shift=c.shift, method=c.method, offset=tuple(c.offset), matrix=tuple(c.matrix))
+
+
+MAG_FITS = {"ellipsoid (design time)": ellipsoid_design_time, "ellipsoid (on device, lc_cal3d)": ellipsoid_on_device}
 
 CONFIGS = ("raw", "set/reset", "set/reset + mag", "set/reset + mag + accel", "all", "all but set/reset")
 
@@ -94,7 +110,7 @@ def calibrate(device: Device, library, rng, mag_fit, accel_method: str, use_setr
     mag, acc = device.readings(hold(tumble, 12), rng, sr, n)
     compass.reset()
     out = compass.process(mag, acc)
-    mag_cal = mag_fit(out["mag_filtered"][11::12].astype(float), MAG_RADIUS)
+    mag_cal = mag_fit(library, out["mag_filtered"][11::12].astype(float), MAG_RADIUS)
 
     positions = six_faces() if accel_method == "six-position" else orientations_up_along(fibonacci_directions(26), rng)
     each = STATIC_SAMPLES // len(positions)

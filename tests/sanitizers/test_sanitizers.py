@@ -17,12 +17,13 @@ REPO = ctools.REPO
 C_SUITES = ["bindings/test_filter_contract.py", "design/test_fir.py", "design/test_iir.py",
             "design/test_smoothing.py", "design/test_atan2.py", "design/test_heading.py",
             "design/calibration/test_calibration_c.py", "design/test_compass.py", "design/test_compass_status.py",
-            "design/test_disturbance.py", "design/test_wmm_table.py",
+            "design/test_disturbance.py", "design/test_wmm_table.py", "design/calibration/test_calibration3d_c.py",
+            "calibrate/test_calibration_scaling.py",
             "codegen/test_variants.py::test_variant_matches_oracles"]
 
 
 # what the sanitized run leaves out (see below)
-SANITIZED_K = "not plot and not test_no_false_alarm_on_the_clean_parts_of_the_recordings"
+SANITIZED_K = "not plot and not geometric and not test_no_false_alarm_on_the_clean_parts_of_the_recordings"
 
 
 def asan_runtime() -> str:
@@ -42,7 +43,8 @@ def test_c_suites_pass_under_asan_and_ubsan():
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     # Plotting tests are left out: matplotlib's own C extensions abort under a
     # preloaded ASan runtime, and they exercise no generated C. So does casadi (the
-    # recordings' sphere fit); the compass step it feeds runs sanitized in the others.
+    # recordings' sphere fit, the comparison with the geometric fit); the C they feed
+    # runs sanitized in the other tests.
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", SANITIZED_K,
                            *[f"tests/{s}" for s in C_SUITES]],
                           cwd=REPO, env=env, capture_output=True, text=True, timeout=1200)

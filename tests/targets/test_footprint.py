@@ -34,12 +34,15 @@ def test_footprint_measures_as_committed(tmp_path):
 
 
 def test_footprint_figures_are_plausible():
-    """Every kernel has code on every target, and the fit's stack (its 36-entry int64
-    matrices) is the largest, as the issue measured (about 1.1 KB)."""
+    """Every kernel has code on every target, and the fits' stacks (their int64 Gram and
+    Cholesky matrices) are the largest, as the issue measured (about 1.1 KB for the 2-D
+    fit): the online 3-D refit deepest (it holds a lc_cal3d_t and calls the 3-D finish),
+    above the 3-D finish, above the 2-D fit."""
     for name, kernels in COMMITTED["targets"].items():
         assert all(row["text"] > 0 for row in kernels.values()), name
-        worst = max(kernels, key=lambda k: kernels[k]["stack"])
-        assert worst == "cal_fit" and kernels[worst]["stack"] > 1000, (name, worst)
+        by_stack = sorted(kernels, key=lambda k: kernels[k]["stack"], reverse=True)
+        assert by_stack[:3] == ["cal3d_online", "cal3d", "cal_fit"], (name, by_stack[:3])
+        assert kernels["cal_fit"]["stack"] > 1000, name
 
 
 def test_readme_shows_the_committed_tables():
