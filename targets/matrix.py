@@ -56,8 +56,10 @@ def library_objects(target: Target, library: Path, out: Path, opt: str, extra: t
     return objects
 
 
-def build(target: Target, library: Path, out: Path, opt: str = "-O2") -> Path:
-    """The probe image for `target` from the library in `library`; returns the ELF."""
+def build(target: Target, library: Path, out: Path, opt: str | None = None) -> Path:
+    """The probe image for `target` from the library in `library` (at the target's
+    optimisation level unless `opt` is given); returns the ELF."""
+    opt = opt if opt is not None else target.opt
     manifest = json.loads((library / "manifest.json").read_text())
     out.mkdir(parents=True, exist_ok=True)
     # every source is compiled; an omitted kernel's object (its header's name) is not linked

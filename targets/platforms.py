@@ -48,6 +48,9 @@ class Target:
     rodata_in_ram: bool = False  # the linker copies .rodata to RAM (AVR: const data lives in .data)
     # (kernel, why) the probe leaves out on this target; compared on the others only
     omits: tuple[tuple[str, str], ...] = ()
+    # the probe's optimisation level: -Os on AVR, as AVR firmware is built (at -O2 the whole
+    # library with the 3-D fits does not fit the 1284P's 128 KB of flash)
+    opt: str = "-O2"
 
     @property
     def omitted(self) -> tuple[str, ...]:
@@ -135,14 +138,14 @@ TARGETS: tuple[Target, ...] = (
     Target("avr", "AVR ATmega1284P (8-bit, 16-bit int)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
            counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), rodata_in_ram=True,
-           note="simavr; cycles from Timer1 at the CPU clock",
+           opt="-Os", note="simavr, -Os; cycles from Timer1 at the CPU clock",
            omits=(("wmm_table", "in strict C99 its 14 KB of constant tables are SRAM data (copied at start-up) "
                                 "and do not fit the 16 KB with the probe: on AVR use GNU C (the avr-flash row)"),)),
     Target("avr-flash", "AVR ATmega1284P, GNU C (tables in flash)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
            counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), std="gnu99",
-           rodata_in_ram=True,
-           note="simavr; the library in -std=gnu99 (the generated build files' dialect for an AVR target), "
+           rodata_in_ram=True, opt="-Os",
+           note="simavr, -Os; the library in -std=gnu99 (the generated build files' dialect for an AVR target), "
                 "where <PREFIX>_ROM is __flash"),
     Target("msp430", "MSP430 (16-bit, 16-bit int)", "clang", ("--target=msp430", "-ffreestanding"), 16,
            binutils="llvm-", packages=("clang", "llvm"),

@@ -79,7 +79,7 @@ def readme_block(results: dict, fp: dict) -> str:
         MARKERS[0],
         matrix_table(results), "",
         "Counted costs (`probe` lines of the same run; RISC-V: retired instructions, QEMU `-icount`; "
-        "AVR: cycles, simavr Timer1), -O2:", "",
+        "AVR: cycles, simavr Timer1), RISC-V at -O2, AVR at -Os:", "",
         cost_table(results), "",
         f"Footprint in bytes, code (text + rodata) / worst stack, {fp['options']} "
         "([targets/footprint.md](targets/footprint.md) has text, rodata, data, bss and the helper calls "
