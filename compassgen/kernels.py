@@ -182,7 +182,9 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="iir", spec_table="iir", design=_design_iir, emit=emit_iir, oracle=iir_oracle,
         float_reference=iir_float_reference, worst_cases=iir_worst_cases, binding=Filter,
-        summary=filter_summary, report=iir_section, proof=(filter_proof("iir", "4u*{P}_IIR_STATE_WORDS"),), fuzz=FILTERS_FUZZ),
+        summary=filter_summary, report=iir_section,
+        # 32 steps: several times the history of either structure (the macros differ)
+        proof=(filter_proof("iir", "32u"),), fuzz=FILTERS_FUZZ),
     _smoothing_family("limit", "20u"),
     _smoothing_family("median", "4u*{P}_MEDIAN_N"),
     _smoothing_family("mean", "4u*{P}_MEAN_N"),

@@ -1,77 +1,80 @@
-"""Butterworth low-pass as a cascade of Q15 sections with 32-bit accumulators, proven.
+"""Butterworth low-pass IIR in fixed point, in the structure the design chooses.
 
-Structure (per section i, direct form I, the cascade sharing histories: the input
-history of section i+1 is the output history of section i):
-    acc_i = N_i(u) - a1_i * v_i[n-1] - a2_i * v_i[n-2]      (int32, Q(c_i))
-    v_i   = sat16(round_shift(acc_i, c_i))                   (state, int16)
-and the filter output is taken from the last accumulator at full precision:
-    y     = sat16(round_shift(acc_last, c_last - K))
-where the last section's state holds the output scaled by 2**-K (K headroom bits), so
-that no state ever saturates: the saturation in the recursion is provably inactive and
-the analysis below is linear. Only y saturates.
+The float design: the order (given, or scipy buttord's minimum), the cutoff that puts the
+passband edge exactly at the ripple limit (leaving the spare order to the stopband), and
+butter()'s poles and zeros paired into first- and second-order sections.
 
-Choices, all stated in the manifest and report:
-- pairing: each complex pole pair (or real pole) takes as many of the nearest zeros as
-  it has poles, the poles nearest the unit circle choosing first (scipy's "nearest"
-  rule, but a first-order section keeps one zero); numerators whose normalised coefficients are small
-  integers (Butterworth zeros at z = -1: 1 2 1, 1 1) keep that exact integer pattern and
-  one gain multiply, so the zeros stay exactly at z = -1 after quantisation;
-- scaling: L1 norm at every state node (the only norm that proves no overflow for
-  every int16 input sequence; L2 and Linf bound typical, not worst-case, signals);
-- coefficients: per section the largest Q format (<= Q15) that fits int16 and keeps
-  the L1-bounded accumulator inside int32;
-- section order: every permutation is designed and proven; the smallest worst-case
-  error bound wins (ties keep scipy's order);
-- rounding: to nearest (ties toward +inf) at every state and at the output, except a
-  state whose exhaustive zero-input check finds a limit cycle: that state truncates
-  toward zero instead (checked again; its error bound counts a full LSB).
+Structures (docs/iir-structures.md):
+
+    q15  int16 states, Q<=15 coefficients, 32-bit accumulators, complementary form
+         y = x - (1 - H) x                                     (design/iir_q15.py)
+    q31  int32 states, Q30 coefficients, 64-bit accumulator, unit DC gain in integer
+         arithmetic                                            (design/iir_q31.py)
+
+Whatever the structure, proven here and stated in the manifest and header: no overflow of
+any state or accumulator for any int16 input; |y - clip(y_float)| <= error_bound_lsb for
+every input; exact DC (a constant input x gives exactly x after dc.settling_samples, from
+any reachable state, every int16 x; no dead band); zero output for zero input after the
+same time, the states themselves free of zero-input limit cycles (limit_cycles, an
+exhaustive check over the region every orbit lies in); the quantised response within the
+ripple and attenuation limits.
+
+The choice (iir.structure = "auto"): every structure is designed in every section order
+(up to 4 sections; a structured subset beyond), the order with the smallest proven bound
+kept; then, cheapest first by estimated Cortex-M3 cycles (design/iir_cost.py), the first
+structure whose bound is at most iir.max_error_lsb and that passes the checks above is
+chosen. The manifest lists every candidate with its cycles, bound and verdict.
 """
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass
 
 import numpy as np
 from scipy import signal
 
+from ..progress import Progress
 from . import fixedpoint as fx
-from .response import ResponseFigures, figures, magnitude_sos
+from .cascade_norms import cascade_impulse, difference_l1
+from .iir_cost import CORES, estimate
+from .iir_q15 import complement_shapes, design_q15
+from .iir_q31 import dc_settling, design_q31, upgrades
+from .iir_sections import (IirSection, candidate_orders, pair_sections, pairs_to_sos, quantised_pairs,
+                           section_shape)
+from .limit_cycles import QUANTISER_ERROR, check_section, entry_steps, quantise, steps_to_zero
+from .response import ResponseFigures, figures, frequency_grid, magnitude_sos
 from .spec import IIR_ORDER_MAX, IirSpec, SpecError
 
-ACC_BITS = 32
-NORM_SAMPLES = 1024
-# Largest |normalised numerator coefficient| kept as an exact integer pattern.
-PATTERN_LIMIT = 8
-# Relative shrink of a node's scale factor per retry while the overflow proof fails.
-SHRINK = 1.0 - 1.0 / 512.0
-# Up to this many sections every order is designed and proven (4! = 24 candidates);
-# longer cascades try a few structured orders (see _candidate_orders).
-EXHAUSTIVE_SECTIONS = 4
+STRUCTURES = ("q15", "q31")
+FORM = {"q15": "complement", "q31": "direct"}
+STATE_BITS = {"q15": 16, "q31": 32}
+ACC_BITS = {"q15": 32, "q31": 64}
+# Tolerance of the response limits for float rounding in the response evaluation (dB).
+RESPONSE_EPS_DB = 1e-9
 
 
 @dataclass(frozen=True)
-class IirSection:
-    order: int                      # 1 or 2 (number of poles)
-    pattern: tuple[int, ...] | None  # exact integer numerator shape, or None
-    quantiser: str                  # state rounding: "nearest" or "toward_zero"
-    gain_int: int | None            # numerator = gain_int * pattern (when pattern)
-    b_int: tuple[int, ...]          # numerator integers, Q(c)
-    a_int: tuple[int, ...]          # a1[, a2] integers, Q(c), scipy sign: 1 + a1 z^-1 + a2 z^-2
-    frac_bits: int                  # c
-    b_float: tuple[float, ...]      # the real numerator these integers approximate
-    a_float: tuple[float, ...]
-    state_bound: float              # proven sup |v| (before saturation) over all inputs
-    acc_max_abs: int                # proven sup |acc| incl. rounding constant
-    limit_cycle_free: bool
-    limit_cycle_box: int            # |v| <= box contains every zero-input periodic orbit
+class Candidate:
+    """One structure as the choice saw it."""
 
-    @property
-    def b_q(self) -> np.ndarray:
-        return np.asarray(self.b_int, float) / (1 << self.frac_bits)
+    structure: str
+    cycles: dict                      # core -> estimated cycles per sample (block processing)
+    error_bound_lsb: float | None     # of its best section order (None: no order fits)
+    verdict: str                      # "chosen", or why not
 
-    @property
-    def a_q(self) -> np.ndarray:
-        return np.r_[1.0, np.asarray(self.a_int, float) / (1 << self.frac_bits)]
+    def as_dict(self) -> dict:
+        return {"structure": self.structure, "estimated_cycles": {k: round(v, 1) for k, v in self.cycles.items()},
+                "error_bound_lsb": None if self.error_bound_lsb is None else float(f"{self.error_bound_lsb:.9g}"),
+                "verdict": self.verdict}
+
+
+@dataclass(frozen=True)
+class DcExactness:
+    """Exact DC: a constant input x gives exactly x from settling_samples on (counted from
+    the first sample of the constant), from any reachable state, for every int16 x."""
+
+    exact: bool
+    settling_samples: int | None
+    argument: str
 
 
 @dataclass(frozen=True)
@@ -82,35 +85,77 @@ class IirDesign:
     order_choice: str
     cutoff_hz: float
     sos_float: tuple[tuple[float, ...], ...]  # unquantised design (scipy sos, overall gain in it)
+    structure: str                            # "q15" or "q31"
+    structure_choice: str
+    candidates: tuple[Candidate, ...]
+    form: str                                 # "complement" (y = x - w) or "direct"
     sections: tuple[IirSection, ...]          # in execution order
-    section_order: tuple[int, ...]            # indices into the scipy 'nearest' sos
+    section_order: tuple[int, ...]            # indices into the paired sections
     section_order_choice: str
-    headroom_bits: int                        # K
-    output_shift: int                         # c_last - K
+    headroom_bits: int                        # y = 2^headroom * acc_last / 2^c_last
+    output_shift: int                         # c_last - headroom
     acc_bits: int
-    history: tuple[int, ...]                  # int16 words kept per node (input, then each section)
+    state_bits: int
+    history: tuple[int, ...]                  # words kept per node (input, then each section)
     error_bound_lsb: float
     coefficient_error_lsb: float
     rounding_error_lsb: float
+    internal_rounding_lsb: float              # the state roundings' part of the rounding term
     noise_rms_lsb: float                      # rounding noise, white-noise model
     noise_gain: float                         # sum of squared L2 norms of the noise paths
     min_overflow_margin_bits: float
+    dc: DcExactness
+    estimated_cycles: dict                    # core -> estimated cycles per sample
     float_figures: ResponseFigures
     quantised_figures: ResponseFigures
 
     def state_words(self) -> int:
         return sum(self.history)
 
+    def state_bytes(self) -> int:
+        """sizeof the C state struct: int16 words, or int32 node words then the int16 input words."""
+        if self.state_bits == 16:
+            return 2 * self.state_words()
+        size = 4 * (self.state_words() - self.history[0]) + 2 * self.history[0]
+        return (size + 3) // 4 * 4
+
+    @property
+    def states_reach_zero(self) -> bool:
+        return all(s.limit_cycle.free for s in self.sections)
+
+    def quantised_pairs(self):
+        """The quantised cascade as (b, a) pairs (of 1 - H for the complementary form)."""
+        return quantised_pairs(self.sections, 2.0 ** self.headroom_bits)
+
+    def quantised_impulse(self, n: int) -> np.ndarray:
+        """First n samples of the quantised filter's impulse response (exact arithmetic)."""
+        h = cascade_impulse(self.quantised_pairs(), n)
+        if self.form == "complement":
+            h = -h
+            h[0] += 1.0
+        return h
+
+    def quantised_response(self, freqs) -> np.ndarray:
+        """Complex response of the quantised filter at freqs (Hz), in cascade form."""
+        _, h = signal.sosfreqz(pairs_to_sos(self.quantised_pairs()), worN=np.asarray(freqs, float),
+                               fs=self.sample_rate_hz)
+        return 1.0 - h if self.form == "complement" else h
+
     def quantised_sos(self) -> np.ndarray:
-        """The quantised cascade as float sos, output scaling 2**K folded into the last."""
-        return _assemble_sos(self.sections, self.headroom_bits)
+        """The quantised filter as sos (for the complementary form via its transfer
+        function: accurate for the high cutoffs where that form is chosen)."""
+        sos = pairs_to_sos(self.quantised_pairs())
+        if self.form == "direct":
+            return sos
+        b, a = signal.sos2tf(sos)
+        return signal.tf2sos(np.polysub(a, b), a)
 
 
 def design_iir(spec: IirSpec, sample_rate_hz: float) -> IirDesign:
     order, order_choice = _choose_order(spec, sample_rate_hz)
     cutoff = _passband_exact_cutoff(spec, order, sample_rate_hz)
     z, p, k = signal.butter(order, cutoff, output="zpk", fs=sample_rate_hz)
-    sos = _pair_sections(z, p, k)
+    sos = pair_sections(z, p, k)
     edges = (spec.passband_edge_hz, spec.stopband_edge_hz)
     float_figures = figures(magnitude_sos(sos, sample_rate_hz), sample_rate_hz, *edges)
     if float_figures.stopband_attenuation_db < spec.min_stopband_attenuation_db:
@@ -120,73 +165,46 @@ def design_iir(spec: IirSpec, sample_rate_hz: float) -> IirDesign:
             f"{spec.stopband_edge_hz} Hz, below min_stopband_attenuation_db = "
             f"{spec.min_stopband_attenuation_db}; use order >= {_minimum_order(spec, sample_rate_hz)} or \"auto\"",
         )
-
-    shapes = [_section_shape(row) for row in sos]
-    gain = float(np.prod([sh[0] for sh in shapes]))  # overall gain: product of the b0s
-    candidates = []
-    for perm in _candidate_orders(len(shapes)):
-        try:
-            candidate = _design_cascade([shapes[i] for i in perm], gain)
-        except ValueError:
-            continue  # this order cannot be proven (e.g. accumulator bound); try the next
-        candidate["coefficient_error"] = _coefficient_error(
-            sos, _assemble_sos(candidate["sections"], candidate["headroom_bits"]))
-        candidate["error_bound"] = candidate["coefficient_error"] + candidate["rounding_error"]
-        candidates.append((perm, candidate))
-    if not candidates:
-        raise SpecError("iir.order", f"no section order of the order-{order} cascade fits Q15 with a 32-bit accumulator")
-    perm, best = min(candidates, key=lambda c: c[1]["error_bound"])  # min keeps the first of ties
-
-    quantised = _assemble_sos(best["sections"], best["headroom_bits"])
-    return IirDesign(
-        sample_rate_hz=sample_rate_hz,
-        spec=spec,
-        order=order,
-        order_choice=order_choice,
-        cutoff_hz=float(cutoff),
-        sos_float=tuple(tuple(float(v) for v in row) for row in sos),
-        sections=best["sections"],
-        section_order=tuple(perm),
-        section_order_choice=(
-            f"{len(candidates)} provable orders of the {len(shapes)} sections designed "
-            f"({'all' if len(shapes) <= EXHAUSTIVE_SECTIONS else 'structured subset'}); "
-            "this one has the smallest worst-case error bound"
-        ),
-        headroom_bits=best["headroom_bits"],
-        output_shift=best["sections"][-1].frac_bits - best["headroom_bits"],
-        acc_bits=ACC_BITS,
-        history=best["history"],
-        error_bound_lsb=best["error_bound"],
-        coefficient_error_lsb=best["coefficient_error"],
-        rounding_error_lsb=best["rounding_error"],
-        noise_rms_lsb=best["noise_rms"],
-        noise_gain=best["noise_gain"],
-        min_overflow_margin_bits=best["margin_bits"],
-        float_figures=float_figures,
-        quantised_figures=figures(magnitude_sos(quantised, sample_rate_hz), sample_rate_hz, *edges),
-    )
+    names = STRUCTURES if spec.structure is None else (spec.structure,)
+    float_pairs = [(row[:3], row[3:]) for row in sos]
+    with Progress(f"iir: order-{order} design") as progress:
+        built = {name: _orders(name, sos, float_pairs, progress) for name in names}
+        cycles = {name: _cycles(name, built[name]) for name in names}
+        ranked = sorted(names, key=lambda name: cycles[name]["M3"])
+        verdicts, chosen = {}, None
+        for name in ranked:
+            if chosen is not None:
+                verdicts[name] = "not needed: a cheaper structure qualified"
+                continue
+            verdicts[name], chosen = _qualify(name, built[name], spec, sample_rate_hz, float_pairs, edges)
+    candidates = tuple(_candidate(name, built[name], cycles[name], verdicts[name], chosen) for name in ranked)
+    if chosen is None:
+        raise _no_structure(spec, candidates)
+    return _assemble(spec, sample_rate_hz, order, order_choice, cutoff, sos, float_figures, chosen, candidates)
 
 
 def iir_oracle(design: IirDesign, x, return_states: bool = False):
     """Bit-exact integer model of the generated C, from a zero initial state.
 
-    With return_states, also returns the unsaturated value of every state before it is
-    stored (shape: samples x sections), which the overflow proof bounds."""
+    With return_states, also returns the value of every state before it is stored
+    (shape: samples x sections), which the overflow proof bounds."""
     sections = design.sections
     hist = [[0] * n for n in design.history]       # hist[node][j] = node value j+1 samples ago
     out = np.empty(len(x), dtype=np.int16)
     raw = np.empty((len(x), len(sections)), dtype=np.int64)
     last = len(sections) - 1
+    store = fx.saturate16 if design.state_bits == 16 else _wrap32
     for n, sample in enumerate(np.asarray(x, dtype=np.int64)):
         u = int(sample)
         for i, s in enumerate(sections):
             u_hist, v_hist = hist[i], hist[i + 1]
             acc = s.b_int[0] * u + sum(b * u_hist[j] for j, b in enumerate(s.b_int[1:]))
             acc -= sum(a * v_hist[j] for j, a in enumerate(s.a_int))
-            raw[n, i] = _quantise_state(acc, s.frac_bits, s.quantiser)
-            v = fx.saturate16(int(raw[n, i]))
+            raw[n, i] = quantise(acc, s.frac_bits, s.quantiser)
+            v = store(int(raw[n, i]))
             if i == last:
-                out[n] = fx.saturate16(fx.round_shift(acc, design.output_shift))
+                w = fx.round_shift(acc, design.output_shift)
+                out[n] = fx.saturate16(int(sample) - w if design.form == "complement" else w)
             _push(u_hist, u)
             u = v
         _push(hist[-1], u)
@@ -200,15 +218,8 @@ def iir_float_reference(design: IirDesign, x) -> np.ndarray:
     return np.clip(y, fx.INT16_MIN, fx.INT16_MAX)
 
 
-def _quantise_state(acc, c: int, quantiser: str):
-    """The state quantiser (element-wise on int64 arrays)."""
-    if quantiser == "nearest":
-        return fx.round_shift(acc, c)
-    return fx.shift_toward_zero(acc, c)
-
-
-# Largest |error| each quantiser makes, in LSB of the state.
-QUANTISER_ERROR = {"nearest": 0.5, "toward_zero": 1.0}
+def _wrap32(v: int) -> int:
+    return ((v + (1 << 31)) & 0xFFFFFFFF) - (1 << 31)
 
 
 def _push(history: list, value: int) -> None:
@@ -217,29 +228,254 @@ def _push(history: list, value: int) -> None:
         history.pop()
 
 
+# --- designing the structures -------------------------------------------------------------
+
+def _orders(name: str, sos, float_pairs, progress) -> list[dict]:
+    """Every provable section order of the structure, smallest error bound first. Each
+    entry: the structure's fit (sections as dicts, proof) plus order, coefficient error
+    and bound; no limit-cycle check yet (that runs only for the order chosen)."""
+    if name == "q31":
+        shapes = [section_shape(row) for row in sos]
+        orders = candidate_orders(len(shapes))
+        fit = lambda chosen, quantisers=None, forms=None: design_q31(chosen, quantisers, forms)  # noqa: E731
+    else:
+        shapes, first, gain = complement_shapes(sos)
+        orders = candidate_orders(len(shapes), first=first)
+        fit = lambda chosen, quantisers=None, forms=None: design_q15(chosen, gain, quantisers)  # noqa: E731
+    found = []
+    for done, perm in enumerate(orders):
+        progress.update(done, len(orders), f"{name}, section order {done + 1} of {len(orders)}")
+        try:
+            found.append(_bounded(name, perm, fit, [shapes[i] for i in perm], None, None, float_pairs))
+        except ValueError:
+            continue  # this order cannot be proven (accumulator bound, ...): try the next
+    return sorted(found, key=lambda c: c["error_bound"])  # sorted() keeps the first of ties
+
+
+def _bounded(name, perm, fit, shapes, quantisers, forms, float_pairs) -> dict:
+    cand = fit(shapes, quantisers, forms)
+    pairs = [(s["b_q"], s["a_q"]) for s in cand["sections"]]
+    b, a = pairs[-1]
+    pairs[-1] = (b * cand["output_scale"], a)
+    cand["coefficient_error"] = fx.FULL_SCALE * difference_l1(float_pairs, pairs, complement=name == "q15")
+    cand["error_bound"] = cand["coefficient_error"] + cand["rounding_error"]
+    cand.update(structure=name, perm=tuple(perm), shapes=shapes,
+                refit=lambda q=None, f=None: _bounded(name, perm, fit, shapes, q, f, float_pairs))
+    cand["history"] = _history(cand["sections"])
+    return cand
+
+
+def _history(sections) -> tuple[int, ...]:
+    """int16/int32 words kept per node: node 0 is the input, node i+1 the output of
+    section i; a node keeps as much past as its producer's feedback or its consumer's
+    numerator needs."""
+    history = [len(sections[0]["b_int"]) - 1]
+    for i, s in enumerate(sections):
+        consumer = len(sections[i + 1]["b_int"]) - 1 if i + 1 < len(sections) else 0
+        history.append(max(len(s["a_int"]), consumer))
+    return tuple(history)
+
+
+def _candidate(name: str, orders, cycles: dict, verdict: str, chosen) -> Candidate:
+    """The record of one structure: for the chosen one its final figures (upgraded
+    numerators and quantisers change both), for the others those of their best order."""
+    if chosen is not None and chosen["structure"] == name:
+        final = {core: estimate(name, chosen["sections"], chosen["history"], core) for core in CORES}
+        return Candidate(name, final, chosen["error_bound"], "chosen")
+    return Candidate(name, cycles, orders[0]["error_bound"] if orders else None, verdict)
+
+
+def _cycles(name: str, orders) -> dict:
+    if not orders:
+        return {core: float("inf") for core in CORES}
+    return {core: estimate(name, orders[0]["sections"], orders[0]["history"], core) for core in CORES}
+
+
+def _qualify(name: str, orders, spec: IirSpec, fs: float, float_pairs, edges):
+    """(verdict, chosen candidate or None) for one structure: the first section order,
+    smallest bound first, within iir.max_error_lsb whose limit-cycle and DC proofs hold
+    and whose quantised response meets the limits."""
+    if not orders:
+        return "no section order fits its word sizes", None
+    if orders[0]["error_bound"] > spec.max_error_lsb:
+        return f"proven bound {orders[0]['error_bound']:.4g} LSB > iir.max_error_lsb = {spec.max_error_lsb:g}", None
+    reasons = []
+    for cand in orders:
+        if cand["error_bound"] > spec.max_error_lsb:
+            break
+        if name == "q31":
+            cand = _precise_enough(cand)
+            if cand is None:
+                reasons.append("internal rounding >= 1/2 LSB even with every numerator in terms: "
+                               "exact DC not provable")
+                continue
+        cand = _limit_cycle_free(cand)
+        if cand is None:
+            reasons.append("zero-input limit cycle")
+            continue
+        if cand["error_bound"] > spec.max_error_lsb:
+            reasons.append(f"proven bound {cand['error_bound']:.4g} LSB > iir.max_error_lsb once limit-cycle free")
+            continue
+        cand["dc"] = _dc_exactness(name, cand)
+        if not cand["dc"].exact:
+            reasons.append(cand["dc"].argument)
+            continue
+        cand["figures"] = _quantised_figures(name, cand, fs, edges)
+        q = cand["figures"]
+        if (q.passband_ripple_db > spec.max_passband_ripple_db + RESPONSE_EPS_DB
+                or q.stopband_attenuation_db < spec.min_stopband_attenuation_db - RESPONSE_EPS_DB):
+            reasons.append(f"quantised response misses the limits ({q.passband_ripple_db:.3f} dB ripple, "
+                           f"{q.stopband_attenuation_db:.2f} dB attenuation)")
+            continue
+        return "chosen", cand
+    return "; ".join(dict.fromkeys(reasons)) or "no order qualified", None
+
+
+def _precise_enough(cand) -> dict | None:
+    """q31: while the state roundings could move the output by 1/2 LSB or more (exact DC
+    not provable), give the noisiest node more room, cheapest first: its consumer's
+    numerator from sum to split to terms (one more multiply each)."""
+    while cand["internal_rounding"] >= 0.5:
+        sections = cand["sections"]
+        forms = [s["numerator"] for s in sections]
+        contribution = [e * l for e, l in zip((QUANTISER_ERROR[s["quantiser"]] for s in sections), cand["path_l1"])]
+        options = [(contribution[j], j) for j in range(len(sections) - 1)
+                   if upgrades(sections[j + 1]["pattern"], forms[j + 1])]
+        if not options:
+            return None
+        _, j = max(options)
+        forms[j + 1] = upgrades(sections[j + 1]["pattern"], forms[j + 1])[0]
+        try:
+            cand = cand["refit"]([s["quantiser"] for s in sections], forms)
+        except ValueError:
+            return None
+    return cand
+
+
+def _limit_cycle_free(cand) -> dict | None:
+    """The candidate with every section checked; a section whose rounding to nearest has
+    a zero-input cycle is refitted rounding toward zero (and checked again)."""
+    for _ in range(2):
+        checks = [check_section(s["a_int"], s["frac_bits"], s["quantiser"]) for s in cand["sections"]]
+        if all(c.free or (not c.run and cand["structure"] == "q31") for c in checks):
+            cand["limit_cycles"] = checks
+            return cand
+        if all(c.free or s["quantiser"] == "toward_zero" for c, s in zip(checks, cand["sections"])):
+            return None
+        quantisers = [s["quantiser"] if c.free else "toward_zero" for c, s in zip(checks, cand["sections"])]
+        try:
+            cand = cand["refit"](quantisers, [s["numerator"] for s in cand["sections"]])
+        except ValueError:
+            return None
+    return None
+
+
+def _dc_exactness(name: str, cand) -> DcExactness:
+    sections = cand["sections"]
+    if name == "q31":
+        internal = cand["internal_rounding"]
+        if internal >= 0.5:
+            return DcExactness(False, None, f"internal rounding {internal:.3g} LSB >= 1/2: exact DC not provable")
+        light = [_Light(s) for s in sections]
+        settle = dc_settling(light, cand["output_shift"], internal)
+        if settle is None:
+            return DcExactness(False, None, "the impulse response's tail does not fall below the margin")
+        return DcExactness(True, settle,
+                           f"unit DC gain in integers and internal rounding {internal:.4g} LSB < 1/2: the output "
+                           f"rounds to the constant once the input history's part is below {0.5 - internal:.4g} LSB")
+    # q15, complementary form: every section reaches exactly 0 once its input is zero.
+    settle = 0
+    bounds = [fx.FULL_SCALE] + cand["state_bounds"]
+    for i, (s, check) in enumerate(zip(sections, cand["limit_cycles"])):
+        depth = steps_to_zero(s["a_int"], s["frac_bits"], s["quantiser"])
+        if depth is None:
+            return DcExactness(False, None, f"section {i + 1}: no zero-input proof")
+        settle += (len(s["b_int"]) - 1) + entry_steps(s["a_q"], bounds[i + 1]) + depth
+    return DcExactness(True, settle + 1,
+                       "complementary form: 1 - H has an exact integer zero at z = 1, so a constant input is zero "
+                       "input to every section, each of which reaches exactly 0 (no zero-input limit cycle)")
+
+
+class _Light:
+    """The attributes dc_settling reads, from a candidate's section dict."""
+
+    def __init__(self, s: dict):
+        self.b_q, self.a_q, self.frac_bits = s["b_q"], s["a_q"], s["frac_bits"]
+
+
+def _quantised_figures(name: str, cand, fs: float, edges) -> ResponseFigures:
+    pairs = [(s["b_q"], s["a_q"]) for s in cand["sections"]]
+    b, a = pairs[-1]
+    pairs[-1] = (b * cand["output_scale"], a)
+    _, h = signal.sosfreqz(pairs_to_sos(pairs), worN=frequency_grid(fs), fs=fs)
+    if name == "q15":
+        h = 1.0 - h
+    return figures(np.abs(h), fs, *edges)
+
+
+def _no_structure(spec: IirSpec, candidates) -> SpecError:
+    lines = "; ".join(f"{c.structure}: {c.verdict}" for c in candidates)
+    bounds = [c.error_bound_lsb for c in candidates if c.error_bound_lsb is not None]
+    if spec.structure is not None:
+        return SpecError("iir.structure", f"\"{spec.structure}\" cannot realise this design: {lines}")
+    hint = f"; the smallest proven bound is {min(bounds):.4g} LSB" if bounds else ""
+    return SpecError("iir.max_error_lsb", f"no structure qualifies for max_error_lsb = {spec.max_error_lsb:g}: "
+                                          f"{lines}{hint}")
+
+
+def _assemble(spec, fs, order, order_choice, cutoff, sos, float_figures, cand, candidates) -> IirDesign:
+    name = cand["structure"]
+    sections = tuple(
+        IirSection(order=len(s["a_int"]), pattern=s["pattern"], quantiser=s["quantiser"], gain_int=s["gain_int"],
+                   gain_shift=s["gain_shift"], numerator=s["numerator"], numerator_multiplies=s["numerator_multiplies"],
+                   differenced=s["differenced"], rest_int=tuple(s["rest_int"]),
+                   b_int=tuple(s["b_int"]), a_int=tuple(s["a_int"]), frac_bits=s["frac_bits"],
+                   b_float=s["b_float"], a_float=s["a_float"], node_exponent=s["node_exponent"],
+                   state_limit=s["state_limit"], state_bound=float(bound), acc_max_abs=_acc_max(s, bounds_in, bound),
+                   acc_max_any=s["acc_max_any"], limit_cycle=check)
+        for s, bound, bounds_in, check in zip(cand["sections"], cand["state_bounds"],
+                                              [fx.FULL_SCALE] + cand["state_bounds"][:-1], cand["limit_cycles"]))
+    margins = [np.log2(s.state_limit / s.state_bound) for s in sections]
+    margins += [np.log2(cand["acc_limit"] / s.acc_max_any) for s in sections]
+    headroom = int(round(np.log2(cand["output_scale"])))
+    chosen_cycles = next(c.cycles for c in candidates if c.structure == name)
+    others = [c for c in candidates if c.structure != name]
+    choice = (f"{name}: {'given (iir.structure)' if spec.structure else 'the cheapest structure'} "
+              f"(estimated {chosen_cycles['M3']:.0f} cycles a sample on Cortex-M3) whose proven bound, "
+              f"{cand['error_bound']:.4g} LSB, is within iir.max_error_lsb = {spec.max_error_lsb:g}"
+              + "".join(f"; {c.structure} (estimated {c.cycles['M3']:.0f} cycles): {c.verdict}" for c in others))
+    count = len(candidate_orders(len(sections), first=None))
+    return IirDesign(
+        sample_rate_hz=fs, spec=spec, order=order, order_choice=order_choice, cutoff_hz=float(cutoff),
+        sos_float=tuple(tuple(float(v) for v in row) for row in sos),
+        structure=name, structure_choice=choice, candidates=candidates, form=FORM[name],
+        sections=sections, section_order=cand["perm"],
+        section_order_choice=(f"every provable order of the {len(sections)} sections designed "
+                              f"({'all' if len(sections) <= 4 else f'a structured subset of {count}'}"
+                              f"{', the differenced section first' if name == 'q15' else ''}); this one has the "
+                              "smallest worst-case error bound"),
+        headroom_bits=headroom, output_shift=cand["output_shift"], acc_bits=ACC_BITS[name],
+        state_bits=STATE_BITS[name], history=cand["history"],
+        error_bound_lsb=float(cand["error_bound"]), coefficient_error_lsb=float(cand["coefficient_error"]),
+        rounding_error_lsb=float(cand["rounding_error"]), internal_rounding_lsb=float(cand["internal_rounding"]),
+        noise_rms_lsb=float(cand["noise_rms"]), noise_gain=float(cand["noise_gain"]),
+        min_overflow_margin_bits=float(min(margins)), dc=cand["dc"], estimated_cycles=chosen_cycles,
+        float_figures=float_figures, quantised_figures=cand["figures"])
+
+
+def _acc_max(s: dict, bound_in: float, bound_out: float) -> int:
+    """Proven sup |acc| over reachable states, rounding constant included."""
+    numerator = (sum(abs(r) for r in s["rest_int"]) * 2 * bound_in if s["rest_int"]
+                 else sum(abs(b) for b in s["b_int"]) * bound_in)
+    return int(np.ceil(numerator + sum(abs(a) for a in s["a_int"]) * bound_out)) + (1 << (s["frac_bits"] - 1))
+
+
 # --- order and cutoff ------------------------------------------------------------------
 
 def _minimum_order(spec: IirSpec, fs: float) -> int:
     order, _ = signal.buttord(spec.passband_edge_hz, spec.stopband_edge_hz,
                               spec.max_passband_ripple_db, spec.min_stopband_attenuation_db, fs=fs)
     return int(order)
-
-
-def _candidate_orders(count: int):
-    """Section orders to design. Sections arrive sorted by rising pole radius."""
-    if count <= EXHAUSTIVE_SECTIONS:
-        return list(itertools.permutations(range(count)))
-    rising = list(range(count))
-    # rising Q, falling Q, and the highest-Q section placed at each position
-    orders = [rising, rising[::-1]]
-    for position in range(count - 1):
-        rest = rising[:-1]
-        orders.append(rest[:position] + [count - 1] + rest[position:])
-    unique = []
-    for order in orders:
-        if tuple(order) not in unique:
-            unique.append(tuple(order))
-    return unique
 
 
 def _choose_order(spec: IirSpec, fs: float) -> tuple[int, str]:
@@ -265,211 +501,3 @@ def _passband_exact_cutoff(spec: IirSpec, order: int, fs: float) -> float:
     warped_cut = warped_pass * eps2 ** (-1.0 / (2.0 * order))
     cutoff = fs / np.pi * np.arctan(warped_cut)
     return float(min(cutoff, 0.999 * fs / 2.0))
-
-
-# --- sections -----------------------------------------------------------------------------
-
-def _pair_sections(z, p, k) -> np.ndarray:
-    """Second-order sections (first-order for a lone real pole), overall gain k in the
-    first section. Pole groups nearest the unit circle pick their zeros first."""
-    z = list(np.asarray(z, complex))
-    complex_poles = sorted([q for q in p if q.imag > 1e-12], key=lambda q: 1.0 - abs(q))
-    real_poles = sorted([q.real for q in p if abs(q.imag) <= 1e-12], key=lambda q: 1.0 - abs(q))
-    groups = [[q, np.conj(q)] for q in complex_poles]
-    groups += [real_poles[i:i + 2] for i in range(0, len(real_poles), 2)]
-    groups.sort(key=lambda g: 1.0 - max(abs(q) for q in g))
-    rows = []
-    for group in groups:
-        chosen = []
-        while len(chosen) < len(group) and z:
-            target = group[len(chosen) % len(group)]
-            nearest = min(range(len(z)), key=lambda i: abs(z[i] - target))
-            zero = z.pop(nearest)
-            chosen.append(zero)
-            if abs(zero.imag) > 1e-12:  # keep conjugate zero pairs together
-                mate = min(range(len(z)), key=lambda i: abs(z[i] - np.conj(zero)))
-                chosen.append(z.pop(mate))
-        b = np.real(np.poly(chosen)) if chosen else np.array([1.0])
-        a = np.real(np.poly(group))
-        rows.append(np.r_[b, np.zeros(3 - len(b)), a, np.zeros(3 - len(a))])
-    if z:
-        raise ValueError("more zeros than poles: not a realisable low-pass cascade")
-    sos = np.array(rows[::-1])  # scipy's convention: the section nearest the circle last
-    sos[0, :3] *= k
-    return sos
-
-
-def _section_shape(row):
-    """(numerator normalised to b0 = 1 with its gain b0, exact pattern or None, denominator)."""
-    b = np.trim_zeros(np.asarray(row[:3], float), "b")
-    a = np.trim_zeros(np.asarray(row[3:], float), "b")
-    b0 = b[0]
-    shape = b / b0
-    rounded = np.round(shape)
-    pattern = None
-    if np.all(np.abs(shape - rounded) < 1e-9) and np.all(np.abs(rounded) <= PATTERN_LIMIT):
-        pattern = tuple(int(v) for v in rounded)
-        shape = rounded
-    return (b0, shape, pattern, a)
-
-
-def _design_cascade(shapes, gain: float) -> dict:
-    """Scale, quantise and prove one section order; raise ValueError if impossible."""
-    count = len(shapes)
-    # Scale factors s_i: gain from the filter input to node i (section i's output).
-    unit_systems = [(sh[1], sh[3]) for sh in shapes]
-    scales = []
-    prefix_b, prefix_a = np.array([1.0]), np.array([1.0])
-    for i, (b, a) in enumerate(unit_systems):
-        prefix_b, prefix_a = np.convolve(prefix_b, b), np.convolve(prefix_a, a)
-        if i < count - 1:
-            scales.append(1.0 / fx.l1_norm(prefix_b, prefix_a, NORM_SAMPLES))
-        else:
-            total = abs(gain) * fx.l1_norm(prefix_b, prefix_a, NORM_SAMPLES)
-            headroom = max(0, int(np.ceil(np.log2(total * 1.001))))
-            scales.append(gain / 2.0 ** headroom)
-    for _ in range(400):
-        sections = _quantise(shapes, scales, headroom)
-        proof = _prove(sections, headroom)
-        failing = [i for i, bound in enumerate(proof["state_bounds"]) if bound > fx.INT16_MAX]
-        if not failing:
-            break
-        for i in failing:
-            if i == count - 1:
-                headroom += 1
-                scales[i] = gain / 2.0 ** headroom
-            else:
-                scales[i] *= SHRINK
-    else:
-        raise ValueError("could not find scale factors that prove no overflow")
-    sections = tuple(
-        IirSection(**{**s, "state_bound": proof["state_bounds"][i]}) for i, s in enumerate(sections)
-    )
-    # int16 words kept per node: node 0 is the input, node i+1 the output of section i;
-    # a node keeps as much past as its producer's feedback or its consumer's numerator needs.
-    history = [len(sections[0].b_int) - 1]
-    for i, s in enumerate(sections):
-        consumer = len(sections[i + 1].b_int) - 1 if i + 1 < count else 0
-        history.append(max(s.order, consumer))
-    return {"sections": sections, "headroom_bits": headroom, "history": tuple(history), **proof}
-
-
-def _quantise(shapes, scales, headroom: int) -> list[dict]:
-    out = []
-    previous = 1.0
-    for i, ((_, shape, pattern, a), scale) in enumerate(zip(shapes, scales)):
-        g = scale / previous
-        previous = scale
-        b_float = g * shape
-        acc_terms = np.r_[np.abs(b_float).sum() if pattern is None else abs(g) * np.abs(shape).sum(), np.abs(a[1:])]
-        c = fx.max_frac_bits(np.r_[b_float if pattern is None else [g], a[1:]])
-        # Shrink the format until the L1-bounded accumulator fits int32.
-        while c > 0 and (acc_terms.sum() * (1 << c) + len(acc_terms)) * fx.FULL_SCALE + (1 << (c - 1)) > fx.INT32_MAX:
-            c -= 1
-        if c <= headroom and i == len(shapes) - 1:
-            raise ValueError("output shift would be negative")
-        if pattern is None:
-            gain_int = None
-            b_int = fx.quantize(b_float, c)
-        else:
-            gain_int = fx.quantize([g], c)[0]
-            b_int = tuple(gain_int * p for p in pattern)
-        a_int = fx.quantize(a[1:], c)
-        acc_max = (sum(abs(v) for v in b_int) + sum(abs(v) for v in a_int)) * fx.FULL_SCALE + (1 << (c - 1))
-        if acc_max > fx.INT32_MAX:
-            raise ValueError("accumulator bound exceeds int32")
-        a_q = np.r_[1.0, np.asarray(a_int, float) / (1 << c)]
-        if np.max(np.abs(np.roots(a_q))) >= 1.0:
-            raise ValueError("quantised section is unstable")
-        quantiser = "nearest"
-        cycles = limit_cycle_check(a_int, c, quantiser)
-        if not cycles["limit_cycle_free"]:
-            quantiser = "toward_zero"
-            cycles = limit_cycle_check(a_int, c, quantiser)
-        out.append(dict(order=len(a) - 1, pattern=pattern, gain_int=gain_int, b_int=b_int, a_int=a_int,
-                        frac_bits=c, b_float=tuple(float(v) for v in b_float),
-                        a_float=tuple(float(v) for v in a[1:]), acc_max_abs=acc_max,
-                        quantiser=quantiser, **cycles))
-    return out
-
-
-def _prove(sections: list[dict], headroom: int) -> dict:
-    """Overflow bounds of every state and the worst-case output error, for the
-    quantised cascade (noise sources: each state rounding, bounded by 0.5 LSB)."""
-    count = len(sections)
-    b_q = [np.asarray(s["b_int"], float) / (1 << s["frac_bits"]) for s in sections]
-    a_q = [np.r_[1.0, np.asarray(s["a_int"], float) / (1 << s["frac_bits"])] for s in sections]
-    errors = [QUANTISER_ERROR[s["quantiser"]] for s in sections]
-    state_bounds, margins = [], []
-    signal_b, signal_a = np.array([1.0]), np.array([1.0])
-    # noise[j] = (b, a) of the path from rounding point j to the current node
-    noise: list[tuple[np.ndarray, np.ndarray]] = []
-    for i in range(count):
-        signal_b, signal_a = np.convolve(signal_b, b_q[i]), np.convolve(signal_a, a_q[i])
-        noise = [(np.convolve(nb, b_q[i]), np.convolve(na, a_q[i])) for nb, na in noise]
-        noise.append((np.array([1.0]), a_q[i]))
-        bound = fx.FULL_SCALE * fx.l1_norm(signal_b, signal_a, NORM_SAMPLES)
-        bound += sum(e * fx.l1_norm(nb, na, NORM_SAMPLES) for e, (nb, na) in zip(errors, noise))
-        state_bounds.append(bound)
-        margins.append(np.log2(fx.INT16_MAX / bound))
-        margins.append(np.log2(fx.INT32_MAX / sections[i]["acc_max_abs"]))
-    # Output y = 2^K * v_tilde, v_tilde = v_last - e_last: the last rounding reaches the
-    # output through (A - 1)/A instead of 1/A; the others as at the last node.
-    scale = 2.0 ** headroom
-    paths = noise[:-1] + [(np.convolve(a_q[-1], [1.0]) - np.r_[1.0, np.zeros(len(a_q[-1]) - 1)], a_q[-1])]
-    l1 = [scale * fx.l1_norm(nb, na, NORM_SAMPLES) for nb, na in paths]
-    l2sq = [scale**2 * float(np.sum(fx.impulse_response(nb, na, NORM_SAMPLES) ** 2)) for nb, na in paths]
-    rounding = sum(e * n for e, n in zip(errors, l1)) + 0.5  # + the output rounding itself
-    # The coefficient error of the whole cascade is added by design_iir.
-    noise_gain = float(sum(l2sq))
-    return {
-        "state_bounds": state_bounds,
-        "rounding_error": float(rounding),
-        "noise_gain": noise_gain,
-        # White-noise model: uniform rounding error has variance 1/12 LSB^2 (the
-        # truncating quantiser's is at most 1/3, counted as such).
-        "noise_rms": float(np.sqrt(sum(4 * e * e / 12.0 * g for e, g in zip(errors, l2sq)) + 1.0 / 12.0)),
-        "margin_bits": float(min(margins)),
-    }
-
-
-def _assemble_sos(sections, headroom_bits: int) -> np.ndarray:
-    rows = []
-    for i, s in enumerate(sections):
-        b = np.zeros(3)
-        a = np.zeros(3)
-        b[: len(s.b_int)] = s.b_q
-        a[: s.order + 1] = s.a_q
-        if i == len(sections) - 1:
-            b *= 2.0 ** headroom_bits
-        rows.append(np.r_[b, a])
-    return np.array(rows)
-
-
-def _coefficient_error(sos_float, sos_quant) -> float:
-    """32768 * ||h_float - h_quant||_1: sup over int16 inputs of the output difference
-    between the unquantised design and the quantised cascade in exact arithmetic."""
-    bf, af = signal.sos2tf(np.asarray(sos_float, float))
-    bq, aq = signal.sos2tf(np.asarray(sos_quant, float))
-    diff_b = np.polysub(np.convolve(bf, aq), np.convolve(bq, af))
-    return fx.FULL_SCALE * fx.l1_norm(diff_b, np.convolve(af, aq), NORM_SAMPLES)
-
-
-def limit_cycle_check(a_int, c: int, quantiser: str) -> dict:
-    """Zero-input limit cycles of the integer recursion v = Q(-a.v_hist / 2^c).
-
-    Any periodic orbit satisfies v = e / A with |e| <= emax (the quantiser's largest
-    error), so it lies inside |v| <= box = emax * ||1/A||_1. Every state in that box is
-    iterated; the section is free of limit cycles when all of them reach zero."""
-    a_q = np.r_[1.0, np.asarray(a_int, float) / (1 << c)]
-    box = int(np.floor(QUANTISER_ERROR[quantiser] * fx.l1_norm([1.0], a_q, NORM_SAMPLES)))
-    order = len(a_int)
-    axes = [np.arange(-box, box + 1, dtype=np.int64)] * order
-    states = np.stack([g.ravel() for g in np.meshgrid(*axes, indexing="ij")], axis=1)
-    coeffs = np.asarray(a_int, dtype=np.int64)
-    for _ in range(4 * len(states) + 16):
-        if not np.any(states):
-            break
-        new = _quantise_state(-(states @ coeffs), c, quantiser)
-        states = np.column_stack([new, states[:, :-1]]) if order > 1 else new[:, None]
-    return {"limit_cycle_free": bool(np.all(states == 0)), "limit_cycle_box": box}

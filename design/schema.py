@@ -93,6 +93,8 @@ class Table:
 # --- limits the design code relies on ----------------------------------------------------
 FIR_TAPS_MIN, FIR_TAPS_MAX = 2, 256
 IIR_ORDER_MIN, IIR_ORDER_MAX = 1, 10
+IIR_STRUCTURES = ("q15", "q31")
+IIR_MAX_ERROR_LSB_DEFAULT = 8.0
 RIPPLE_MAX_DB = 6.0
 ATTENUATION_MAX_DB = 150.0
 BETA_MIN, BETA_MAX = 0.0, 30.0
@@ -139,8 +141,10 @@ SCHEMA: tuple[Table, ...] = (
         Key("data_format", "choice", "Samples and coefficients: Q15 (int16).", default="q15", choices=("q15",)),
     ), required=True),
     Table("fir", "A linear-phase low-pass FIR, Kaiser window (thesis 4.2.5).", (
-        Key("taps", "integer", "Number of taps (the filter order is taps - 1).", minimum=FIR_TAPS_MIN,
-            maximum=FIR_TAPS_MAX),
+        Key("taps", "integer", "Number of taps (the filter order is taps - 1); \"auto\" is the fewest whose "
+            "quantised filter meets fir.min_stopband_attenuation_db (Kaiser's estimate, then verified and grown).",
+            minimum=FIR_TAPS_MIN, maximum=FIR_TAPS_MAX, auto=True,
+            rule="\"auto\" needs fir.min_stopband_attenuation_db"),
         _edge("fir", "passband"),
         _edge("fir", "stopband"),
         _ripple("fir"),
@@ -149,6 +153,10 @@ SCHEMA: tuple[Table, ...] = (
             "ripple limit.", default=AUTO, minimum=BETA_MIN, maximum=BETA_MAX, auto=True),
         Key("cutoff_hz", "number", "Cutoff of the windowed sinc; \"auto\" places it between the edges.",
             default=AUTO, auto=True, unit="Hz", rule="strictly between fir.passband_edge_hz and fir.stopband_edge_hz"),
+        Key("min_stopband_attenuation_db", "number", "Smallest attenuation the quantised filter must reach from "
+            "the stopband edge to Nyquist; absent: no target (the design maximises it for the given taps).",
+            default=None, minimum=0, maximum=ATTENUATION_MAX_DB, exclusive_minimum=True, unit="dB",
+            rule="greater than fir.max_passband_ripple_db"),
     )),
     Table("iir", "A Butterworth low-pass IIR as a cascade of second-order sections (thesis 4.2.5).", (
         Key("family", "choice", "Filter family.", default="butterworth", choices=("butterworth",)),
@@ -159,6 +167,13 @@ SCHEMA: tuple[Table, ...] = (
         _ripple("iir"),
         Key("min_stopband_attenuation_db", "number", "Smallest attenuation from the stopband edge to Nyquist.",
             default=40.0, maximum=ATTENUATION_MAX_DB, unit="dB", rule="greater than iir.max_passband_ripple_db"),
+        Key("max_error_lsb", "number", "Largest |C - float design| (output LSB, for every input sequence) the "
+            "design must prove; it picks the cheapest structure that does (docs/iir-structures.md).",
+            default=IIR_MAX_ERROR_LSB_DEFAULT, minimum=0, maximum=32768, exclusive_minimum=True, unit="LSB"),
+        Key("structure", "choice", "Fixed-point structure: \"q15\" (int16 states, 32-bit accumulators, "
+            "complementary form), \"q31\" (int32 states, Q30 coefficients, 64-bit accumulator); \"auto\" takes "
+            "the cheapest (estimated Cortex-M3 cycles) whose proven bound meets iir.max_error_lsb.",
+            default=AUTO, choices=(AUTO, *IIR_STRUCTURES)),
     )),
     Table("smoothing", "The thesis's software filters (4.2.5); each sub-table is optional. Inputs, outputs "
           "and thresholds are raw int16 sensor counts.", (

@@ -11,12 +11,13 @@ Schema (defaults in brackets; "req" = required):
 
     [library]   prefix (req)
     [sampling]  rate_hz (req), data_format ["q15"]
-    [fir]       taps (req), passband_edge_hz (req), stopband_edge_hz (req),
-                max_passband_ripple_db [1.0], window ["kaiser"], beta ["auto"],
-                cutoff_hz ["auto"]
+    [fir]       taps (req, or "auto" with a target), passband_edge_hz (req),
+                stopband_edge_hz (req), max_passband_ripple_db [1.0], window ["kaiser"],
+                beta ["auto"], cutoff_hz ["auto"], min_stopband_attenuation_db [absent]
     [iir]       family ["butterworth"], order (req), passband_edge_hz (req),
                 stopband_edge_hz (req), max_passband_ripple_db [1.0],
-                min_stopband_attenuation_db [40.0]
+                min_stopband_attenuation_db [40.0], max_error_lsb [8.0],
+                structure ["auto"|"q15"|"q31"]
 
     [smoothing] optional; one sub-table per thesis filter, each optional:
                 limit = {threshold (req, LSB 0..65535), max_rejects [0]},
@@ -129,13 +130,14 @@ class LibrarySpec:
 
 @dataclass(frozen=True)
 class FirSpec:
-    taps: int
+    taps: int | None  # None = "auto": the fewest meeting min_stopband_attenuation_db
     passband_edge_hz: float
     stopband_edge_hz: float
     max_passband_ripple_db: float
     window: str
     beta: float | None  # None = "auto": scan beta for maximum stopband attenuation
     cutoff_hz: float | None  # None = "auto": chosen by the design code
+    min_stopband_attenuation_db: float | None = None  # None: no target
 
 
 @dataclass(frozen=True)
@@ -146,6 +148,8 @@ class IirSpec:
     stopband_edge_hz: float
     max_passband_ripple_db: float
     min_stopband_attenuation_db: float
+    max_error_lsb: float = schema.IIR_MAX_ERROR_LSB_DEFAULT  # largest proven |C - float| the design accepts
+    structure: str | None = None  # None = "auto": the cheapest structure meeting max_error_lsb
 
 
 @dataclass(frozen=True)
@@ -294,6 +298,10 @@ def spec_to_dict(spec: Spec) -> dict:
             "beta": AUTO if f.beta is None else f.beta,
             "cutoff_hz": AUTO if f.cutoff_hz is None else f.cutoff_hz,
         }
+        if f.taps is None:
+            out["fir"]["taps"] = AUTO
+        if f.min_stopband_attenuation_db is not None:
+            out["fir"]["min_stopband_attenuation_db"] = f.min_stopband_attenuation_db
     if spec.iir is not None:
         i = spec.iir
         out["iir"] = {
@@ -303,6 +311,8 @@ def spec_to_dict(spec: Spec) -> dict:
             "stopband_edge_hz": i.stopband_edge_hz,
             "max_passband_ripple_db": i.max_passband_ripple_db,
             "min_stopband_attenuation_db": i.min_stopband_attenuation_db,
+            "max_error_lsb": i.max_error_lsb,
+            "structure": AUTO if i.structure is None else i.structure,
         }
     if spec.smoothing:
         out["smoothing"] = {
@@ -368,6 +378,13 @@ def _parse_fir(v: _Validator, t: dict, rate_hz: float) -> FirSpec:
     window = v.read(t, "fir", "window")
     beta = v.read(t, "fir", "beta")
     cutoff = v.read(t, "fir", "cutoff_hz")
+    atten = v.read(t, "fir", "min_stopband_attenuation_db")
+    if taps is None and atten is None:
+        raise v.error("fir.taps", "\"auto\" needs a target: give fir.min_stopband_attenuation_db (dB), "
+                                  "or a tap count")
+    if atten is not None and not atten > ripple:
+        raise v.error("fir.min_stopband_attenuation_db",
+                      f"{atten} dB must be greater than fir.max_passband_ripple_db ({ripple} dB)")
     if cutoff is not None and not fpass < cutoff < fstop:
         raise v.error(
             "fir.cutoff_hz",
@@ -382,6 +399,7 @@ def _parse_fir(v: _Validator, t: dict, rate_hz: float) -> FirSpec:
         window=window,
         beta=beta,
         cutoff_hz=cutoff,
+        min_stopband_attenuation_db=atten,
     )
 
 
@@ -404,6 +422,8 @@ def _parse_iir(v: _Validator, t: dict, rate_hz: float) -> IirSpec:
         stopband_edge_hz=fstop,
         max_passband_ripple_db=ripple,
         min_stopband_attenuation_db=atten,
+        max_error_lsb=v.read(t, "iir", "max_error_lsb"),
+        structure=None if v.read(t, "iir", "structure") == AUTO else v.read(t, "iir", "structure"),
     )
 
 

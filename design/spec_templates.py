@@ -28,7 +28,8 @@ THESIS = SpecTemplate(
         "fir": {"taps": 20, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0, "max_passband_ripple_db": 1.0,
                 "window": "kaiser", "beta": "auto", "cutoff_hz": "auto"},
         "iir": {"family": "butterworth", "order": 5, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0,
-                "max_passband_ripple_db": 1.0, "min_stopband_attenuation_db": 40.0},
+                "max_passband_ripple_db": 1.0, "min_stopband_attenuation_db": 40.0, "max_error_lsb": 8.0,
+                "structure": "auto"},
         "smoothing": {"limit": {"threshold": 2000, "max_rejects": 5}, "median": {"window": 5},
                       "mean": {"window": 8}, "median_average": {"window": 10}, "moving_average": {"window": 8}},
         "atan2": {"max_error_deg": 0.006, "method": "auto", "max_table_bytes": 512},
@@ -48,6 +49,8 @@ THESIS = SpecTemplate(
         "iir.order": "Thesis: 5th-order Butterworth, exactly the minimum order buttord gives for "
                      "1 dB / 40 dB at these edges.",
         "iir.min_stopband_attenuation_db": "The thesis states no target; 1 dB / 40 dB are our defaults.",
+        "iir.max_error_lsb": "No more than the 8.36 LSB the thesis IIR was proven to before exact DC was "
+                             "required. Here q15 proves 19.3 LSB, so the design takes q31 (0.50 LSB).",
         "smoothing": "The thesis gives no N or threshold; these are ours.",
         "smoothing.limit": "Reject a jump larger than 2000 counts; after 5 rejections in a row (25 ms at "
                            "200 Hz) accept the new level, so a genuine step is not held forever.",

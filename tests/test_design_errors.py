@@ -55,7 +55,7 @@ def test_other_tap_counts_design_and_prove(taps):
 def test_other_iir_orders_design_and_prove(order):
     d = design_iir(iir(order=order, min_stopband_attenuation_db=1.5), 200.0)
     assert len(d.sections) == (order + 1) // 2
-    assert all(s.state_bound <= 32767 for s in d.sections)
+    assert all(s.state_bound <= s.state_limit for s in d.sections)
     assert all(s.limit_cycle_free for s in d.sections)
 
 

@@ -9,7 +9,8 @@ from hypothesis.extra.numpy import arrays
 from scipy import signal
 
 from compassgen.design import fixedpoint as fx
-from compassgen.design.iir import iir_oracle, limit_cycle_check
+from compassgen.design.iir import iir_oracle
+from compassgen.design.limit_cycles import check_section
 from conftest import int16_signals
 
 SAMPLES = st.one_of(st.integers(-32768, 32767), st.sampled_from([-32768, 32767, 0, -1, 1]))
@@ -67,7 +68,7 @@ def test_states_stay_within_proven_bound_under_worst_case_input(designs, node):
         _, states = iir_oracle(d, x, return_states=True)
         peak = int(np.abs(states[:, node]).max())
         bound = d.sections[node].state_bound
-        assert peak <= bound <= 32767
+        assert peak <= bound <= d.sections[node].state_limit
         # The proof is tight: the worst-case input comes within 1 % of the bound.
         assert peak >= 0.99 * bound - 2
 
@@ -75,7 +76,7 @@ def test_states_stay_within_proven_bound_under_worst_case_input(designs, node):
 @given(SIGNALS)
 def test_no_state_ever_saturates(designs, x):
     _, states = iir_oracle(designs.iir, x, return_states=True)
-    assert np.abs(states).max() <= 32767
+    assert np.all(np.abs(states).max(axis=0) <= [s.state_limit for s in designs.iir.sections])
 
 
 def test_zero_input_decays_to_exact_zero_after_any_burst(designs, library):
@@ -92,9 +93,10 @@ def test_limit_cycle_check_detects_a_real_cycle(designs):
     """The exhaustive check is not vacuous: with round-to-nearest the high-Q section of
     the thesis design has a zero-input cycle, which is why its state truncates."""
     truncated = [s for s in designs.iir.sections if s.quantiser == "toward_zero"]
+    assert truncated
     for s in truncated:
-        assert not limit_cycle_check(s.a_int, s.frac_bits, "nearest")["limit_cycle_free"]
-        assert limit_cycle_check(s.a_int, s.frac_bits, "toward_zero")["limit_cycle_free"]
+        assert not check_section(s.a_int, s.frac_bits, "nearest").free
+        assert check_section(s.a_int, s.frac_bits, "toward_zero").free
     assert all(s.limit_cycle_free for s in designs.iir.sections)
 
 

@@ -17,6 +17,7 @@ from compassgen.codegen.render import PLACEHOLDER, fill, render, template_names
 from compassgen.codegen.smoothing_c import emit_smoothing
 from compassgen.design.atan2 import design_atan2
 from compassgen.design.calibration.kernel import identity_params
+from compassgen.design.iir import design_iir
 from compassgen.design.spec import parse_spec
 
 TEXT = """\
@@ -73,7 +74,7 @@ def test_stray_braces_and_wrong_types_are_errors():
 
 def every_emitted_text(designs) -> dict[str, str]:
     """Every emitter's output for the thesis design, plus what the thesis does not
-    exercise: the polynomial atan2 and a device parameter header."""
+    exercise: the polynomial atan2, the q15 IIR structure and a device parameter header."""
     prefix, spec_name = designs.prefix, "compass.toml"
     kernels = [emit_fir(designs.fir, prefix, spec_name), emit_iir(designs.iir, prefix, spec_name),
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
@@ -83,9 +84,13 @@ def every_emitted_text(designs) -> dict[str, str]:
     polynomial = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},
                              "atan2": {"method": "polynomial"}})
     kernels.append(emit_atan2(design_atan2(polynomial.atan2), "lc", "polynomial.toml"))
+    q15 = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},
+                      "iir": {"order": 5, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0,
+                              "structure": "q15", "max_error_lsb": 100.0}})
+    kernels.append(emit_iir(design_iir(q15.iir, 200.0), "lc", "q15.toml"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64)
-    texts.update(emit_build_files(["src/lc_fir.c", "src/lc_iir.c"], spec_name))
+    texts.update(emit_build_files(prefix, ["src/lc_fir.c", "src/lc_iir.c"], spec_name))
     texts["params"] = emit_params_header(identity_params(), prefix, "device", "Device calibration.")
     return texts
 
@@ -103,6 +108,7 @@ def test_every_template_is_used_and_renders_completely(monkeypatch, designs):
     monkeypatch.setattr(render_module, "load_template", recording)
     texts = every_emitted_text(designs)
     assert designs.atan2.method == "table"      # the polynomial comes from the extra spec
+    assert designs.iir.structure == "q31"       # and q15 from the extra IIR
     assert sorted(set(loaded)) == template_names()
     assert len(template_names()) > 20
     for path, text in texts.items():

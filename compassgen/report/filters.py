@@ -94,18 +94,26 @@ def iir_facts(kd) -> FilterFacts:
     rows = []
     for i, s in enumerate(kd.sections):
         num = f"{s.gain_int} * ({' '.join(str(p) for p in s.pattern)})" if s.pattern else " ".join(map(str, s.b_int))
-        rows.append([i + 1, s.order, f"Q{s.frac_bits}", num, " ".join(map(str, s.a_int)), s.quantiser,
-                     f"{s.state_bound:.1f}", s.limit_cycle_box, "yes" if s.limit_cycle_free else "**no**"])
+        rows.append([i + 1, s.order, f"Q{s.frac_bits}", num, s.numerator, " ".join(map(str, s.a_int)), s.quantiser,
+                     f"{s.state_bound:.1f} of {s.state_limit}", s.limit_cycle.region_states,
+                     "yes" if s.limit_cycle_free else ("not checked" if not s.limit_cycle.run else "**no**")])
     details = ["### Sections (execution order)", "",
-               f"Section order {tuple(kd.section_order)} (indices into scipy's 'nearest' sos): "
+               f"Section order {tuple(kd.section_order)} (indices into the paired sections): "
                f"{kd.section_order_choice}.", ""]
-    details += table(["#", "Order", "Format", "Numerator (int)", "a1 a2 (int)", "State quantiser",
-                      "sup abs state (proven)", "Limit-cycle box", "Limit-cycle free"], rows)
+    details += table(["#", "Order", "Format", "Numerator (int)", "Numerator form", "a1 a2 (int)", "State quantiser",
+                      "sup abs state (proven) of limit", "Limit-cycle region (states)", "Limit-cycle free"], rows)
+    details += ["", "### Structures considered", "", f"{kd.structure_choice}.", ""]
+    details += table(["Structure", "Est. cycles M3", "Est. cycles M4", "Proven bound (LSB)", "Verdict"],
+                     [[c.structure, f"{c.cycles['M3']:.0f}", f"{c.cycles['M4']:.0f}",
+                       "-" if c.error_bound_lsb is None else number(c.error_bound_lsb), c.verdict]
+                      for c in kd.candidates])
     details.append("")
     return FilterFacts(
-        what=f"order-{kd.order} Butterworth IIR low-pass, {len(kd.sections)} Q15 sections",
+        what=f"order-{kd.order} Butterworth IIR low-pass, {len(kd.sections)} {kd.structure} sections",
         summary=(f"Order-{kd.order} Butterworth low-pass ({kd.order_choice}), cutoff "
-                 f"{number(kd.cutoff_hz)} Hz, as a direct form I cascade of {len(kd.sections)} sections."),
+                 f"{number(kd.cutoff_hz)} Hz, as a direct form I cascade of {len(kd.sections)} sections, "
+                 f"structure {kd.structure}" + (" in complementary form (y = x - (1 - H) x)"
+                                               if kd.form == "complement" else "") + "."),
         float_sections=[(row[:3], row[3:]) for row in np.asarray(kd.sos_float, float)],
         q_sections=[(row[:3], row[3:]) for row in kd.quantised_sos()],
         float_reference=iir_float_reference,
@@ -113,17 +121,25 @@ def iir_facts(kd) -> FilterFacts:
         group_delay_title="group delay",
         noise_note=f" (rounding alone, white-noise model: {kd.noise_rms_lsb:.3f} LSB)",
         fixed_point_rows=[
-            ["Accumulator", f"int{kd.acc_bits}_t, output shift {kd.output_shift}, headroom {kd.headroom_bits} bit(s)"],
+            ["Structure", f"{kd.structure}: int{kd.state_bits}_t states, int{kd.acc_bits}_t accumulator, "
+                          f"{kd.form} form"],
+            ["Output", f"last accumulator shifted by {kd.output_shift}, rounded to nearest, saturated"],
             ["Accumulator sup abs per section (proven)", ", ".join(str(s.acc_max_abs) for s in kd.sections)],
             ["Overflow margin, smallest over states and accumulators (bits)", f"{kd.min_overflow_margin_bits:.4f}"],
             ["History words per node (input, sections)", ", ".join(str(h) for h in kd.history)],
         ],
-        state_bytes=2 * kd.state_words(),
+        state_bytes=kd.state_bytes(),
         extra_rows=[
+            ["Error bound, state roundings inside (LSB)", number(kd.internal_rounding_lsb)],
             ["Rounding noise rms, white-noise model (LSB)", number(kd.noise_rms_lsb)],
             ["Noise gain (sum of squared L2 norms)", number(kd.noise_gain)],
-            ["Limit-cycle check", "free of zero-input limit cycles" if all(s.limit_cycle_free for s in kd.sections)
-             else "**limit cycle found**"],
+            ["Exact DC", (f"yes, from sample {kd.dc.settling_samples} of a constant on, every int16 constant, "
+                          f"any reachable state: {kd.dc.argument}") if kd.dc.exact else "**no**"],
+            ["Zero input", f"output exactly 0 from sample {kd.dc.settling_samples} on"],
+            ["Limit-cycle check", "free of zero-input limit cycles (every state reaches exactly 0)"
+             if kd.states_reach_zero else "**a state may keep a residue** (see the sections)"],
+            ["Estimated cycles a sample (design's model)",
+             ", ".join(f"{core} {v:.0f}" for core, v in kd.estimated_cycles.items())],
         ],
         details=details,
         measured_note=[],

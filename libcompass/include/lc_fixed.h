@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -20,7 +20,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2"
+#define LC_SPEC_SHA256 "ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

@@ -1,50 +1,58 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit:
  * change the spec and regenerate.
  *
- * lc_iir: order-5 Butterworth low-pass, cutoff 54.2880232 Hz at fs = 200 Hz, as 3
- * direct-form-I sections sharing their histories.
+ * lc_iir: order-5 Butterworth low-pass, cutoff 54.2880232 Hz at fs = 200 Hz, structure
+ * q31: direct form I cascade of int32 states, Q30 coefficients, 64-bit accumulator, 3
+ * sections sharing their histories.
  *
- *   H(z) = prod_i (b_i(z) / 2^c_i) / (1 + a1_i z^-1 + a2_i z^-2) * 2^1
+ *   H(z) = prod_i (b_i(z) / 2^c_i) / (1 + a1_i z^-1 + a2_i z^-2) / 2^f_last
  *
  * Sections in execution order (integers in Q(c)):
  *
- *   1  order 2  Q15  b: 8545 * (1 2 1)  a: 4885 3607  state nearest, |v| <= 32705.4
- *   2  order 2  Q15  b: 8904 * (1 2 1)  a: 6738 17404  state toward_zero, |v| <= 32707.2
- *   3  order 1  Q15  b: 16867 * (1 1)  a: 2210  state nearest, |v| <= 30316.9
+ *   1  order 2  Q30  b: 1352011375 * 2^11 * (1 2 1)  a: 160082217 118187334  state nearest, |v| <= 323411345
+ *   2  order 2  Q30  b: 932425920 * (1 2 1)  a: 220804073 570305943  state toward_zero, |v| <= 1.03353535e+09
+ *   3  order 1  Q30  b: 1146174468 * (1 1)  a: 72432644  state nearest, |v| <= 1.98665463e+09
  *
  * Formats: input x and output y are int16_t Q15 (full range accepted). Each section
- * accumulates in int32_t Q(c+15) and keeps its output as an int16_t state; section
- * states are L1-scaled (the gain from x to every state has L1 norm below 1, rounding
- * included), the last state holds the output scaled by 2^-1.
+ * accumulates in int64_t, coefficients Q30 in int32_t, and keeps its output as an
+ * int32_t state holding 2^f times its DC-normalised value (f = 13, 14, 15); the
+ * numerator constants follow from unit DC gain in integer arithmetic. The output is the
+ * last accumulator / 2^45, rounded to nearest and saturated.
  *
- * Scaling and overflow behaviour: for every input sequence no state exceeds int16 and
- * no accumulator exceeds int32 (smallest margin 0.0026 bits); the saturation of the
- * states is therefore never active. The output is taken from the last accumulator,
- * rounded to nearest and saturated: the filter's L1 gain exceeds 1, so a worst-case
- * input can exceed full scale.
+ * Scaling and overflow behaviour: for every input sequence no state leaves its word and
+ * no accumulator overflows (smallest margin 0.0551 bits); for any state words at all (a
+ * corrupted state) every operation stays defined.
  *
- * Error: |y - clip(y_float)| <= 8.35740986 LSB for every input, y_float being the
- * unquantised design in exact arithmetic (2.5738599 LSB from coefficient quantisation,
- * 5.78354996 LSB from rounding). Rounding noise 1.01079619 LSB rms (white-noise model).
- * No zero-input limit cycles (every state checked exhaustively).
+ * Exact DC: a constant input x gives exactly x from sample 40 of the constant on, for
+ * every int16 x and from any state reached from init (no dead band). Zero input gives
+ * exactly 0 from then on; every section's state reaches exactly 0 (no zero-input limit
+ * cycle, checked exhaustively).
  *
- * Response: passband ripple 0.999 dB over 0..50 Hz, stopband attenuation 42.96 dB from
+ * Error: |y - clip(y_float)| <= 0.50030149 LSB for every input, y_float being the
+ * unquantised design in exact arithmetic (4.4161193e-05 LSB from coefficient
+ * quantisation, 0.500257329 LSB from rounding). Rounding noise 0.288675138 LSB rms
+ * (white-noise model).
+ *
+ * Response: passband ripple 0.998 dB over 0..50 Hz, stopband attenuation 42.96 dB from
  * 80 Hz (quantised).
  *
- * State: 14 bytes (lc_iir_state_t). Call lc_iir_init() before first use.
+ * State: 24 bytes (lc_iir_state_t). Call lc_iir_init() before first use.
  */
 #ifndef LC_IIR_H
 #define LC_IIR_H
 
 #include <stdint.h>
 
-#define LC_IIR_STATE_WORDS 7u
+#define LC_IIR_NODE_WORDS 5u
+#define LC_IIR_INPUT_WORDS 2u
 
-/* Past values of the input and of every section output (layout in lc_iir.c). */
+/* Past values of every section output (int32) and of the input (int16); layout in
+   lc_iir.c. */
 typedef struct {
-    int16_t hist[LC_IIR_STATE_WORDS];
+    int32_t hist[LC_IIR_NODE_WORDS];
+    int16_t xhist[LC_IIR_INPUT_WORDS];
 } lc_iir_state_t;
 
 /* Reset to the zero state. */

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 34e4ce45465ff74726970dc3e1c483eb2555c86dde127e63832c4722b398c1c2). Do not edit:
+ * ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit:
  * change the spec and regenerate.
  *
  * lc_moving_average: see lc_moving_average.h.
