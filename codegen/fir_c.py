@@ -45,6 +45,8 @@ Formats: input x and output y are int16_t Q15 (full range -32768..32767 accepted
 
 Scaling and overflow behaviour: |acc| <= sum|h| * 32768 + 2^14 = {design.acc_max_abs} < 2^31 for every input sequence (margin {design.overflow_margin_bits:.3f} bits), so the 32-bit accumulator never overflows. The result is rounded to nearest (ties toward +inf) and saturated to int16: sum|h| = {cfmt.number(sum(abs(t) for t in design.taps_int) / 32768)} > 1, so a worst-case input can exceed full scale.
 
+Exact DC: the Q15 taps sum to exactly 32768, so a constant input x gives exactly x from sample {design.dc_settling_samples} of the constant on (the delay line then holds only x), for every int16 x and from any state; zero input gives exactly 0.
+
 Error: |y - clip(y_float)| <= {cfmt.number(design.error_bound_lsb)} LSB for every input, y_float being the unquantised design in exact arithmetic ({cfmt.number(design.coefficient_error_lsb)} LSB from Q15 coefficients, {cfmt.number(design.rounding_error_lsb)} LSB rounding).
 
 Response: passband ripple {design.quantised_figures.passband_ripple_db:.3f} dB over 0..{cfmt.number(design.spec.passband_edge_hz)} Hz, stopband attenuation {design.quantised_figures.stopband_attenuation_db:.2f} dB from {cfmt.number(design.spec.stopband_edge_hz)} Hz (Q15 coefficients). Group delay {cfmt.number(design.group_delay_samples)} samples.
@@ -86,6 +88,7 @@ Cores with the Arm DSP extension (__ARM_FEATURE_DSP == 1: Cortex-M4, M7, M33/M35
         "design": {
             "method": "Kaiser window (scipy.signal.firwin)",
             "taps": n,
+            "taps_choice": design.taps_choice,
             "cutoff_hz": float(cfmt.number(design.cutoff_hz)),
             "beta": float(cfmt.number(design.beta)),
             "choice": design.choice,
@@ -117,6 +120,8 @@ Cores with the Arm DSP extension (__ARM_FEATURE_DSP == 1: Cortex-M4, M7, M33/M35
             "coefficients": float(cfmt.number(design.coefficient_error_lsb)),
             "rounding": float(cfmt.number(design.rounding_error_lsb)),
         },
+        "dc": {"exact": sum(design.taps_int) == 1 << design.coef_frac_bits,
+               "coefficient_sum": sum(design.taps_int), "settling_samples": design.dc_settling_samples},
         "figures": figures_entry(design.float_figures, design.quantised_figures),
         "group_delay_samples": design.group_delay_samples,
     }

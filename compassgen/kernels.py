@@ -37,7 +37,7 @@ from .design.fir import design_fir, fir_float_reference, fir_oracle
 from .design.heading import design_heading, heading_float64, heading_oracle
 from .design.iir import design_iir, iir_float_reference, iir_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
-from .design.spec import Spec
+from .design.spec import Spec, load_spec, spec_to_dict
 from .report.calibration_section import calibration_section
 from .report.filters import fir_section, iir_section
 from .report.heading_section import heading_section
@@ -58,15 +58,16 @@ class ProofAnalysis:
     driver: str
     cpp: tuple[str, ...] = ()
     precision: int = 3
+    variant: str | None = None    # a library of VARIANTS instead of the committed one
 
 
 def filter_proof(name: str, run: str, analysis: str | None = None, cpp: tuple[str, ...] = (),
-                 precision: int = 3) -> ProofAnalysis:
+                 precision: int = 3, variant: str | None = None) -> ProofAnalysis:
     """A filter through proof/filter_main.c: `run` steps from init (a C expression), then a
     block call, then the same from a state of arbitrary bytes."""
     return ProofAnalysis(analysis or name, (name,), "filter_main.c",
                          (f"-DLC_PROOF_KERNEL={{p}}_{name}", f"-DLC_PROOF_RUN={run}",
-                          f"-include {{p}}_{name}.h", *cpp), precision)
+                          f"-include {{p}}_{name}.h", *cpp), precision, variant)
 
 
 @dataclass(frozen=True)
@@ -76,9 +77,27 @@ class FuzzHarness:
     name: str
     source: str
     max_len: int
+    variant: str | None = None    # a library of VARIANTS instead of the committed one
 
 
 FILTERS_FUZZ = FuzzHarness("filters", "fuzz_filters.c", 1 + 84 + 2 * 512)
+
+
+def _thesis_filters(**iir) -> dict:
+    """The thesis spec's filter tables (FIR, IIR, smoothing) with the IIR keys changed."""
+    thesis = spec_to_dict(load_spec())
+    data = {table: thesis[table] for table in ("library", "sampling", "fir", "iir", "smoothing")}
+    data["iir"] = {**data["iir"], **iir}
+    return data
+
+
+# Libraries that the proof and the fuzzers analyse besides the committed one, generated
+# into the cache (compassgen.pipeline.spec_library): the thesis filters with the IIR in the
+# structure the thesis design does not choose, so that both IIR structures are proven and
+# fuzzed (tests/test_iir_structures.py checks the thesis takes the other one).
+VARIANTS: Mapping[str, dict] = {
+    "filters_iir_q15": _thesis_filters(structure="q15", max_error_lsb=100.0),
+}
 
 
 @dataclass(frozen=True)
@@ -183,8 +202,11 @@ REGISTRY: tuple[KernelFamily, ...] = (
         name="iir", spec_table="iir", design=_design_iir, emit=emit_iir, oracle=iir_oracle,
         float_reference=iir_float_reference, worst_cases=iir_worst_cases, binding=Filter,
         summary=filter_summary, report=iir_section,
-        # 32 steps: several times the history of either structure (the macros differ)
-        proof=(filter_proof("iir", "32u"),), fuzz=FILTERS_FUZZ),
+        # 32 steps: several times the history of either structure (the macros differ).
+        # The committed IIR is fuzzed by FILTERS_FUZZ (the other filters list it); this
+        # record adds the other structure's proof and fuzzing, on a variant library.
+        proof=(filter_proof("iir", "32u"), filter_proof("iir", "32u", "iir_q15", variant="filters_iir_q15")),
+        fuzz=FuzzHarness("filters_iir_q15", "fuzz_filters.c", FILTERS_FUZZ.max_len, variant="filters_iir_q15")),
     _smoothing_family("limit", "20u"),
     _smoothing_family("median", "4u*{P}_MEDIAN_N"),
     _smoothing_family("mean", "4u*{P}_MEAN_N"),

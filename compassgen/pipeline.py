@@ -86,16 +86,25 @@ def variant_library(name: str, heading: dict | None = None, atan2: dict | None =
             "heading": heading if heading is not None else base.get("heading", {}),
             "atan2": atan2 if atan2 is not None else base.get("atan2", {}),
             "declination": declination if declination is not None else base.get("declination", {"degrees": 0.0})}
+    designs, out = spec_library(name, data, build_root)
+    return designs, load_library(out, build_dir=Path(build_root) / name / "cffi"), out
+
+
+def spec_library(name: str, data: dict, build_root: Path | None = None) -> tuple[LibraryDesign, Path]:
+    """Generate the library of a spec dict into <build_root>/<name>/libcompass (default
+    root: the cache's variants folder), rewritten only when a file would change. Returns
+    (LibraryDesign, library directory)."""
+    build_root = Path(build_root) if build_root is not None else cache_dir("variants")
     spec = parse_spec(data, source=f"<variant {name}>")
     designs = design_library(spec)
-    out = Path(build_root) / name / "libcompass"
+    out = build_root / name / "libcompass"
     files = emit_library(designs, spec_to_dict(spec), f"variant {name}")
     current = {}
     if (out / "manifest.json").exists():
         current = {rel: (out / rel).read_text() for rel in files if (out / rel).exists()}
     if current != files:
         write_library(files, out)
-    return designs, load_library(out, build_dir=Path(build_root) / name / "cffi"), out
+    return designs, out
 
 
 def repoimu_check(path: Path | None = None, write_csv: Path | None = None, base: dict | None = None) -> dict:

@@ -29,6 +29,20 @@ CORPUS = HERE / "corpus"
 
 # family -> (harness source, -max_len), for every harness the kernel registry lists.
 FAMILIES = {h.name: (h.source, h.max_len) for h in fuzz_harnesses()}
+VARIANT_OF = {h.name: h.variant for h in fuzz_harnesses()}
+
+
+def library_dir(family: str) -> Path:
+    """The library a harness is built against: the committed one, or its variant generated
+    into the cache (compassgen.pipeline.spec_library, rewritten only on change)."""
+    variant = VARIANT_OF[family]
+    if variant is None:
+        return LIBRARY
+    from compassgen.kernels import VARIANTS
+    from compassgen.paths import cache_dir
+    from compassgen.pipeline import spec_library
+
+    return spec_library(variant, VARIANTS[variant], cache_dir("fuzz-variants"))[1]
 SANITIZE = ["-fsanitize=fuzzer,address,undefined", "-fno-sanitize-recover=all"]
 
 
@@ -53,13 +67,16 @@ def build(family: str, clang: str | None = None, build_dir: Path = BUILD) -> Pat
     clang = clang or find_clang()
     if clang is None:
         raise RuntimeError("clang not found")
-    build_dir.mkdir(parents=True, exist_ok=True)
-    subprocess.run([sys.executable, str(HERE / "gen_bounds.py"), str(build_dir / "fuzz_bounds.h")], check=True)
+    library = library_dir(family)
+    bounds_dir = build_dir / family
+    bounds_dir.mkdir(parents=True, exist_ok=True)
+    subprocess.run([sys.executable, str(HERE / "gen_bounds.py"), str(bounds_dir / "fuzz_bounds.h"), str(library)],
+                   check=True)
     source, _ = FAMILIES[family]
     binary = build_dir / f"fuzz_{family}"
     cmd = [clang, "-g", "-O1", "-std=c99", "-D_DEFAULT_SOURCE", *SANITIZE,
-           "-I", str(LIBRARY / "include"), "-I", str(build_dir), "-I", str(HERE),
-           str(HERE / source), *sorted(str(p) for p in (LIBRARY / "src").glob("*.c")), "-lm", "-o", str(binary)]
+           "-I", str(library / "include"), "-I", str(bounds_dir), "-I", str(HERE),
+           str(HERE / source), *sorted(str(p) for p in (library / "src").glob("*.c")), "-lm", "-o", str(binary)]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise RuntimeError(f"building {family} failed:\n{' '.join(cmd)}\n{proc.stderr}")

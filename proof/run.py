@@ -49,6 +49,7 @@ class Kernel:
     driver: str
     cpp: tuple = ()
     precision: int = 3
+    variant: str | None = None    # compassgen.kernels.VARIANTS name: that library, not the committed one
 
 
 def _kernel(analysis, prefix: str) -> Kernel:
@@ -57,7 +58,20 @@ def _kernel(analysis, prefix: str) -> Kernel:
         return text.replace("{p}", prefix).replace("{P}", prefix.upper()).replace("{proof}", str(PROOF))
 
     return Kernel(tuple(f"{prefix}_{s}.c" for s in analysis.sources), analysis.driver,
-                  tuple(fill(a) for a in analysis.cpp), analysis.precision)
+                  tuple(fill(a) for a in analysis.cpp), analysis.precision, analysis.variant)
+
+
+def library_dirs(kernel: Kernel) -> tuple[Path, Path]:
+    """(include, src) of the library the analysis reads: the committed one, or its variant
+    generated into the cache (compassgen.pipeline.spec_library, rewritten only on change)."""
+    if kernel.variant is None:
+        return INCLUDE, SRC
+    from compassgen.kernels import VARIANTS
+    from compassgen.paths import cache_dir
+    from compassgen.pipeline import spec_library
+
+    _, out = spec_library(kernel.variant, VARIANTS[kernel.variant], cache_dir("proof-variants"))
+    return out / "include", out / "src"
 
 
 # The analyses every kernel family lists in the registry (compassgen/kernels.py), named
@@ -114,9 +128,10 @@ def frama_c() -> str | None:
 
 def argv_for(kernel: str, mode: str, exe: str = "frama-c") -> list[str]:
     k = KERNELS[kernel]
+    include, src = library_dirs(k)
     defines = ("-DLC_PROOF_UNBOUNDED",) if mode == "unbounded" else ()
-    cpp = " ".join([f"-I{INCLUDE}", *k.cpp, *defines])
-    srcs = [str(SRC / s) for s in k.sources]
+    cpp = " ".join([f"-I{include}", *k.cpp, *defines])
+    srcs = [str(src / s) for s in k.sources]
     return [exe, *EVA_OPTIONS, "-eva-precision", str(k.precision), f"-cpp-extra-args={cpp}", *srcs,
             str(PROOF / k.driver)]
 

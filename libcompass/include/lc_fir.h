@@ -12,16 +12,20 @@
  * Coefficients h are Q15 constants compiled into the code; the accumulator is int32_t
  * Q30.
  *
- * Scaling and overflow behaviour: |acc| <= sum|h| * 32768 + 2^14 = 1620918272 < 2^31
+ * Scaling and overflow behaviour: |acc| <= sum|h| * 32768 + 2^14 = 1620852736 < 2^31
  * for every input sequence (margin 0.406 bits), so the 32-bit accumulator never
  * overflows. The result is rounded to nearest (ties toward +inf) and saturated to
- * int16: sum|h| = 1.50958252 > 1, so a worst-case input can exceed full scale.
+ * int16: sum|h| = 1.50952148 > 1, so a worst-case input can exceed full scale.
  *
- * Error: |y - clip(y_float)| <= 4.53124146 LSB for every input, y_float being the
- * unquantised design in exact arithmetic (4.03124146 LSB from Q15 coefficients, 0.5 LSB
+ * Exact DC: the Q15 taps sum to exactly 32768, so a constant input x gives exactly x
+ * from sample 19 of the constant on (the delay line then holds only x), for every int16
+ * x and from any state; zero input gives exactly 0.
+ *
+ * Error: |y - clip(y_float)| <= 5.42334341 LSB for every input, y_float being the
+ * unquantised design in exact arithmetic (4.92334341 LSB from Q15 coefficients, 0.5 LSB
  * rounding).
  *
- * Response: passband ripple 0.999 dB over 0..50 Hz, stopband attenuation 62.37 dB from
+ * Response: passband ripple 0.998 dB over 0..50 Hz, stopband attenuation 62.59 dB from
  * 80 Hz (Q15 coefficients). Group delay 9.5 samples.
  *
  * State: 84 bytes (lc_fir_state_t), the same on every core. Call lc_fir_init() before

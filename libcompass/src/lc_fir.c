@@ -16,7 +16,7 @@
 /*
  * Q15 coefficients h[0..19] (symmetric):
  *
- *   -14 -22 183 -118 -571 989 628 -3449 2011 16748 16748 2011 -3449 628 989 -571 -118 183 -22 -14
+ *   -14 -22 183 -118 -571 989 628 -3449 2011 16747 16747 2011 -3449 628 989 -571 -118 183 -22 -14
  */
 
 /* A GCC/Clang function attribute (both define __GNUC__; a language extension, MISRA C:2012
@@ -51,7 +51,7 @@
  * congruent modulo 2^32 to T - 2^31, T = acc + 2^14 being the portable path's
  * accumulator plus its rounding constant. SMLAD and SMLAxy add modulo 2^32
  * (intermediate sums wrap, defined: the Q flag they set is never read), and the design
- * proves |T| <= 1620918272 < 2^31, so T + 2^31 lies in 1 .. 2^32 - 1 and is the final
+ * proves |T| <= 1620852736 < 2^31, so T + 2^31 lies in 1 .. 2^32 - 1 and is the final
  * register read as unsigned, exactly. The output is sat16(floor(T / 2^15)) =
  * lc_sat16(lc_round_shift(acc, 15u)) of the portable path: bit-exact outputs on every
  * input.
@@ -72,12 +72,12 @@
 #define LC_FIR_K1 (-7733065)  /* (183, -118): h[2..3], h[16..17] */
 #define LC_FIR_K2 64880069  /* (-571, 989): h[4..5], h[14..15] */
 #define LC_FIR_K3 (-226033036)  /* (628, -3449): h[6..7], h[12..13] */
-#define LC_FIR_K4 1097598939  /* (2011, 16748): h[8..9], h[10..11] */
+#define LC_FIR_K4 1097533403  /* (2011, 16747): h[8..9], h[10..11] */
 #define LC_FIR_K5 12058602  /* (-22, 183): h[1..2], h[17..18] */
 #define LC_FIR_K6 (-37355638)  /* (-118, -571): h[3..4], h[15..16] */
 #define LC_FIR_K7 41157597  /* (989, 628): h[5..6], h[13..14] */
 #define LC_FIR_K8 131854983  /* (-3449, 2011): h[7..8], h[11..12] */
-#define LC_FIR_K9 1097613676  /* (16748, 16748): h[9..10] */
+#define LC_FIR_K9 1097548139  /* (16747, 16747): h[9..10] */
 
 /* GCC/Clang (MISRA C:2012 Rule 1.2 advisory, as LC_FIR_NOINLINE): always inline the word and
    accumulation helpers. Their source is larger than what they compile to (a word is one
@@ -330,7 +330,7 @@ static inline int16_t fir_sample(lc_fir_state_t *state, int16_t x)
     acc += (628 * ((int32_t)w[6] + (int32_t)w[13]));
     acc += ((-3449) * ((int32_t)w[7] + (int32_t)w[12]));
     acc += (2011 * ((int32_t)w[8] + (int32_t)w[11]));
-    acc += (16748 * ((int32_t)w[9] + (int32_t)w[10]));
+    acc += (16747 * ((int32_t)w[9] + (int32_t)w[10]));
     return lc_sat16(lc_round_shift(acc, 15u));
 }
 
