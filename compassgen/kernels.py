@@ -94,7 +94,7 @@ def _thesis_filters(**iir) -> dict:
 # Libraries that the proof and the fuzzers analyse besides the committed one, generated
 # into the cache (compassgen.pipeline.spec_library): the thesis filters with the IIR in the
 # structure the thesis design does not choose, so that both IIR structures are proven and
-# fuzzed (tests/test_iir_structures.py checks the thesis takes the other one).
+# fuzzed (tests/design/test_iir_structures.py checks the thesis takes the other one).
 VARIANTS: Mapping[str, dict] = {
     "filters_iir_q15": _thesis_filters(structure="q15", max_error_lsb=100.0),
 }
@@ -203,10 +203,10 @@ REGISTRY: tuple[KernelFamily, ...] = (
         float_reference=iir_float_reference, worst_cases=iir_worst_cases, binding=Filter,
         summary=filter_summary, report=iir_section,
         # 32 steps: several times the history of either structure (the macros differ).
-        # The committed IIR is fuzzed by FILTERS_FUZZ (the other filters list it); this
-        # record adds the other structure's proof and fuzzing, on a variant library.
+        # The committed IIR is fuzzed by FILTERS_FUZZ with the other filters; the other
+        # structure is proven here and fuzzed by VARIANT_FUZZ, on a variant library.
         proof=(filter_proof("iir", "32u"), filter_proof("iir", "32u", "iir_q15", variant="filters_iir_q15")),
-        fuzz=FuzzHarness("filters_iir_q15", "fuzz_filters.c", FILTERS_FUZZ.max_len, variant="filters_iir_q15")),
+        fuzz=FILTERS_FUZZ),
     _smoothing_family("limit", "20u"),
     _smoothing_family("median", "4u*{P}_MEDIAN_N"),
     _smoothing_family("mean", "4u*{P}_MEAN_N"),
@@ -241,9 +241,16 @@ REGISTRY: tuple[KernelFamily, ...] = (
 FAMILIES: Mapping[str, KernelFamily] = {f.name: f for f in REGISTRY}
 
 
+# Harnesses run on a variant library (VARIANTS) besides the registry's: the same harness
+# source, so fuzz_filters.c's kernel table stays the families that list FILTERS_FUZZ.
+VARIANT_FUZZ: tuple[FuzzHarness, ...] = (
+    FuzzHarness("filters_iir_q15", "fuzz_filters.c", FILTERS_FUZZ.max_len, variant="filters_iir_q15"),
+)
+
+
 def fuzz_harnesses() -> tuple[FuzzHarness, ...]:
-    """Every harness once, in registry order."""
-    return tuple(dict.fromkeys(f.fuzz for f in REGISTRY if f.fuzz is not None))
+    """Every harness once, in registry order, then the variant libraries' ones."""
+    return tuple(dict.fromkeys(f.fuzz for f in REGISTRY if f.fuzz is not None)) + VARIANT_FUZZ
 
 
 def proof_analyses() -> tuple[ProofAnalysis, ...]:

@@ -28,6 +28,7 @@ from scipy import signal
 
 from ..progress import Progress
 from . import fixedpoint as fx
+from .fir_bound import coefficient_term
 from .response import ResponseFigures, figures, frequency_grid, magnitude_fir
 from .spec import FIR_TAPS_MAX, FIR_TAPS_MIN, FirSpec, SpecError
 
@@ -60,6 +61,7 @@ class FirDesign:
     dc_settling_samples: int         # y == x exactly from this sample of a constant on
     error_bound_lsb: float           # sup |C - clip(float design)| over all int16 inputs
     coefficient_error_lsb: float     # part of the bound due to Q15 coefficients
+    worst_window: tuple[int, ...]    # x[n-k] reaching the coefficient term (within max|h_q - h|)
     rounding_error_lsb: float        # part due to the output rounding
     float_figures: ResponseFigures
     quantised_figures: ResponseFigures
@@ -119,10 +121,9 @@ def _design(spec: FirSpec, sample_rate_hz: float, taps: int, taps_choice: str) -
                                     f"{hint} (no 64-bit FIR accumulator is generated)")
 
     # Error against the float design with unquantised taps, for any int16 input:
-    # |round(A) - y_float| <= 0.5 + sup |sum (h_int/2^15 - h) x|, and saturation (clip)
-    # is 1-Lipschitz, so the bound also holds against clip(y_float).
-    deltas = quantised - taps_float
-    coefficient_error = fx.sup_abs_linear_int16(deltas)
+    # |sat(round(A)) - clip(y_float)| <= 0.5 + the coefficient term, which counts the
+    # output's saturation (design/fir_bound.py; the plain sup |sum (h_q - h) x| is larger).
+    coefficient_error, worst_window = coefficient_term(taps_float, quantised)
     rounding_error = 0.5
     return FirDesign(
         sample_rate_hz=sample_rate_hz,
@@ -142,6 +143,7 @@ def _design(spec: FirSpec, sample_rate_hz: float, taps: int, taps_choice: str) -
         dc_settling_samples=taps - 1,
         error_bound_lsb=coefficient_error + rounding_error,
         coefficient_error_lsb=coefficient_error,
+        worst_window=worst_window,
         rounding_error_lsb=rounding_error,
         float_figures=figures(magnitude_fir(taps_float, sample_rate_hz), sample_rate_hz, *edges),
         quantised_figures=quantised_figures,

@@ -3,7 +3,7 @@ compiled and measured from the C.
 
     python -m compassgen.verify.filter_grid                 the whole grid (CI subset + the rest),
                                                             every int16 constant for the DC check
-    python -m compassgen.verify.filter_grid --ci            the CI subset only (tests/test_design_space.py)
+    python -m compassgen.verify.filter_grid --ci            the CI subset only (tests/verify/test_design_space.py)
     python -m compassgen.verify.filter_grid --write FILE    also write the Markdown table (docs/design-space.md)
 
 Per spec, measured (libraries generated into the cache, compiled through bindings/):
@@ -27,6 +27,7 @@ import argparse
 import sys
 import time
 from dataclasses import dataclass
+from typing import Callable
 from pathlib import Path
 
 import numpy as np
@@ -34,7 +35,7 @@ import numpy as np
 from ..kernels import FAMILIES, REGISTRY
 from ..paths import cache_dir
 from ..pipeline import load_library, spec_library
-from ..design.response import frequency_grid
+from ..design.response import frequency_grid, magnitude_fir
 from .measure import measure_errors
 
 BURST = 64
@@ -66,8 +67,36 @@ class GridSpec:
     def spec_dict(self) -> dict:
         table = {"passband_edge_hz": self.passband, "stopband_edge_hz": self.stopband,
                  "max_passband_ripple_db": self.ripple, "min_stopband_attenuation_db": self.attenuation}
-        table["order" if self.kind == "iir" else "taps"] = self.size
+        table[KINDS[self.kind].size_key] = self.size
         return {"library": {"prefix": "lc"}, "sampling": {"rate_hz": self.fs}, self.kind: table}
+
+
+@dataclass(frozen=True)
+class GridKind:
+    """How the grid reads one filter family's design (the two designs name their size,
+    settling time and structure differently)."""
+
+    size_key: str                  # the spec key the grid's size sets
+    settle: Callable               # design -> samples until a constant comes out exactly
+    structure: Callable            # design -> the table's "chosen" column
+    size: Callable                 # design -> order or taps
+    cycles_m3: Callable            # design -> estimated Cortex-M3 cycles, or None
+    states_reach_zero: Callable    # design -> the zero-input proof's verdict
+    magnitude: Callable            # design -> |H| of the quantised filter on frequency_grid
+
+
+def _fir_magnitude(d) -> np.ndarray:
+    return magnitude_fir(np.asarray(d.taps_int, float) / (1 << d.coef_frac_bits), d.sample_rate_hz)
+
+
+KINDS = {
+    "iir": GridKind("order", lambda d: d.dc.settling_samples, lambda d: d.structure, lambda d: d.order,
+                    lambda d: d.estimated_cycles["M3"], lambda d: d.states_reach_zero,
+                    lambda d: np.abs(d.quantised_response(frequency_grid(d.sample_rate_hz)))),
+    # FIR: no recursion, so zero input gives zero once the delay line is clear (no proof needed)
+    "fir": GridKind("taps", lambda d: d.dc_settling_samples, lambda d: f"{d.taps} taps", lambda d: d.taps,
+                    lambda d: None, lambda d: True, _fir_magnitude),
+}
 
 
 def _g(kind, fs, pass_fraction, ratio, size, attenuation, ci=True, ripple=1.0) -> GridSpec:
@@ -156,6 +185,8 @@ def zero_tail(kernel, settle: int, bursts: int = 32, seed: int = 13) -> int:
 def _fit(y: np.ndarray, f: float, fs: float, start: int) -> float:
     """Amplitude of the tone at f in y[start:] (least squares: cos, sin and a constant)."""
     t = np.arange(start, len(y))
+    if f == 0.0:                 # the DC tone: cos is the constant (a second column would split it)
+        return float(np.mean(y[start:]))
     basis = np.stack([np.cos(2.0 * np.pi * f / fs * t), np.sin(2.0 * np.pi * f / fs * t), np.ones(len(t))], 1)
     coef, *_ = np.linalg.lstsq(basis, y[start:], rcond=None)
     return float(np.hypot(coef[0], coef[1]))
@@ -171,14 +202,13 @@ def tone(kernel, design, reference, f: float, amplitude: float, transient: int) 
     return _fit(y, f, fs, transient), _fit(reference(design, x), f, fs, transient)
 
 
-def response_check(kernel, design, reference, settle: int) -> dict:
+def response_check(kernel, design, reference, settle: int, response: np.ndarray) -> dict:
     """Ripple and attenuation measured from the C at tones (the passband's and the
     stopband's highest lobes of the quantised design); every tone's C amplitude within
     2 sqrt(2) bound of the float design's on the same input (|y_C - y_float| <= bound at
     every sample moves each fitted coefficient by at most 2 bound)."""
     fs = design.sample_rate_hz
     fp, fst = design.spec.passband_edge_hz, design.spec.stopband_edge_hz
-    response = _quantised_magnitude(design)
     f = frequency_grid(fs)
     stop = np.flatnonzero(f >= fst)
     rising = np.r_[True, response[stop][1:] > response[stop][:-1]]
@@ -201,15 +231,6 @@ def response_check(kernel, design, reference, settle: int) -> dict:
             "worst_tone_gap": float(worst_gap), "tones": sum(len(v) for v in amplitudes.values())}
 
 
-def _quantised_magnitude(design) -> np.ndarray:
-    f = frequency_grid(design.sample_rate_hz)
-    if hasattr(design, "quantised_response"):
-        return np.abs(design.quantised_response(f))
-    from ..design.response import magnitude_fir
-
-    return magnitude_fir(np.asarray(design.taps_int, float) / (1 << design.coef_frac_bits), design.sample_rate_hz)
-
-
 def run_spec(grid_spec: GridSpec, all_constants: bool = False, build_root: Path | None = None) -> dict:
     """Design, generate, compile and measure one grid spec."""
     root = build_root or cache_dir("filter-grid")
@@ -220,19 +241,20 @@ def run_spec(grid_spec: GridSpec, all_constants: bool = False, build_root: Path 
     kind = grid_spec.kind
     design = designs[kind]
     kernel = library[kind]
-    settle = design.dc.settling_samples if kind == "iir" else design.dc_settling_samples
+    reads = KINDS[kind]
+    settle = reads.settle(design)
     errors = measure_errors(designs, library, REGISTRY)[kind]
     result = {
         "name": grid_spec.name, "spec": grid_spec, "design_wall_s": design_wall, "design_cpu_s": design_cpu,
-        "structure": design.structure if kind == "iir" else f"{design.taps} taps",
-        "order": design.order if kind == "iir" else design.taps,
+        "structure": reads.structure(design),
+        "order": reads.size(design),
         "bound_lsb": float(design.error_bound_lsb), "observed_lsb": float(errors["max_abs_error_lsb"]),
         "settle": settle, "dc": dc_check(kernel, settle, constants(all_constants)),
         "zero_tail_lsb": zero_tail(kernel, settle),
         "design_figures": design.quantised_figures,
-        "measured": response_check(kernel, design, FAMILIES[kind].float_reference, settle),
-        "estimated_cycles_m3": design.estimated_cycles["M3"] if kind == "iir" else None,
-        "states_reach_zero": design.states_reach_zero if kind == "iir" else True,
+        "measured": response_check(kernel, design, FAMILIES[kind].float_reference, settle, reads.magnitude(design)),
+        "estimated_cycles_m3": reads.cycles_m3(design),
+        "states_reach_zero": reads.states_reach_zero(design),
     }
     return result
 

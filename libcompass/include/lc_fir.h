@@ -21,8 +21,8 @@
  * from sample 19 of the constant on (the delay line then holds only x), for every int16
  * x and from any state; zero input gives exactly 0.
  *
- * Error: |y - clip(y_float)| <= 5.42334341 LSB for every input, y_float being the
- * unquantised design in exact arithmetic (4.92334341 LSB from Q15 coefficients, 0.5 LSB
+ * Error: |y - clip(y_float)| <= 5.183615 LSB for every input, y_float being the
+ * unquantised design in exact arithmetic (4.683615 LSB from Q15 coefficients, 0.5 LSB
  * rounding).
  *
  * Response: passband ripple 0.998 dB over 0..50 Hz, stopband attenuation 62.59 dB from
