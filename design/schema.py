@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from .target import CORES, DEFAULT_CORE
+
 
 class _Required:
     def __repr__(self) -> str:
@@ -25,9 +27,9 @@ AUTO = "auto"
 
 @dataclass(frozen=True)
 class Key:
-    """One key of a table. kind: integer, number, string, choice, axes (three signed axes),
-    pairs (an array of [x, y] number pairs), names (an array of filter names), date,
-    table (an inline table of `keys`)."""
+    """One key of a table. kind: integer, number, string, boolean, choice, axes (three
+    signed axes), pairs (an array of [x, y] number pairs), names (an array of filter
+    names), date, table (an inline table of `keys`)."""
 
     name: str
     kind: str
@@ -108,6 +110,12 @@ DECLINATION_MODELS = ("auto", "WMM2010", "WMM2015", "WMM2015v2", "WMM2020", "WMM
 DEFAULT_AXES = ("+x", "+y", "+z")
 DEFAULT_HEADING_TARGETS = ((60.0, 0.05), (85.0, 0.2))
 COMPASS_CHAIN_MAX = 4
+INT_BITS = (16, 32)
+BUDGET_BYTES_MAX = 1 << 32
+SETRESET_SHIFT_MAX = 10          # design/setreset.py: the running estimate's Q14 state keeps 2^(k-1) LSB error
+SETRESET_INTERVAL_MAX = 65535
+ACCEL_CORRECTED_MAX = 16384      # corrected |a| at 1 g: room for 2 g of motion in int16
+ALIGNMENT_DEG_MAX = 45.0         # beyond: a different axis map ([heading] mag_axes / accel_axes)
 
 
 def _edge(table: str, which: str) -> Key:
@@ -136,6 +144,32 @@ SCHEMA: tuple[Table, ...] = (
             "`lc_fir.c`, `LC_FIR_TAPS`).",
             rule=f"a lower-case letter, then a-z, 0-9 or '_', at most {PREFIX_MAX_LEN} characters, not a C keyword"),
     ), required=True),
+    Table("target", "The microcontroller the library is for. The C is the same portable C99 for every target "
+          "(bit-exact on every core of docs/portability.md's matrix); the target picks the cheaper of "
+          "equivalent implementations, the build files' C dialect, and the budgets `compassgen build` checks. "
+          "Absent: a generic 32-bit core with a hardware divide, no budget.", (
+        Key("core", "choice", "Core family: " + "; ".join(f"{c.name}: {c.title}" for c in CORES.values()) + ".",
+            default=DEFAULT_CORE, choices=tuple(CORES)),
+        Key("int_bits", "integer", "Width of `int`; \"auto\" takes the core's (16 on AVR and MSP430, 32 elsewhere). "
+            "Recorded and checked; the C never relies on it.", default=AUTO, auto=True, minimum=min(INT_BITS),
+            maximum=max(INT_BITS), rule="only 16 or 32, and a known core's own"),
+        Key("hardware_divide", "boolean", "Whether a 32-bit division is fast: a divide instruction, or a hardware "
+            "divider behind the compiler's division helper (RP2040's SIO with the Pico SDK). With one the square "
+            "root is Newton's (three divisions), without one a bit-by-bit loop (no division); both give the same "
+            "results. \"auto\" takes the core's.", default=AUTO, auto=True),
+        Key("long_multiply", "boolean", "Whether the core multiplies 32 x 32 -> 64 bits in one instruction; \"auto\" "
+            "takes the core's. Recorded and reported; no implementation depends on it yet.", default=AUTO,
+            auto=True),
+        Key("flash_bytes", "integer", "Flash the whole library may take (text, rodata and initialised data of "
+            "every function): `compassgen build` compiles it for the core, when its compiler is installed, and "
+            "fails when it is over.", default=None, minimum=1, maximum=BUDGET_BYTES_MAX, unit="bytes"),
+        Key("ram_bytes", "integer", "RAM the library may take (static data, the deepest call's stack and one "
+            "state of every stateful kernel), checked like flash_bytes.", default=None, minimum=1,
+            maximum=BUDGET_BYTES_MAX, unit="bytes"),
+        Key("on_device_fit", "boolean", "Generate the on-device calibration fits (<prefix>_cal_fit.c: min/max "
+            "and ellipse); false leaves them out, for parts that calibrate offline with `compassgen calibrate` "
+            "and keep only the correction.", default=True),
+    )),
     Table("sampling", "The sensor samples every kernel processes.", (
         Key("rate_hz", "number", "Sample rate of the filters.", minimum=0, exclusive_minimum=True, unit="Hz"),
         Key("data_format", "choice", "Samples and coefficients: Q15 (int16).", default="q15", choices=("q15",)),
@@ -188,6 +222,9 @@ SCHEMA: tuple[Table, ...] = (
         _window("median_average", 3, "Median-average (anti-pulse) filter, the thesis's final choice: of the "
                 "last N samples drop the largest and the smallest, average the rest."),
         _window("moving_average", 1, "Recursive (moving) average over the last N samples."),
+        _window("median_average_block", 3, "The thesis's block form of the median-average: one output per "
+                "block of N samples (drop the block's largest and smallest, average the rest), held until the "
+                "next block completes."),
     )),
     Table("atan2", "Four-quadrant arctangent as a binary angle (65536 = 360 deg); implied with its "
           "defaults by [heading].", (
@@ -224,8 +261,38 @@ SCHEMA: tuple[Table, ...] = (
         Key("model", "choice", "WMM release; \"auto\" takes the one whose 5-year span holds the date.",
             default=AUTO, choices=DECLINATION_MODELS),
     )),
+    Table("setreset", "Set/reset of AMR bridges (HMC1021/1022 and the like): the field and the offset from "
+          "a reading after a set pulse and one after a reset pulse, a running offset estimate, and the correction "
+          "of the samples read between pulses (`<prefix>_setreset.h`).", (
+        Key("pulse_interval", "integer", "Samples read between two set/reset pulse pairs (1: every sample is a "
+            "pair). The firmware times the pulses; the design states the offset error that follows.", default=20,
+            minimum=1, maximum=SETRESET_INTERVAL_MAX, unit="samples"),
+        Key("estimate_shift", "integer", "k: each new pair moves the running offset estimate by 2^-k of its "
+            "difference (0 = the last pair alone). Larger k averages the pair noise (variance / (2^(k+1) - 1)) "
+            "and lags a drifting offset by up to (2^k - 1) pulse intervals of drift.", default=2, minimum=0,
+            maximum=SETRESET_SHIFT_MAX),
+        Key("max_drift_counts_per_s", "number", "The fastest offset drift (bridge offset against temperature) the "
+            "stated tracking bound is for.", default=0.0, minimum=0, unit="counts/s"),
+    )),
+    Table("accelerometer", "The accelerometer's scale, and the limits its calibration and the mounting alignment "
+          "are checked against (`<prefix>_frame_check`, `compassgen calibrate --sensor accel`); implied with its "
+          "defaults by [compass].", (
+        Key("counts_per_g", "number", "The sensor's nominal sensitivity (raw counts at 1 g).", default=8192.0,
+            minimum=0, maximum=32767, exclusive_minimum=True, unit="counts/g"),
+        Key("corrected_counts_per_g", "integer", "|corrected acceleration| at 1 g that the calibration maps to "
+            "(keep it large: the correction rounds to whole counts).", default=8192, minimum=1,
+            maximum=ACCEL_CORRECTED_MAX, unit="counts/g"),
+        Key("max_gain_error", "number", "Largest relative difference of a calibrated gain from the nominal "
+            "corrected_counts_per_g / counts_per_g.", default=0.2, minimum=0, maximum=1,
+            exclusive_minimum=True, exclusive_maximum=True),
+        Key("max_cross_axis", "number", "Largest cross-axis term of the calibration, relative to its row's gain.",
+            default=0.05, minimum=0, maximum=0.5),
+        Key("max_alignment_deg", "number", "Largest mounting rotation (angle of the alignment) accepted.",
+            default=10.0, minimum=0, maximum=ALIGNMENT_DEG_MAX, exclusive_minimum=True, unit="deg"),
+    )),
     Table("compass", "The per-sample firmware loop (thesis \"Firmware flow\"): each sensor axis through its "
-          "filter chain, then calibration, tilt compensation, heading and declination (needs [heading]).", (
+          "filter chain, then each sensor's calibration, the mounting alignment, tilt compensation, heading and "
+          "declination (needs [heading]).", (
         Key("mag_filters", "names", "Filters applied in order to each magnetometer axis.", default=[],
             rule=f"names of filters this spec defines ([fir], [iir], [smoothing]), each once, at most "
                  f"{COMPASS_CHAIN_MAX}"),
@@ -263,6 +330,8 @@ def allowed_text(key: Key) -> str:
         parts.append(", ".join(f'"{c}"' for c in key.choices))
     elif key.kind == "axes":
         parts.append("three of +x, -x, +y, -y, +z, -z, each axis once")
+    elif key.kind == "boolean":
+        parts.append("true or false")
     elif key.kind == "table":
         parts.append("an inline table { " + ", ".join(
             f"{k.name} ({'required' if k.required else 'default ' + toml_value(k.default)}; {allowed_text(k)})"

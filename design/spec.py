@@ -10,6 +10,9 @@ error names the dotted field it is about, says what is wrong and what is allowed
 Schema (defaults in brackets; "req" = required):
 
     [library]   prefix (req)
+    [target]    optional: core ["generic"], int_bits ["auto"], hardware_divide ["auto"],
+                long_multiply ["auto"], flash_bytes, ram_bytes (budgets, absent = not
+                checked), on_device_fit [true]
     [sampling]  rate_hz (req), data_format ["q15"]
     [fir]       taps (req, or "auto" with a target), passband_edge_hz (req),
                 stopband_edge_hz (req), max_passband_ripple_db [1.0], window ["kaiser"],
@@ -21,7 +24,8 @@ Schema (defaults in brackets; "req" = required):
 
     [smoothing] optional; one sub-table per thesis filter, each optional:
                 limit = {threshold (req, LSB 0..65535), max_rejects [0]},
-                median / mean / median_average / moving_average = {window (req)}
+                median / mean / median_average / moving_average /
+                median_average_block = {window (req)}
 
     [atan2]     max_error_deg [0.006], method ["auto"|"table"|"polynomial"],
                 max_table_bytes [512]  (implied with defaults by [heading])
@@ -30,6 +34,11 @@ Schema (defaults in brackets; "req" = required):
     [declination] (needs [heading]; absent = 0 deg) either degrees (east positive),
                 or latitude_deg (req), longitude_deg (req), date (req, TOML date or
                 "YYYY-MM-DD"), altitude_km [0.0], model ["auto"] for the WMM
+    [setreset]  pulse_interval [20], estimate_shift [2], max_drift_counts_per_s [0.0]
+    [accelerometer] counts_per_g [8192.0], corrected_counts_per_g [8192],
+                max_gain_error [0.2], max_cross_axis [0.05], max_alignment_deg [10.0]
+                (implied with defaults by [compass])
+    [compass]   mag_filters [[]], accel_filters [[]] (needs [heading])
 
 At least one of [fir] / [iir] / [smoothing] / [atan2] / [heading] must be present.
 """
@@ -47,6 +56,7 @@ from typing import Any
 
 from . import schema, spec_templates
 from .names import is_name
+from .target import CORES, DEFAULT_CORE
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -57,12 +67,15 @@ __all__ = [
     "FirSpec",
     "IirSpec",
     "LibrarySpec",
+    "TargetSpec",
     "Spec",
     "SmoothingSpec",
     "CompassSpec",
     "Atan2Spec",
     "HeadingSpec",
     "DeclinationSpec",
+    "SetResetSpec",
+    "AccelerometerSpec",
     "SpecError",
     "load_spec",
     "parse_spec",
@@ -132,6 +145,17 @@ class LibrarySpec:
 
 
 @dataclass(frozen=True)
+class TargetSpec:
+    core: str                       # a key of design.target.CORES
+    int_bits: int | None            # None = "auto": the core's
+    hardware_divide: bool | None    # None = "auto"
+    long_multiply: bool | None      # None = "auto"
+    flash_bytes: int | None         # budget; None = not checked
+    ram_bytes: int | None
+    on_device_fit: bool
+
+
+@dataclass(frozen=True)
 class FirSpec:
     taps: int | None  # None = "auto": the fewest meeting min_stopband_attenuation_db
     passband_edge_hz: float
@@ -157,7 +181,7 @@ class IirSpec:
 
 @dataclass(frozen=True)
 class SmoothingSpec:
-    kind: str          # limit, median, mean, median_average, moving_average
+    kind: str          # limit, median, mean, median_average, moving_average, median_average_block
     window: int        # N samples (1 for limit)
     threshold: int     # limit only: largest accepted jump, LSB
     max_rejects: int   # limit only: accept a new level after this many rejections (0 = never)
@@ -190,6 +214,22 @@ class DeclinationSpec:
 
 
 @dataclass(frozen=True)
+class SetResetSpec:
+    pulse_interval: int            # samples between two set/reset pulse pairs
+    estimate_shift: int            # k: the running offset estimate moves 2^-k of each difference
+    max_drift_counts_per_s: float  # the drift the tracking bound is stated for
+
+
+@dataclass(frozen=True)
+class AccelerometerSpec:
+    counts_per_g: float            # nominal raw sensitivity
+    corrected_counts_per_g: int    # |corrected| at 1 g
+    max_gain_error: float          # relative, of each calibrated gain from the nominal one
+    max_cross_axis: float          # |off-diagonal| / diagonal of the calibration matrix
+    max_alignment_deg: float       # largest mounting rotation accepted
+
+
+@dataclass(frozen=True)
 class CompassSpec:
     mag_filters: tuple[str, ...]    # filter names, applied in order to each axis
     accel_filters: tuple[str, ...]
@@ -207,6 +247,9 @@ class Spec:
     heading: HeadingSpec | None = None
     declination: DeclinationSpec | None = None
     compass: CompassSpec | None = None
+    target: TargetSpec | None = None   # None: no [target] table (design.target's generic core)
+    setreset: SetResetSpec | None = None
+    accelerometer: AccelerometerSpec | None = None
 
 
 # ---------------------------------------------------------------------------
@@ -266,6 +309,7 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
                 )
 
     library = _parse_library(v, data["library"])
+    target = _parse_target(v, data["target"]) if "target" in data else None
     rate_hz, data_format = _parse_sampling(v, data["sampling"])
     fir = _parse_fir(v, data["fir"], rate_hz) if "fir" in data else None
     iir = _parse_iir(v, data["iir"], rate_hz) if "iir" in data else None
@@ -276,9 +320,14 @@ def parse_spec(data: dict, source: str | None = None) -> Spec:
     heading = _parse_heading(v, data["heading"]) if has_heading else None
     declination = _parse_declination(v, data.get("declination", {"degrees": 0.0})) if has_heading else None
     compass = _parse_compass(v, data["compass"], data) if "compass" in data else None
+    setreset = _parse_table(v, data["setreset"], "setreset", SetResetSpec) if "setreset" in data else None
+    # [compass] checks the accelerometer calibration and the alignment: an absent table gets its defaults.
+    has_accel = "accelerometer" in data or compass is not None
+    accelerometer = _parse_table(v, data.get("accelerometer", {}), "accelerometer", AccelerometerSpec) \
+        if has_accel else None
     return Spec(library=library, sample_rate_hz=rate_hz, data_format=data_format, fir=fir, iir=iir,
                 smoothing=smoothing, atan2=atan2, heading=heading, declination=declination,
-                compass=compass)
+                compass=compass, target=target, setreset=setreset, accelerometer=accelerometer)
 
 
 def spec_to_dict(spec: Spec) -> dict:
@@ -290,6 +339,8 @@ def spec_to_dict(spec: Spec) -> dict:
         "library": {"prefix": spec.library.prefix},
         "sampling": {"rate_hz": spec.sample_rate_hz, "data_format": spec.data_format},
     }
+    if spec.target is not None:
+        out["target"] = _target_dict(spec.target)
     if spec.fir is not None:
         f = spec.fir
         out["fir"] = {
@@ -347,6 +398,22 @@ def spec_to_dict(spec: Spec) -> dict:
     if spec.compass is not None:
         out["compass"] = {"mag_filters": list(spec.compass.mag_filters),
                           "accel_filters": list(spec.compass.accel_filters)}
+    for name in ("setreset", "accelerometer"):
+        table = getattr(spec, name)
+        if table is not None:
+            out[name] = {key: getattr(table, key) for key in _TABLE_KEYS[name]}
+    return out
+
+
+def _target_dict(t: TargetSpec) -> dict:
+    out = {"core": t.core}
+    for key in ("int_bits", "hardware_divide", "long_multiply"):
+        value = getattr(t, key)
+        out[key] = AUTO if value is None else value
+    for key in ("flash_bytes", "ram_bytes"):   # absent budgets stay absent (TOML has no null)
+        if getattr(t, key) is not None:
+            out[key] = getattr(t, key)
+    out["on_device_fit"] = t.on_device_fit
     return out
 
 
@@ -366,6 +433,22 @@ def _parse_library(v: _Validator, t: dict) -> LibrarySpec:
     if prefix in _C_KEYWORDS:
         raise v.error("library.prefix", f"{prefix!r} is a C keyword; choose another prefix")
     return LibrarySpec(prefix=prefix)
+
+
+def _parse_target(v: _Validator, t: dict) -> TargetSpec:
+    core = v.read(t, "target", "core")
+    int_bits = v.read(t, "target", "int_bits")
+    if int_bits is not None:
+        if int_bits not in schema.INT_BITS:
+            raise v.error("target.int_bits", f"{int_bits} is not supported: int has 16 or 32 bits (or \"auto\")")
+        own = CORES[core].int_bits
+        if core != DEFAULT_CORE and int_bits != own:
+            raise v.error("target.int_bits", f"{int_bits} does not match target.core = {core!r}, whose int has "
+                                             f"{own} bits (\"auto\" takes it)")
+    return TargetSpec(core=core, int_bits=int_bits, hardware_divide=v.read(t, "target", "hardware_divide"),
+                      long_multiply=v.read(t, "target", "long_multiply"),
+                      flash_bytes=v.read(t, "target", "flash_bytes"), ram_bytes=v.read(t, "target", "ram_bytes"),
+                      on_device_fit=v.read(t, "target", "on_device_fit"))
 
 
 def _parse_sampling(v: _Validator, t: dict) -> tuple[float, str]:
@@ -452,6 +535,11 @@ def _parse_compass(v: _Validator, t: dict, data: dict) -> CompassSpec:
             raise v.error(field, f"a filter appears twice in {chain}: each has one state per axis")
         chains.append(tuple(chain))
     return CompassSpec(*chains)
+
+
+def _parse_table(v: _Validator, t: dict, table: str, spec_type):
+    """A table of plain keys (schema types, ranges and defaults) as its spec dataclass."""
+    return spec_type(**{key: v.read(t, table, key) for key in _TABLE_KEYS[table]})
 
 
 def _parse_smoothing(v: _Validator, t: dict) -> tuple[SmoothingSpec, ...]:
@@ -612,6 +700,10 @@ class _Validator:
                 unit = f" {key.unit}" if key.unit else ""
                 raise self.error(field, f"{number}{unit} is {what}: must be {auto}{key.range_text()}")
             return number
+        if key.kind == "boolean":
+            if not isinstance(value, bool):
+                raise self.error(field, f"must be {auto}true or false, got {_describe(value)}")
+            return value
         if not isinstance(value, str):
             raise self.error(field, f"must be a string, got {_describe(value)}")
         if key.kind == "choice" and value not in key.choices:

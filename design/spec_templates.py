@@ -24,6 +24,8 @@ THESIS = SpecTemplate(
            "Every key is explained in docs/spec.md; `compassgen design` prints what it gives."),
     values={
         "library": {"prefix": "lc"},
+        "target": {"core": "cortex-m3", "int_bits": "auto", "hardware_divide": "auto", "long_multiply": "auto",
+                   "flash_bytes": 262144, "ram_bytes": 49152, "on_device_fit": True},
         "sampling": {"rate_hz": 200.0, "data_format": "q15"},
         "fir": {"taps": 20, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0, "max_passband_ripple_db": 1.0,
                 "window": "kaiser", "beta": "auto", "cutoff_hz": "auto"},
@@ -31,14 +33,20 @@ THESIS = SpecTemplate(
                 "max_passband_ripple_db": 1.0, "min_stopband_attenuation_db": 40.0, "max_error_lsb": 8.0,
                 "structure": "auto"},
         "smoothing": {"limit": {"threshold": 2000, "max_rejects": 5}, "median": {"window": 5},
-                      "mean": {"window": 8}, "median_average": {"window": 10}, "moving_average": {"window": 8}},
+                      "mean": {"window": 8}, "median_average": {"window": 10}, "moving_average": {"window": 8},
+                      "median_average_block": {"window": 10}},
         "atan2": {"max_error_deg": 0.006, "method": "auto", "max_table_bytes": 512},
         "heading": {"mag_axes": ["+x", "+y", "+z"], "accel_axes": ["+x", "+y", "+z"],
                     "max_error_deg_by_tilt": [[60.0, 0.05], [85.0, 0.2]]},
         "declination": {"degrees": -1.0},
+        "setreset": {"pulse_interval": 5, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
+        "accelerometer": {"counts_per_g": 256.0, "corrected_counts_per_g": 8192, "max_gain_error": 0.15,
+                          "max_cross_axis": 0.05, "max_alignment_deg": 10.0},
         "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"]},
     },
     notes={
+        "target.core": "The thesis's STM32F103 is a Cortex-M3: 32-bit int, UDIV, UMULL/SMULL.",
+        "target.flash_bytes": "The STM32F103RC: 256 KB flash, 48 KB RAM.",
         "sampling.rate_hz": "The thesis designs its filters for fs = 200 Hz.",
         "sampling.data_format": "The Cortex-M3 target has no FPU.",
         "fir.taps": "Thesis: \"FIR by the Kaiser window, order 20\"; the project card says a 20-tap FIR. "
@@ -56,12 +64,28 @@ THESIS = SpecTemplate(
                            "200 Hz) accept the new level, so a genuine step is not held forever.",
         "smoothing.median_average": "The thesis's final choice: drop max and min of the last 10, average "
                                     "the other 8.",
+        "smoothing.median_average_block": "What the thesis describes: sort each block of 10, drop max and "
+                                          "min, average the other 8 (one output per block).",
         "atan2.max_error_deg": "About one output LSB (360/65536 deg) over all 2^32 int16 pairs.",
         "heading.mag_axes": "The thesis mounts the HMC1022/HMC1021 bridges and the ADXL345 with their axes "
                             "along the body axes: both maps are the identity.",
         "declination.degrees": "Thesis Table 5-4: Chengdu, \"1 deg W\", i.e. -1 deg. (The WMM gives about "
                                "-2.1 deg for Chengdu in mid-2017: latitude_deg = 30.67, longitude_deg = "
                                "104.06, date = 2017-06-01.)",
+        "setreset": "The thesis pulses the HMC1021/HMC1022 set/reset straps at power-up and periodically; "
+                    "the rate is ours: a pair every 5 samples (40 Hz at 200 Hz), and k = 2 (the pair noise "
+                    "averaged over about 4 pairs). Each pair's offset noise is held until the next pair: "
+                    "with sparser pairs (20 samples) it dominates the heading noise at high inclination "
+                    "(tests/design/test_end_to_end.py, docs/frames.md).",
+        "setreset.max_drift_counts_per_s": "A bridge offset drifting 2 % of full scale per deg C (pessimistic) "
+                                           "while the device warms by 0.01 deg C/s: 0.02 x 32768 x 0.01.",
+        "accelerometer.counts_per_g": "ADXL345 at full resolution: 3.9 mg per LSB, 256 LSB/g.",
+        "accelerometer.corrected_counts_per_g": "The correction maps 1 g to 8192 counts: its rounding (1/8192 g) "
+                                                "then costs 0.007 deg of tilt instead of the raw 0.22 deg.",
+        "accelerometer.max_gain_error": "The ADXL345 datasheet gives 230 to 282 LSB/g at full resolution "
+                                        "(+-10 %); check it against your datasheet revision.",
+        "accelerometer.max_alignment_deg": "The thesis measured level zero offsets of roll +0.3 deg and pitch "
+                                           "+3 deg: a mounting rotation of about 3 deg.",
         "compass": "The thesis's final software filter, the median-average, on both sensors so that their "
                    "delays match (a longer accelerometer delay would tilt-compensate with stale gravity).",
     },

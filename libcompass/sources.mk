@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -21,12 +21,15 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
     $(LC_DIR)/src/lc_fir.c \
+    $(LC_DIR)/src/lc_frame.c \
     $(LC_DIR)/src/lc_heading.c \
     $(LC_DIR)/src/lc_iir.c \
     $(LC_DIR)/src/lc_limit.c \
     $(LC_DIR)/src/lc_mean.c \
     $(LC_DIR)/src/lc_median.c \
     $(LC_DIR)/src/lc_median_average.c \
-    $(LC_DIR)/src/lc_moving_average.c
+    $(LC_DIR)/src/lc_median_average_block.c \
+    $(LC_DIR)/src/lc_moving_average.c \
+    $(LC_DIR)/src/lc_setreset.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

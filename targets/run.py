@@ -19,8 +19,11 @@ HERE = Path(__file__).resolve().parent
 COSTS = (("fir_block", "FIR, a sample of a 64-sample block"), ("fir_step", "FIR, one step() call"),
          ("iir_block", "IIR, a sample of a 64-sample block"), ("iir_step", "IIR, one step() call"),
          ("atan2", "atan2, one call"), ("heading", "heading, one call"), ("compass_step", "compass step, one sample"),
+         ("compass_step_front_end", "compass step with an accelerometer calibration and the mounting alignment"),
          ("calibration_correct", "calibration correct, one sample"),
-         ("calibration_ellipse_finish", "ellipse fit finish"))
+         ("calibration_ellipse_finish", "ellipse fit finish"),
+         ("setreset_update", "set/reset, one pulse pair"), ("setreset_correct", "set/reset, one sample between pulses"),
+         ("frame_check_alignment", "mounting alignment check"))
 MARKERS = ("<!-- targets:begin -->", "<!-- targets:end -->")
 
 

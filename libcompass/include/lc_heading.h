@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit:
+ * ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit:
  * change the spec and regenerate.
  *
  * lc_heading: tilt-compensated magnetic and true heading at any attitude, plus pitch
@@ -15,9 +15,11 @@
  * rest it points up, so a level device reads about (0, 0, -1 g) in body axes. Down =
  * -accelerometer.
  *
- * Inputs: mag[3] and acc[3], int16_t raw sensor counts, any scale (only directions
- * matter; each vector is scaled by a power of two internally), -32768 included.
- * Calibrate (offset, scale) before calling.
+ * Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and
+ * mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3]
+ * and acc[3] are in sensor axes, calibrated (in lc_compass_step also turned by the
+ * mounting rotation), int16_t counts, any scale (only directions matter; each vector is
+ * scaled by a power of two internally), -32768 included.
  *
  * Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x
  * mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross
@@ -54,7 +56,9 @@
  * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
  * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
- * No state; reentrant; no division except inside lc_atan2_32.
+ * No state; reentrant; divisions only inside lc_atan2_32 and, for a target with a
+ * hardware divide, lc_sqrt_round32 (lc_fixed.h says which square root this library
+ * has).
  */
 #ifndef LC_HEADING_H
 #define LC_HEADING_H

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * ac481e03394677fecac3bf81c116e8a6ee2e146f3f67a81d450dc941e0802a25). Do not edit:
+ * ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit:
  * change the spec and regenerate.
  *
  * lc_limit: limit (jump-rejection) filter: y[n] = x[n] if |x[n] - y[n-1]| <= 2000, else
