@@ -20,6 +20,7 @@ from ..design.spec import spec_to_dict
 from ..paths import find_data
 from ..targets.footprint import summary as footprint_summary
 from ..targets.run import HERE as TARGETS_DIR
+from ..verify import grid_results
 from . import filter_compare
 from .context import ReportContext
 from .heading_section import short
@@ -46,7 +47,8 @@ def write_full_report(ctx: ReportContext, sections: Sections,
     progress("kernel sections: " + ", ".join(name for name, _ in sections))
     md_path = write_kernel_report(ctx, sections)
     parts = [md_path.read_text(encoding="utf-8").rstrip(), _spec_section(ctx.designs),
-             _functions_section(ctx), _footprint_section(ctx)]
+             _functions_section(ctx), _footprint_section(ctx),
+             grid_results.markdown(grid_results.load())]  # recorded by the grid runs, not run here
     progress("filter comparison (thesis Fig 4-8)")
     parts.append(_comparison_section(ctx))
     text = "\n\n".join(s for s in parts if s) + "\n"

@@ -6,6 +6,9 @@ compiled and measured from the C.
     python -m compassgen.verify.filter_grid --ci            the CI subset only (tests/verify/test_design_space.py)
     python -m compassgen.verify.filter_grid --write FILE    also write the Markdown table (docs/design-space.md)
 
+Every run records its rows in the cache's filter-grid/results.json (grid_results), which
+the report's design-space section reads.
+
 Per spec, measured (libraries generated into the cache, compiled through bindings/):
 
 - design time (wall and CPU) of the whole library design;
@@ -36,6 +39,7 @@ from ..kernels import FAMILIES, REGISTRY
 from ..paths import cache_dir
 from ..pipeline import load_library, spec_library
 from ..design.response import frequency_grid, magnitude_fir
+from . import grid_results
 from .measure import measure_errors
 
 BURST = 64
@@ -278,23 +282,28 @@ def verdicts(r: dict) -> list[str]:
     return problems
 
 
-def table(results: list[dict]) -> list[str]:
-    lines = ["| spec | fs (Hz) | pass / stop (Hz) | order or taps | target (dB) | chosen | design s (CPU) | "
-             "bound / observed (LSB) | DC: constants, max err | zero tail | settle | ripple dB design / C | "
-             "atten. dB design / C | est. M3 cycles | ok |",
-             "|---|---:|---|---|---:|---|---:|---|---|---:|---:|---|---|---:|---|"]
-    for r in results:
-        s, m, q = r["spec"], r["measured"], r["design_figures"]
-        size = f"{s.size} -> {r['order']}" if s.size == "auto" else str(s.size)
-        cycles = "-" if r["estimated_cycles_m3"] is None else f"{r['estimated_cycles_m3']:.0f}"
-        problems = verdicts(r)
-        lines.append(
-            f"| {s.kind} | {s.fs:g} | {s.passband:g} / {s.stopband:g} | {size} | {s.attenuation:g} | "
+def row(r: dict) -> str:
+    """One result's line of the grid table."""
+    s, m, q = r["spec"], r["measured"], r["design_figures"]
+    size = f"{s.size} -> {r['order']}" if s.size == "auto" else str(s.size)
+    cycles = "-" if r["estimated_cycles_m3"] is None else f"{r['estimated_cycles_m3']:.0f}"
+    problems = verdicts(r)
+    return (f"| {s.kind} | {s.fs:g} | {s.passband:g} / {s.stopband:g} | {size} | {s.attenuation:g} | "
             f"{r['structure']} | {r['design_cpu_s']:.2f} | {r['bound_lsb']:.3f} / {r['observed_lsb']:.3f} | "
             f"{r['dc']['constants']}, {r['dc']['max_abs_error_lsb']} | {r['zero_tail_lsb']} | {r['settle']} | "
             f"{q.passband_ripple_db:.3f} / {m['ripple_db']:.3f} | {q.stopband_attenuation_db:.1f} / "
             f"{m['attenuation_db']:.1f} | {cycles} | {'yes' if not problems else '**' + '; '.join(problems) + '**'} |")
-    return lines
+
+
+def table(results: list[dict]) -> list[str]:
+    return [*grid_results.HEADER, *(row(r) for r in results)]
+
+
+def record(r: dict, path: Path | None = None) -> Path:
+    """Record a result's row in the results file the report reads (grid_results)."""
+    entry = {"name": r["name"], "index": GRID.index(r["spec"]), "line": row(r), "ok": not verdicts(r),
+             "constants": r["dc"]["constants"]}
+    return grid_results.record(entry, len(GRID), path)
 
 
 def main(argv=None) -> int:
@@ -307,6 +316,7 @@ def main(argv=None) -> int:
     for i, g in enumerate(specs):
         r = run_spec(g, all_constants=not args.ci)
         results.append(r)
+        record(r)
         print(f"[{i + 1}/{len(specs)}] {g.name}: {'ok' if not verdicts(r) else '; '.join(verdicts(r))}",
               file=sys.stderr, flush=True)
     lines = table(results)

@@ -34,4 +34,5 @@ def test_grid_spec(spec, tmp_path_factory):
     result = grid.run_spec(spec, build_root=tmp_path_factory.mktemp("grid"))
     assert result["dc"]["constants"] == grid.CI_CONSTANTS
     assert result["measured"]["tones"] >= grid.PASS_TONES + 1
+    grid.record(result)  # the report's design-space section reads the recorded rows
     assert grid.verdicts(result) == [], grid.table([result])[-1]
