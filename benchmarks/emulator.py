@@ -140,6 +140,18 @@ class Machine:
     def read_i16(self, addr: int, n: int) -> np.ndarray:
         return np.frombuffer(bytes(self.uc.mem_read(addr, 2 * n)), dtype="<i2").copy()
 
+    def write_i32(self, addr: int, values) -> None:
+        self.uc.mem_write(addr, np.asarray(values, dtype="<i4").tobytes())
+
+    def read_i32(self, addr: int, n: int) -> np.ndarray:
+        return np.frombuffer(bytes(self.uc.mem_read(addr, 4 * n)), dtype="<i4").copy()
+
+    def array_i32(self, values) -> int:
+        values = np.asarray(values, dtype=np.int32)
+        addr = self.alloc(4 * len(values), 8)
+        self.write_i32(addr, values)
+        return addr
+
     def read_u32(self, addr: int) -> int:
         return int.from_bytes(bytes(self.uc.mem_read(addr, 4)), "little")
 

@@ -28,6 +28,7 @@ class RatioGoal:
     label: str
     mode: str
     limit: float
+    against: str | None = None    # a CMSIS function other than the primary (equal precision)
 
 
 @dataclass(frozen=True)
@@ -73,13 +74,24 @@ FAMILIES = (
                         RatioGoal("20-tap FIR, one sample via step()", "step", 0.3)),
            size_goal=True, ram_table=True, chart_ours="lc_fir"),
     Family("iir", K.OurFilter, FILTER_MODES, quick=True,
-           cmsis=("arm_biquad_cascade_df1_q15", "arm_biquad_cascade_df1_fast_q15"),
+           cmsis=("arm_biquad_cascade_df1_q15", "arm_biquad_cascade_df1_fast_q15",
+                  "arm_biquad_cas_df1_32x64_q31", "arm_biquad_cascade_df1_q31"),
            cmsis_adapter=K.CmsisBiquad,
            cmsis_sources=("Source/FilteringFunctions/arm_biquad_cascade_df1_q15.c",
                           "Source/FilteringFunctions/arm_biquad_cascade_df1_fast_q15.c",
-                          "Source/FilteringFunctions/arm_biquad_cascade_df1_init_q15.c"),
+                          "Source/FilteringFunctions/arm_biquad_cascade_df1_init_q15.c",
+                          "Source/FilteringFunctions/arm_biquad_cascade_df1_32x64_q31.c",
+                          "Source/FilteringFunctions/arm_biquad_cascade_df1_32x64_init_q31.c",
+                          "Source/FilteringFunctions/arm_biquad_cascade_df1_q31.c",
+                          "Source/FilteringFunctions/arm_biquad_cascade_df1_init_q31.c"),
+           # the thesis IIR is the q31 structure (int32 states, 64-bit accumulator): its
+           # equal-precision counterpart is the 32x64 function (a q15 structure: df1_q15)
            ratio_goals=(RatioGoal("5th-order IIR, block 64", "block64", 0.7),
-                        RatioGoal("5th-order IIR, block 1", "block1", 0.7)),
+                        RatioGoal("5th-order IIR, block 1", "block1", 0.7),
+                        RatioGoal("5th-order IIR (q31) vs arm_biquad_cas_df1_32x64_q31, block 64", "block64",
+                                  0.7, against="arm_biquad_cas_df1_32x64_q31"),
+                        RatioGoal("5th-order IIR (q31) vs arm_biquad_cas_df1_32x64_q31, block 1", "block1",
+                                  0.7, against="arm_biquad_cas_df1_32x64_q31")),
            size_goal=True, ram_table=True, chart_ours="lc_iir"),
     Family("atan2", K.OurAtan2, BLOCK_MODES, quick=True,
            cmsis=("arm_atan2_q15",), cmsis_adapter=K.CmsisAtan2,

@@ -22,10 +22,10 @@ def _entry(goal: str, config, limit, ratio=None, ratio_lo=None, met=None, status
 def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[str]) -> list[dict]:
     idx = index(result["rows"])
 
-    def ratio(cfg, mode, field):
+    def ratio(cfg, mode, field, against):
         cmode = "block1" if mode == "step" else mode        # our step() vs CMSIS(…, 1)
         o = idx.get(row_key(family.kind, ours, cfg, mode))
-        c = idx.get(row_key(family.kind, family.primary, cfg, cmode))
+        c = idx.get(row_key(family.kind, against, cfg, cmode))
         if not o or not c:
             return None
         return (o[field] / o["samples"]) / (c[field] / c["samples"])
@@ -36,7 +36,8 @@ def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[
             if ours is None:
                 out.append(_entry(goal.label, cfg, goal.limit))
                 continue
-            r, rl = ratio(cfg, goal.mode, "cycles"), ratio(cfg, goal.mode, "cycles_lo")
+            against = goal.against or family.primary
+            r, rl = ratio(cfg, goal.mode, "cycles", against), ratio(cfg, goal.mode, "cycles_lo", against)
             if r is None:
                 continue
             met = r <= goal.limit and rl <= goal.limit

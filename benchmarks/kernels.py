@@ -25,6 +25,8 @@ INT16_MIN, INT16_MAX = -32768, 32767
 WARMUP = 64
 SEED = 20240611
 CMSIS_BIQUAD_POST_SHIFT = 1      # Q14 coefficients, as a CMSIS user builds them (see tests/)
+CMSIS_Q31_POST_SHIFT = 1         # Q30 coefficients, as our q31 structure holds them
+Q31_INPUT_SHIFT = 16             # our int16 input, scaled to q31 for the q31 functions
 
 
 def test_signal(n: int, seed: int = SEED) -> np.ndarray:
@@ -87,6 +89,46 @@ def cmsis_biquad_coeffs(sos, post_shift: int = CMSIS_BIQUAD_POST_SHIFT) -> list[
         vals = np.round(np.array([b0, b1, b2, -a1 / a0, -a2 / a0]) * 2.0 ** (15 - post_shift))
         b0i, b1i, b2i, a1i, a2i = (int(v) for v in np.clip(vals, INT16_MIN, INT16_MAX))
         out += [b0i, 0, b1i, b2i, a1i, a2i]
+    return out
+
+
+def _wrap64(v: int) -> int:
+    return ((int(v) + (1 << 63)) & ((1 << 64) - 1)) - (1 << 63)
+
+
+def mult32x64(y: int, a: int) -> int:
+    """CMSIS mult32x64 (Include/dsp/none.h): (low 32 bits of y, unsigned) * a >> 32 + high * a."""
+    return (((y & 0xFFFFFFFF) * a) >> 32) + ((y >> 32) * a)
+
+
+def ref_cmsis_biquad_q31(coeffs, post_shift: int, x, wide: bool) -> np.ndarray:
+    """arm_biquad_cascade_df1_q31 (wide=False: int32 states) / arm_biquad_cas_df1_32x64_q31
+    (wide: the output states kept as q63 = acc << (postShift + 1)): per stage {b0, b1, b2,
+    a1, a2} (a negated), q63 accumulator, output bits acc >> (31 - postShift), no saturation."""
+    shift = 31 - post_shift
+    sig = [int(v) for v in x]
+    for b0, b1, b2, a1, a2 in np.asarray(coeffs, dtype=np.int64).reshape(-1, 5).tolist():
+        x1 = x2 = y1 = y2 = 0
+        out = []
+        for xn in sig:
+            if wide:
+                acc = _wrap64(b0 * xn + b1 * x1 + b2 * x2 + mult32x64(y1, a1) + mult32x64(y2, a2))
+                y2, y1 = y1, _wrap64(acc << (post_shift + 1))
+            else:
+                acc = _wrap64(b0 * xn + b1 * x1 + b2 * x2 + a1 * y1 + a2 * y2)
+                y2, y1 = y1, _wrap32(acc >> shift)
+            x2, x1 = x1, xn
+            out.append(_wrap32(acc >> shift))
+        sig = out
+    return np.asarray(sig, dtype=np.int64)
+
+
+def cmsis_biquad_coeffs_q31(sos, post_shift: int = CMSIS_Q31_POST_SHIFT) -> list[int]:
+    """Float sos -> CMSIS q31 {b0, b1, b2, -a1, -a2} per stage, Q(31 - postShift), rounded, saturated."""
+    out = []
+    for b0, b1, b2, a0, a1, a2 in sos:
+        vals = np.round(np.array([b0, b1, b2, -a1 / a0, -a2 / a0]) * 2.0 ** (31 - post_shift))
+        out += [int(v) for v in np.clip(vals, -(1 << 31), (1 << 31) - 1)]
     return out
 
 
@@ -239,9 +281,13 @@ class CmsisBiquad:
         self.functions = ["arm_biquad_cascade_df1_init_q15", func]
 
     @classmethod
-    def beside(cls, func: str, entry: dict | None) -> CmsisBiquad | None:
-        """func with our IIR's float sections (None without our IIR)."""
-        return None if entry is None else cls(func, entry["design"]["sos_float"])
+    def beside(cls, func: str, entry: dict | None) -> CmsisBiquad | CmsisBiquadQ31 | None:
+        """func with our IIR's float sections (None without our IIR); the q31 functions
+        through their own adapter."""
+        if entry is None:
+            return None
+        kind = CmsisBiquadQ31 if func.endswith("_q31") else cls
+        return kind(func, entry["design"]["sos_float"])
 
     def ram_bytes(self, m, block: int) -> int:
         return m.read_u32(m.address("lcb_sizeof_arm_biquad_casd_df1_inst_q15")) + 2 * 4 * self.stages
@@ -263,6 +309,52 @@ class CmsisBiquad:
         ref = ref_cmsis_biquad(self.coeffs, self.post_shift, x, self.fast)
         ok = bool(np.array_equal(m.read_i16(out, len(x)), ref))
         return Run(ins, lo, hi, block, rules, ok)
+
+
+class CmsisBiquadQ31:
+    """arm_biquad_cascade_df1_q31 (int32 states) and arm_biquad_cas_df1_32x64_q31 (q63 output
+    states): q31 in, q31 out. They are fed our int16 test signal << 16; their outputs are
+    checked bit for bit against the host model of CMSIS (ref_cmsis_biquad_q31), not against
+    ours (other arithmetic: no output saturation, truncation instead of rounding, their own
+    Q30 coefficients rounded from the same float sections)."""
+    library = "CMSIS-DSP"
+    INIT = {"arm_biquad_cascade_df1_q31": ("arm_biquad_cascade_df1_init_q31", "arm_biquad_casd_df1_inst_q31", 4),
+            "arm_biquad_cas_df1_32x64_q31": ("arm_biquad_cas_df1_32x64_init_q31",
+                                             "arm_biquad_cas_df1_32x64_ins_q31", 8)}
+
+    def __init__(self, func: str, sos, post_shift: int = CMSIS_Q31_POST_SHIFT, reference=None):
+        self.func = func
+        self.label = func
+        self.init, self.instance, self.state_word = self.INIT[func]
+        self.wide = self.state_word == 8
+        self.post_shift = post_shift
+        self.coeffs = cmsis_biquad_coeffs_q31(sos, post_shift)
+        self.stages = len(self.coeffs) // 5
+        self.functions = [self.init, func]
+
+    def ram_bytes(self, m, block: int) -> int:
+        return m.read_u32(m.address(f"lcb_sizeof_{self.instance}")) + 4 * self.state_word * self.stages
+
+    def const_bytes(self) -> int:
+        return 4 * len(self.coeffs)
+
+    def run(self, m, block: int) -> Run:
+        m.reset_heap()
+        x16 = test_signal(WARMUP + block)
+        x = x16.astype(np.int64) << Q31_INPUT_SHIFT
+        inst = m.alloc(m.read_u32(m.address(f"lcb_sizeof_{self.instance}")))
+        coeffs = m.array_i32(self.coeffs)
+        state = m.alloc(4 * self.state_word * self.stages)
+        m.call(self.init, inst, self.stages, coeffs, state, self.post_shift, count=False)
+        inp = m.array_i32(x)
+        out = m.alloc(4 * len(x))
+        for i in range(0, WARMUP, block):
+            m.call(self.func, inst, inp + 4 * i, out + 4 * i, min(block, WARMUP - i), count=False)
+        r = m.call(self.func, inst, inp + 4 * WARMUP, out + 4 * WARMUP, block)
+        ins, lo, hi, rules = _cost(r)
+        y = m.read_i32(out, len(x))
+        ok = bool(np.array_equal(y, ref_cmsis_biquad_q31(self.coeffs, self.post_shift, x, self.wide)))
+        return Run(ins, lo, hi, block, rules, ok, note=f"q31 in/out: input int16 << {Q31_INPUT_SHIFT}")
 
 
 class CmsisAtan2:

@@ -5,3 +5,5 @@
 
 const uint32_t lcb_sizeof_arm_fir_instance_q15 = sizeof(arm_fir_instance_q15);
 const uint32_t lcb_sizeof_arm_biquad_casd_df1_inst_q15 = sizeof(arm_biquad_casd_df1_inst_q15);
+const uint32_t lcb_sizeof_arm_biquad_casd_df1_inst_q31 = sizeof(arm_biquad_casd_df1_inst_q31);
+const uint32_t lcb_sizeof_arm_biquad_cas_df1_32x64_ins_q31 = sizeof(arm_biquad_cas_df1_32x64_ins_q31);
