@@ -55,5 +55,5 @@ def markdown(data: dict | None) -> str:
               f"{' or '.join(str(c) for c in counts)} constants per spec), last recorded "
               f"{max(r['recorded'] for r in rows)}; {len(failing)} failing"
               + (": " + ", ".join(failing) if failing else "") + ". The grid is independent of this "
-              "report's spec. Produced by " + produce, "", *HEADER, *(r["line"] for r in rows)]
+              "report's spec. How to refresh them: " + produce, "", *HEADER, *(r["line"] for r in rows)]
     return "\n".join(lines)
