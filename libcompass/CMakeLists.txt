@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit: change the spec and regenerate.
 #
 # The generated library as a static library for firmware (any C99 toolchain, e.g.
 # arm-none-eabi-gcc with -mcpu=cortex-m3 -mthumb from your toolchain file; one is in
@@ -20,6 +20,7 @@ add_library(lc_compass STATIC
     src/lc_cal.c
     src/lc_cal_fit.c
     src/lc_compass.c
+    src/lc_disturbance.c
     src/lc_fir.c
     src/lc_frame.c
     src/lc_heading.c
@@ -31,6 +32,7 @@ add_library(lc_compass STATIC
     src/lc_median_average_block.c
     src/lc_moving_average.c
     src/lc_setreset.c
+    src/lc_wmm_table.c
 )
 add_library(lc::compass ALIAS lc_compass)
 target_include_directories(lc_compass PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit: change the spec and regenerate.
 #
 # The generated library for plain Make. In your firmware Makefile:
 #
@@ -20,6 +20,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_cal.c \
     $(LC_DIR)/src/lc_cal_fit.c \
     $(LC_DIR)/src/lc_compass.c \
+    $(LC_DIR)/src/lc_disturbance.c \
     $(LC_DIR)/src/lc_fir.c \
     $(LC_DIR)/src/lc_frame.c \
     $(LC_DIR)/src/lc_heading.c \
@@ -30,6 +31,7 @@ LC_SOURCES := \
     $(LC_DIR)/src/lc_median_average.c \
     $(LC_DIR)/src/lc_median_average_block.c \
     $(LC_DIR)/src/lc_moving_average.c \
-    $(LC_DIR)/src/lc_setreset.c
+    $(LC_DIR)/src/lc_setreset.c \
+    $(LC_DIR)/src/lc_wmm_table.c
 LC_INCLUDES := $(LC_DIR)/include
 LC_CFLAGS := -std=c99

@@ -46,6 +46,16 @@ class Target:
     extra_lib: tuple[str, ...] = field(default=())  # flags giving libgcc's multilib path
     std: str = "c99"             # the library's C dialect (gnu99: avr-gcc's __flash tables)
     rodata_in_ram: bool = False  # the linker copies .rodata to RAM (AVR: const data lives in .data)
+    # (kernel, why) the probe leaves out on this target; compared on the others only
+    omits: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def omitted(self) -> tuple[str, ...]:
+        return tuple(name for name, _ in self.omits)
+
+    def expected(self, checksums: dict[str, str]) -> dict[str, str]:
+        """The host's checksums of the kernels this target runs."""
+        return {k: v for k, v in checksums.items() if k not in self.omitted}
 
     def strict(self) -> tuple[str, ...]:
         """STRICT in this target's dialect."""
@@ -123,7 +133,9 @@ TARGETS: tuple[Target, ...] = (
     Target("avr", "AVR ATmega1284P (8-bit, 16-bit int)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
            counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), rodata_in_ram=True,
-           note="simavr; cycles from Timer1 at the CPU clock"),
+           note="simavr; cycles from Timer1 at the CPU clock",
+           omits=(("wmm_table", "in strict C99 its 14 KB of constant tables are SRAM data (copied at start-up) "
+                                "and do not fit the 16 KB with the probe: on AVR use GNU C (the avr-flash row)"),)),
     Target("avr-flash", "AVR ATmega1284P, GNU C (tables in flash)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
            io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
            counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), std="gnu99",

@@ -24,6 +24,8 @@ DRIVERS = {
     # uses probe_ring (calibration), probe_hash_heading (heading), probe_alignment and
     # probe_accel_cal (frame)
     "compass": "compass.c.in",
+    "disturbance": "disturbance.c.in",
+    "wmm_table": "wmm_table.c.in",
 }
 
 
@@ -108,10 +110,10 @@ def driver(name: str, kernels: dict, prefix: str) -> str:
     return fill(template, _read("drivers", template), prefix, {"name": name, **blocks, **extra})
 
 
-def probe_source(manifest: dict) -> str:
-    """probe.c for the library the manifest describes."""
-    kernels = manifest["kernels"]
+def probe_source(manifest: dict, omit=()) -> str:
+    """probe.c for the library the manifest describes, without the kernels in `omit`."""
+    kernels = {name: entry for name, entry in manifest["kernels"].items() if name not in omit}
     includes = [f'#include "{entry["c"]["header"]}"' for entry in kernels.values()]
     drivers = "\n".join(driver(name, kernels, manifest["prefix"]) for name in kernels)
-    calls = [f"probe_{name}();" for name in kernels]
+    calls = [line for name in kernels for line in ("probe_rng = PROBE_SEED;", f"probe_{name}();")]
     return fill("probe.c.in", _read("probe.c.in"), None, {"includes": includes, "drivers": drivers, "calls": calls})

@@ -33,6 +33,18 @@ def compass_summary(name: str, d) -> str:
             f"accel {' -> '.join(d.accel_filters) or '(none)'}")
 
 
+def wmm_table_summary(name: str, d) -> str:
+    e = d.errors
+    return (f"{name}: {d.model} on {d.spec.date.isoformat()}, {d.rows} x {d.cols} nodes every "
+            f"{d.spacing_mdeg / 1000:g} deg ({d.table_bytes} bytes), declination error <= "
+            f"{e['declination_deg']:.3f} deg (measured), valid {d.valid_dates[0]} .. {d.valid_dates[1]}")
+
+
+def disturbance_summary(name: str, d) -> str:
+    s = d.spec
+    return (f"{name}: |B| within {s.field_tolerance:g}, inclination within {s.inclination_tolerance_deg:g} deg "
+            f"(smoothed over {1 << d.shift} samples), disturbed after {d.enter_samples} samples, released after "
+            f"{d.release_samples}")
 def setreset_summary(name: str, d) -> str:
     bound = f"corrected field within {d.correction_bound_counts:.4g} counts of the true one (no noise)"
     return f"{name}: pulse pair every {d.pulse_interval} samples, estimate shift {d.estimate_shift}; {bound}"

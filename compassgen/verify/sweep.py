@@ -10,6 +10,9 @@ generated library (--library, default ./libcompass; its manifest says the spec).
     compassgen sweep repoimu    the RepoIMU TStick roll recording (data/ of the source
                                 checkout, or $COMPASSGEN_DATA): fixed vs float at every
                                 sample, heading vs Vicon
+    compassgen sweep disturbance  simulated disturbances (a dipole approaching, a steel plate)
+                                through the compass step: detection rate and delay
+                                (--trials per kind), and false alarms on the recordings
     compassgen sweep all        the four above; in a source checkout also the atan2 /
                                 heading / declination test files with the "thorough"
                                 Hypothesis profile (3000 examples per property)
@@ -34,6 +37,7 @@ from ..outputs import write_atomic
 from ..paths import CHECKOUT, DEFAULT_SWEEP_DIR
 from ..pipeline import library_designs, load_library, repoimu_check
 from .atan2 import SLICE_SEED, print_atan2, run_exhaustive, run_slice
+from .disturbance import print_disturbance, recordings, simulate
 from .heading import run_heading
 from .sqrt import run_sqrt, sqrt_exhaustive_ranges
 
@@ -57,6 +61,7 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=SLICE_SEED)
     parser.add_argument("--no-cmsis", action="store_true")
     parser.add_argument("--samples", type=int, default=2_000_000, help="heading: random attitudes")
+    parser.add_argument("--trials", type=int, default=2000, help="disturbance: simulations per kind")
 
 
 def _sweep_atan2(args, designs, manifest) -> bool:
@@ -99,18 +104,31 @@ def _sweep_repoimu(args, designs, manifest) -> bool:
     return fv["samples_over_bound"] == 0 and r["status_ok"] == r["samples"]
 
 
+def _sweep_disturbance(args, designs, manifest) -> bool:
+    if designs.get("compass") is None:
+        raise FileNotFoundError(f"{args.library}: the library has no compass step to sweep disturbances through")
+    library = load_library(args.library)
+    r = {"simulated": simulate(library, trials=args.trials), "recordings": recordings(library, designs)}
+    ok = print_disturbance(r)
+    print(f"  -> {_save(r, args.out, 'disturbance.json')}")
+    return ok
+
+
 # sweep name -> (the kernel it needs, or None for the fixed-point header; the run)
 SWEEPS = {
     "atan2": ("atan2", _sweep_atan2),
     "sqrt": (None, _sweep_sqrt),
     "heading": ("heading", _sweep_heading),
     "repoimu": ("heading", _sweep_repoimu),
+    "disturbance": ("disturbance", _sweep_disturbance),
 }
+# `all`: the sweeps every library can run ([disturbance] is optional in the spec).
+ALL_SWEEPS = ("atan2", "sqrt", "heading", "repoimu")
 
 
 def run(args) -> int:
     designs, manifest = library_designs(args.library, args.spec if args.spec_given else None)
-    chosen = list(SWEEPS) if args.what == "all" else [args.what]
+    chosen = list(ALL_SWEEPS) if args.what == "all" else [args.what]
     for name in chosen:
         kernel = SWEEPS[name][0]
         if kernel is not None and designs.get(kernel) is None:

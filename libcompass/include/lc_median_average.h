@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * ff2200823610ded99f53e4a25f822c5bcd7fd694cb3828e5ffe1435419fe2969). Do not edit:
+ * 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average: median-average (anti-pulse) filter: of the last 10 samples, drop

@@ -10,6 +10,7 @@ from compassgen.codegen.build_files import emit_build_files
 from compassgen.codegen.calibration_c import emit_calibration, emit_params_header
 from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.codegen.compass_c import emit_compass
+from compassgen.codegen.disturbance_c import emit_disturbance
 from compassgen.codegen.fir_c import emit_fir
 from compassgen.codegen.frame_c import emit_frame
 from compassgen.codegen.heading_c import emit_heading
@@ -17,6 +18,7 @@ from compassgen.codegen.iir_c import emit_iir
 from compassgen.codegen.render import PLACEHOLDER, fill, render, template_names
 from compassgen.codegen.setreset_c import emit_setreset
 from compassgen.codegen.smoothing_c import emit_smoothing
+from compassgen.codegen.wmm_table_c import emit_wmm_table
 from compassgen.design.atan2 import design_atan2
 from compassgen.design.calibration.kernel import identity_params
 from compassgen.design.iir import design_iir
@@ -83,6 +85,8 @@ def every_emitted_text(designs) -> dict[str, str]:
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
                emit_atan2(designs.atan2, prefix, spec_name), emit_heading(designs.heading, prefix, spec_name),
                emit_calibration(designs.calibration, prefix, spec_name),
+               emit_disturbance(designs.disturbance, prefix, spec_name),
+               emit_wmm_table(designs.wmm_table, prefix, spec_name),
                emit_setreset(designs.setreset, prefix, spec_name), emit_frame(designs.frame, prefix, spec_name),
                emit_compass(designs.compass, prefix, spec_name)]
     polynomial = parse_spec({"library": {"prefix": "lc"}, "sampling": {"rate_hz": 200.0},

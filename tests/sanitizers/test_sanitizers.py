@@ -16,8 +16,13 @@ REPO = ctools.REPO
 # relative to tests/.
 C_SUITES = ["bindings/test_filter_contract.py", "design/test_fir.py", "design/test_iir.py",
             "design/test_smoothing.py", "design/test_atan2.py", "design/test_heading.py",
-            "design/calibration/test_calibration_c.py", "design/test_compass.py",
+            "design/calibration/test_calibration_c.py", "design/test_compass.py", "design/test_compass_status.py",
+            "design/test_disturbance.py", "design/test_wmm_table.py",
             "codegen/test_variants.py::test_variant_matches_oracles"]
+
+
+# what the sanitized run leaves out (see below)
+SANITIZED_K = "not plot and not test_no_false_alarm_on_the_clean_parts_of_the_recordings"
 
 
 def asan_runtime() -> str:
@@ -36,8 +41,9 @@ def test_c_suites_pass_under_asan_and_ubsan():
                ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",   # CPython's own allocations are not ours
                UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
     # Plotting tests are left out: matplotlib's own C extensions abort under a
-    # preloaded ASan runtime, and they exercise no generated C.
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", "not plot",
+    # preloaded ASan runtime, and they exercise no generated C. So does casadi (the
+    # recordings' sphere fit); the compass step it feeds runs sanitized in the others.
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", SANITIZED_K,
                            *[f"tests/{s}" for s in C_SUITES]],
                           cwd=REPO, env=env, capture_output=True, text=True, timeout=1200)
     tail = (proc.stdout + proc.stderr)[-4000:]

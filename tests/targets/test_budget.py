@@ -38,12 +38,13 @@ def test_the_thesis_library_fits_the_stm32f103rc(tmp_path):
 
 def test_small_avr_library_keeps_its_tables_out_of_sram(small_library, tmp_path):
     """AVR is measured in the GNU99 build the generated build files ask for: the tables
-    are in program memory, so the library has no static RAM at all; a 4 KB flash budget
-    is exceeded and said so, with the largest source."""
+    are in program memory, so the library's only static RAM is the heading's run-time
+    declination (one uint16_t, lc_heading_set_declination); a 4 KB flash budget is
+    exceeded and said so, with the largest source."""
     require("avr")
     b = budget.check_budget(small_library[1], tmp_path, flash_bytes=4096, ram_bytes=100_000)
     assert b.measured and b.target == "avr-flash"
-    assert b.static_ram == 0
+    assert b.static_ram == 2
     [problem] = b.problems()
     assert problem.startswith("target.flash_bytes: ") and "over the budget of 4096 B" in problem
     largest = max(b.by_source, key=b.by_source.get)
