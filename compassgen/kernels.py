@@ -47,7 +47,7 @@ from .design.heading import design_heading, heading_float64, heading_oracle
 from .design.iir import design_iir, iir_float_reference, iir_oracle
 from .design.setreset import design_setreset, setreset_oracle
 from .design.smoothing import design_smoothing, smoothing_oracle, smoothing_reference
-from .design.spec import Spec
+from .design.spec import Spec, load_spec, spec_to_dict
 from .design.target import design_target
 from .report.calibration_section import calibration_section
 from .report.disturbance_section import disturbance_section
@@ -73,15 +73,16 @@ class ProofAnalysis:
     cpp: tuple[str, ...] = ()
     precision: int = 3
     eva: tuple[str, ...] = ()     # extra Eva options (`{p}` / `{P}` filled as in cpp)
+    variant: str | None = None    # a library of VARIANTS instead of the committed one
 
 
 def filter_proof(name: str, run: str, analysis: str | None = None, cpp: tuple[str, ...] = (),
-                 precision: int = 3) -> ProofAnalysis:
+                 precision: int = 3, variant: str | None = None) -> ProofAnalysis:
     """A filter through proof/filter_main.c: `run` steps from init (a C expression), then a
     block call, then the same from a state of arbitrary bytes."""
     return ProofAnalysis(analysis or name, (name,), "filter_main.c",
                          (f"-DLC_PROOF_KERNEL={{p}}_{name}", f"-DLC_PROOF_RUN={run}",
-                          f"-include {{p}}_{name}.h", *cpp), precision)
+                          f"-include {{p}}_{name}.h", *cpp), precision, variant)
 
 
 @dataclass(frozen=True)
@@ -91,9 +92,27 @@ class FuzzHarness:
     name: str
     source: str
     max_len: int
+    variant: str | None = None    # a library of VARIANTS instead of the committed one
 
 
 FILTERS_FUZZ = FuzzHarness("filters", "fuzz_filters.c", 1 + 84 + 2 * 512)
+
+
+def _thesis_filters(**iir) -> dict:
+    """The thesis spec's filter tables (FIR, IIR, smoothing) with the IIR keys changed."""
+    thesis = spec_to_dict(load_spec())
+    data = {table: thesis[table] for table in ("library", "sampling", "fir", "iir", "smoothing")}
+    data["iir"] = {**data["iir"], **iir}
+    return data
+
+
+# Libraries that the proof and the fuzzers analyse besides the committed one, generated
+# into the cache (compassgen.pipeline.spec_library): the thesis filters with the IIR in the
+# structure the thesis design does not choose, so that both IIR structures are proven and
+# fuzzed (tests/design/test_iir_structures.py checks the thesis takes the other one).
+VARIANTS: Mapping[str, dict] = {
+    "filters_iir_q15": _thesis_filters(structure="q15", max_error_lsb=100.0),
+}
 
 
 @dataclass(frozen=True)
@@ -255,7 +274,12 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="iir", spec_table="iir", design=_design_iir, emit=emit_iir, oracle=iir_oracle,
         float_reference=iir_float_reference, worst_cases=iir_worst_cases, binding=Filter,
-        summary=filter_summary, report=iir_section, proof=(filter_proof("iir", "4u*{P}_IIR_STATE_WORDS"),), fuzz=FILTERS_FUZZ),
+        summary=filter_summary, report=iir_section,
+        # 32 steps: several times the history of either structure (the macros differ).
+        # The committed IIR is fuzzed by FILTERS_FUZZ with the other filters; the other
+        # structure is proven here and fuzzed by VARIANT_FUZZ, on a variant library.
+        proof=(filter_proof("iir", "32u"), filter_proof("iir", "32u", "iir_q15", variant="filters_iir_q15")),
+        fuzz=FILTERS_FUZZ),
     _smoothing_family("limit", "20u"),
     _smoothing_family("median", "4u*{P}_MEDIAN_N"),
     _smoothing_family("mean", "4u*{P}_MEAN_N"),
@@ -324,9 +348,16 @@ REGISTRY: tuple[KernelFamily, ...] = (
 FAMILIES: Mapping[str, KernelFamily] = {f.name: f for f in REGISTRY}
 
 
+# Harnesses run on a variant library (VARIANTS) besides the registry's: the same harness
+# source, so fuzz_filters.c's kernel table stays the families that list FILTERS_FUZZ.
+VARIANT_FUZZ: tuple[FuzzHarness, ...] = (
+    FuzzHarness("filters_iir_q15", "fuzz_filters.c", FILTERS_FUZZ.max_len, variant="filters_iir_q15"),
+)
+
+
 def fuzz_harnesses() -> tuple[FuzzHarness, ...]:
-    """Every harness once, in registry order."""
-    return tuple(dict.fromkeys(f.fuzz for f in REGISTRY if f.fuzz is not None))
+    """Every harness once, in registry order, then the variant libraries' ones."""
+    return tuple(dict.fromkeys(f.fuzz for f in REGISTRY if f.fuzz is not None)) + VARIANT_FUZZ
 
 
 def proof_analyses() -> tuple[ProofAnalysis, ...]:

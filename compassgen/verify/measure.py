@@ -82,15 +82,11 @@ def _extreme_signs(weights) -> np.ndarray:
 
 
 def fir_worst_case(fir) -> np.ndarray:
-    """x[n-k] = full scale with the sign of h_int[k]/2^15 - h[k] (32767 if positive,
-    -32768 if negative, or the mirror image of that, whichever sign reaches further
-    given the asymmetric int16 range): the input that makes
-    sum_k (h_int[k]/2^15 - h[k]) x[n-k] reach its sup over int16 inputs, the
-    coefficient term of the bound (`fx.sup_abs_linear_int16`). The 20-sample pattern
-    (time-reversed, so the final sample of each period sees x[n-k] as above) is
-    repeated; from the first period's last sample on, every period realises the sup."""
-    delta = fir_impulse_difference(fir, fir.taps)
-    pattern = _extreme_signs(delta)[::-1]
+    """The design's worst window (x[n-k] reaching the coefficient term of the bound, the
+    output's saturation counted: design/fir_bound.py) time-reversed, so the final sample
+    of each period sees x[n-k] as there, repeated; from the first period's last sample on,
+    every period realises it."""
+    pattern = np.asarray(fir.worst_window, np.int64)[::-1].astype(np.int16)
     return np.tile(pattern, FIR_WORST_CASE_PERIODS)
 
 

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5f432d8d86c4a57b5a518cf846f7e3b37803f3f9b9d061644fb8cfe5409ecdb9). Do not edit:
+ * 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit:
  * change the spec and regenerate.
  *
  * lc_frame: see lc_frame.h.

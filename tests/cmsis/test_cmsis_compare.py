@@ -396,8 +396,11 @@ def test_iir_cmsis_saturates_inside_the_loop_ours_stays_within_bound(design, lib
               f"{cmsis['max']:.3f} LSB, rms {cmsis['rms']:.3f}; CMSIS saturated samples per stage {saturated}")
         assert sum(saturated) > 0            # the fact being demonstrated: clipping inside the loop
         assert ours["max"] <= bound
-    # Our proof: every state bound is below full scale, so no state saturates for any input.
-    assert all(s["state_bound"] < INT16_MAX for s in lib.iir.manifest["fixed_point"]["sections"])
+    # Our proof: every state bound is below its full scale (int16 or int32 states, as the
+    # structure the design chose has), so no state saturates for any input.
+    fixed_point = lib.iir.manifest["fixed_point"]
+    state_max = (1 << (fixed_point["state_bits"] - 1)) - 1
+    assert all(s["state_bound"] < state_max for s in fixed_point["sections"])
 
 
 # ---------------------------------------------------------------------------

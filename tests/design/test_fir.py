@@ -16,10 +16,11 @@ def run(library, x):
 
 
 def worst_case_input(design, sign: int):
-    """The input whose last N samples realise sup |sum (h_q - h) x|: the bound is tight."""
-    delta = np.asarray(design.taps_int) / 32768.0 - np.asarray(design.taps_float)
-    window = np.where(sign * delta > 0, 32767, -32768)   # x[n-k] for k = 0..N-1
-    return window[::-1].astype(np.int16)                  # time order
+    """The input whose last N samples reach the coefficient term of the bound (the
+    design's worst window, design/fir_bound.py), or its mirror image: the bound is tight."""
+    window = np.asarray(design.worst_window, np.int64)            # x[n-k] for k = 0..N-1
+    window = np.clip(sign * window, -32768, 32767)
+    return window[::-1].astype(np.int16)                          # time order
 
 
 @pytest.mark.parametrize("sign", [1, -1])
@@ -27,12 +28,10 @@ def test_worst_case_input_reaches_the_coefficient_bound(designs, library, sign):
     d = designs.fir
     x = worst_case_input(d, sign)
     y = run(library, x)
-    exact = float(np.dot(np.asarray(d.taps_float), x[::-1].astype(float)))
-    if abs(exact) >= 32767:
-        pytest.skip("worst case saturates for this design")
+    exact = float(np.clip(np.dot(np.asarray(d.taps_float), x[::-1].astype(float)), -32768, 32767))
     error = abs(int(y[-1]) - exact)
     # Observed error within the bound, and the bound no more than 1 LSB above what
-    # this input achieves: the coefficient term is attained exactly, rounding varies.
+    # this input achieves: the coefficient term is attained, rounding varies.
     assert error <= d.error_bound_lsb
     assert error >= d.coefficient_error_lsb - 0.5
 

@@ -64,8 +64,9 @@ def test_target_is_bit_exact_with_host(target, host, tmp_path):
 
 
 def test_matrix_catches_the_16_bit_shift(tmp_path):
-    """The pre-fix lc_fixed.h (`1u << (31u - shift)`) on AVR: FIR and IIR differ from
-    the host (every output saturated, the issue's report), the other kernels agree."""
+    """The pre-fix lc_fixed.h (`1u << (31u - shift)`) on AVR: the FIR differs from
+    the host (every output saturated, the issue's report); the q31 IIR rounds with its own
+    64-bit helpers (lc_iir.c), so the same int-width slip is planted there."""
     avr = platforms.BY_NAME["avr"]
     require(avr)
     lib = tmp_path / "libcompass"
@@ -75,6 +76,11 @@ def test_matrix_catches_the_16_bit_shift(tmp_path):
     broken = text.replace("(uint32_t)1u << (31u - shift)", "1u << (31u - shift)")
     assert broken != text
     fixed.write_text(broken)
+    iir = lib / "src" / "lc_iir.c"
+    iir_text = iir.read_text()
+    iir_broken = iir_text.replace("(uint32_t)1u << offset_bit", "1u << offset_bit")
+    assert iir_broken != iir_text
+    iir.write_text(iir_broken)
     host = probe(platforms.BY_NAME["host"], lib, tmp_path / "host")
     run = probe(avr, lib, tmp_path / "avr")
     differ = {k for k, v in avr.expected(host.checksums).items() if run.checksums[k] != v}

@@ -57,14 +57,22 @@ def test_fir_bound_is_attained_when_rounding_is_aligned(measured):
 
 
 def test_fir_worst_case_realises_the_coefficient_term(designs):
+    """The coefficient term counts the output's saturation (design/fir_bound.py): the
+    window reaches it in clipped terms, within one rounded coordinate (max |h_q - h|)."""
     fir = designs.fir
     x = measure.fir_worst_case(fir)
-    delta = np.asarray(fir.taps_int, float) / 32768 - np.asarray(fir.taps_float)
+    h = np.asarray(fir.taps_float)
+    h_q = np.asarray(fir.taps_int, float) / 32768
+    slack = float(np.max(np.abs(h_q - h)))
+
+    def realised(window):
+        return abs(float(np.clip(h_q @ window, -32768, 32767) - np.clip(h @ window, -32768, 32767)))
+
     window = x[-fir.taps:][::-1].astype(float)  # x[n-k] at the last sample
-    assert abs(np.dot(delta, window)) == pytest.approx(fir.coefficient_error_lsb, abs=1e-9)
+    assert fir.coefficient_error_lsb - slack <= realised(window) <= fir.coefficient_error_lsb
     # and every period realises it, not just the last one
     for end in range(fir.taps - 1, len(x), fir.taps):
-        assert abs(np.dot(delta, x[end - fir.taps + 1:end + 1][::-1])) == pytest.approx(fir.coefficient_error_lsb, abs=1e-9)
+        assert realised(x[end - fir.taps + 1:end + 1][::-1].astype(float)) >= fir.coefficient_error_lsb - slack
 
 
 def test_iir_worst_case_realises_the_coefficient_term(designs):
