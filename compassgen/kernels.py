@@ -82,7 +82,7 @@ def filter_proof(name: str, run: str, analysis: str | None = None, cpp: tuple[st
     block call, then the same from a state of arbitrary bytes."""
     return ProofAnalysis(analysis or name, (name,), "filter_main.c",
                          (f"-DLC_PROOF_KERNEL={{p}}_{name}", f"-DLC_PROOF_RUN={run}",
-                          f"-include {{p}}_{name}.h", *cpp), precision, variant)
+                          f"-include {{p}}_{name}.h", *cpp), precision, variant=variant)
 
 
 @dataclass(frozen=True)
