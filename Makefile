@@ -14,8 +14,12 @@ STAMP   := $(VENV)/.installed
 all: venv
 	$(PY) -m compassgen.cli build
 
+# The suite runs on every core (pytest-xdist; at most 4 workers: each builds its own
+# cache of variant libraries), a test file per worker at a time.
+TEST_WORKERS ?= $(shell n=$$(nproc 2>/dev/null || echo 1); [ "$$n" -gt 4 ] && n=4; echo $$n)
+
 test: tools venv
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_WORKERS) --dist loadfile
 
 venv: $(STAMP)
 

@@ -45,7 +45,10 @@ def test_c_suites_pass_under_asan_and_ubsan():
     # preloaded ASan runtime, and they exercise no generated C. So does casadi (the
     # recordings' sphere fit, the comparison with the geometric fit); the C they feed
     # runs sanitized in the other tests.
+    # The sanitized profile (tests/conftest.py); SANITIZE_PROFILE=ci reruns every example.
+    profile = os.environ.get("SANITIZE_PROFILE", "sanitized")
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", "-k", SANITIZED_K,
+                           f"--hypothesis-profile={profile}",
                            *[f"tests/{s}" for s in C_SUITES]],
                           cwd=REPO, env=env, capture_output=True, text=True, timeout=1200)
     tail = (proc.stdout + proc.stderr)[-4000:]
