@@ -21,11 +21,11 @@ from compassgen.design.spec import load_spec
 # A fixed profile: CI runs are reproducible and bounded in time; `--hypothesis-seed`
 # or `--hypothesis-profile=thorough` explores further. `sanitized` is the ASan/UBSan
 # rerun's (tests/sanitizers): it looks for memory errors on paths the full run has already
-# checked for values, so fewer examples per property do.
+# checked for values (and for too much filtering), so fewer examples per property do.
 settings.register_profile("ci", max_examples=150, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("sanitized", max_examples=40, deadline=None, derandomize=True,
-                          suppress_health_check=[HealthCheck.too_slow])
+                          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 settings.register_profile("thorough", max_examples=3000, deadline=None)
 settings.load_profile("ci")
 
