@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 # Library sources are compiled with the project's strict warning set on every target
@@ -98,6 +98,18 @@ RISCV_IO = ("start_riscv.S", "io_riscv.c", "mem.c")
 RISCV_BOARD = Board("virt", flash_origin="0x80000000", flash_length="1M", ram_origin="0x80100000", ram_length="1M")
 RISCV_PACKAGES = ("gcc-riscv64-unknown-elf", "picolibc-riscv64-unknown-elf", "qemu-system-misc")
 
+# The ATmega1284P under simavr, once in strict C99 (const tables are SRAM data there) and
+# once in GNU C, the generated build files' dialect for an AVR target (tables in flash).
+AVR = Target("avr", "AVR ATmega1284P (8-bit, 16-bit int)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
+             io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
+             counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), rodata_in_ram=True,
+             opt="-Os", note="simavr, -Os; cycles from Timer1 at the CPU clock",
+             omits=(("wmm_table", "in strict C99 its 14 KB of constant tables are SRAM data (copied at start-up) "
+                                  "and do not fit the 16 KB with the probe: on AVR use GNU C (the avr-flash row)"),))
+AVR_FLASH = replace(AVR, name="avr-flash", title="AVR ATmega1284P, GNU C (tables in flash)", std="gnu99", omits=(),
+                    note="simavr, -Os; the library in -std=gnu99 (the generated build files' dialect for an AVR "
+                         "target), where <PREFIX>_ROM is __flash")
+
 TARGETS: tuple[Target, ...] = (
     Target("host", "host (x86-64 gcc)", "gcc", (), 32, io=("io_host.c",), emulator=("{elf}",),
            note="the reference output"),
@@ -135,18 +147,8 @@ TARGETS: tuple[Target, ...] = (
            emulator=_qemu_riscv("rv32,e=true,i=false,h=false"), counter="instructions",
            binutils="riscv64-unknown-elf-", packages=RISCV_PACKAGES,
            note="QEMU virt with an RV32E core (CH32V003 class)"),
-    Target("avr", "AVR ATmega1284P (8-bit, 16-bit int)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
-           io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
-           counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), rodata_in_ram=True,
-           opt="-Os", note="simavr, -Os; cycles from Timer1 at the CPU clock",
-           omits=(("wmm_table", "in strict C99 its 14 KB of constant tables are SRAM data (copied at start-up) "
-                                "and do not fit the 16 KB with the probe: on AVR use GNU C (the avr-flash row)"),)),
-    Target("avr-flash", "AVR ATmega1284P, GNU C (tables in flash)", "avr-gcc", ("-mmcu=atmega1284p",), 16,
-           io=("io_avr.c",), emulator=("simavr", "-m", "atmega1284p", "-f", "16000000", "{elf}"),
-           counter="cycles", binutils="avr-", packages=("gcc-avr", "avr-libc", "simavr"), std="gnu99",
-           rodata_in_ram=True, opt="-Os",
-           note="simavr, -Os; the library in -std=gnu99 (the generated build files' dialect for an AVR target), "
-                "where <PREFIX>_ROM is __flash"),
+    AVR,
+    AVR_FLASH,
     Target("msp430", "MSP430 (16-bit, 16-bit int)", "clang", ("--target=msp430", "-ffreestanding"), 16,
            binutils="llvm-", packages=("clang", "llvm"),
            note="compile and clang --analyze only: Debian 12 has no MSP430 C library, linker or runtime "
