@@ -20,10 +20,10 @@ first_line() { "$@" 2>&1 | head -n 1; }
 
 missing=()
 
-# check_command TOOL PACKAGE: found (with its first --version line) or missing.
+# check_command TOOL PACKAGE [VERSION-FLAG]: found (with the first line of its version) or missing.
 check_command() {
     if command -v "$1" >/dev/null 2>&1; then
-        printf 'found %-19s %s  (%s)\n' "$1:" "$(command -v "$1")" "$(first_line "$1" --version)"
+        printf 'found %-19s %s  (%s)\n' "$1:" "$(command -v "$1")" "$(first_line "$1" "${3:---version}")"
     else
         echo "MISSING $1"; missing+=("$2")
     fi
@@ -31,11 +31,7 @@ check_command() {
 
 check_all() {
     missing=()
-    if command -v gcc >/dev/null 2>&1; then
-        echo "found gcc:               $(command -v gcc)  ($(first_line gcc --version))"
-    else
-        echo "MISSING gcc"; missing+=(gcc)
-    fi
+    check_command gcc gcc
 
     local clang_bin=""
     for c in clang clang-14; do
@@ -74,29 +70,13 @@ check_all() {
         echo "MISSING cppcheck"; missing+=(cppcheck)
     fi
 
-    if command -v frama-c >/dev/null 2>&1; then
-        echo "found frama-c:           $(command -v frama-c)  ($(first_line frama-c -version))"
-    else
-        echo "MISSING frama-c"; missing+=(frama-c-base)
-    fi
+    check_command frama-c frama-c-base -version
 
-    if command -v chromium >/dev/null 2>&1; then
-        echo "found chromium:          $(command -v chromium)  ($(first_line chromium --version))"
-    else
-        echo "MISSING chromium"; missing+=(chromium)
-    fi
+    check_command chromium chromium
 
-    if command -v qemu-system-arm >/dev/null 2>&1; then
-        echo "found qemu-system-arm:   $(command -v qemu-system-arm)  ($(first_line qemu-system-arm --version))"
-    else
-        echo "MISSING qemu-system-arm"; missing+=(qemu-system-arm)
-    fi
+    check_command qemu-system-arm qemu-system-arm
 
-    if command -v cmake >/dev/null 2>&1; then
-        echo "found cmake:             $(command -v cmake)  ($(first_line cmake --version))"
-    else
-        echo "MISSING cmake"; missing+=(cmake)
-    fi
+    check_command cmake cmake
 
     check_command avr-gcc gcc-avr
     if printf '#include <avr/io.h>\nuint8_t lc_probe_v;\n' |
