@@ -7,14 +7,21 @@
 The section statements are computed here; the rest of the C is templates."""
 from __future__ import annotations
 
-from . import cfmt
+from . import cfmt, iir_dsp
 from .common_c import fixed_header_name
+from .iir_dsp import IirDspPlan
 from .filter_c import declarations, step_and_process
 from .kernel import EmittedKernel, FilterApi, figures_entry, q15_io, round_floats
 from .render import render
 
 QUANTISER_CALL = {"nearest": "round_shift", "toward_zero": "shift_toward_zero"}
 Q31_QUANTISER_CALL = {"nearest": "round", "toward_zero": "toward_zero"}
+DSP_DOC = """\
+Arm DSP-extension path (Cortex-M4/M7/M33 with DSP ...), in the block function only (step() is the portable per-sample code on every core): the ACLE intrinsics of arm_acle.h for the multiplies; PKHBT and SSAT (with its shift) as one instruction of inline assembly each under GCC and Clang, which make neither from C, and C everywhere else.
+
+The block keeps each node's two newest values in one word (newest in the low half) for the whole call (read from hist[] at its start, written back at its end) and ages it by one PKHBT a sample. A section multiplies a word by the packed (coefficient, coefficient) constant with SMLAD, two products in one instruction, or uses SMLABB / SMLATB where one of the two coefficients is 0.
+
+Exactness: the accumulator receives the same products as the portable path's (the numerator's pattern or differenced form expanded into its integer coefficients), in another order. SMLAD and SMLABB add modulo 2^32 (defined; the Q flag they set is never read) and the design proves the exact sum fits in int32_t, so the accumulator equals the portable path's. SSAT #16 with ASR #c of acc + 2^(c-1) is sat16(round_shift(acc, c)) (the emitter checks that the accumulator bound leaves room for 2^(c-1)), so every output and state equals the portable path's bit for bit."""
 STRUCTURE_TEXT = {
     "q15": "direct form I cascade of int16 states, 32-bit accumulators, complementary form y = x - w",
     "q31": "direct form I cascade of int32 states, Q30 coefficients, 64-bit accumulator",
@@ -184,12 +191,33 @@ def _q15_bodies(design, prefix: str, api: FilterApi, name: str, words_macro: str
                          state_type=api.state_type, declarations=declarations(api))
     sample_fn = f"{name}_sample"
     count = len(design.sections)
-    source_body = render("iir.c.in", layout=_layout(design, [("hist", range(count + 1))]),
-                         sample_fn=sample_fn, state_type=api.state_type,
-                         node_vars=[f"int16_t v{j};" for j in range(1, count + 1)],
+    node_vars = [f"int16_t v{j};" for j in range(1, count + 1)]
+    portable = step_and_process(api, sample_fn)
+    plan = IirDspPlan.build(design)
+    if plan is None:
+        dsp_include, processes = [], portable
+    else:
+        dsp_include = render("iir_dsp_include.c.in").splitlines() + [""]
+        processes = render("iir_dsp_guard.c.in", dsp_path=_q15_dsp_path(design, prefix, api, name, plan, offsets,
+                                                                      node_vars),
+                           step=api.step, sample_fn=sample_fn, step_and_process=portable)
+    source_body = render("iir.c.in", dsp_include=dsp_include, layout=_layout(design, [("hist", range(count + 1))]),
+                         sample_fn=sample_fn, state_type=api.state_type, node_vars=node_vars,
                          cascade=_q15_cascade(design, offsets, prefix), init=api.init, words_macro=words_macro,
-                         step_and_process=step_and_process(api, sample_fn))
+                         step_and_process=processes)
     return header_body, source_body
+
+
+def _q15_dsp_path(design, prefix: str, api: FilterApi, name: str, plan: IirDspPlan, offsets, node_vars) -> str:
+    """The Arm DSP-extension block function (templates/iir_dsp.c.in)."""
+    loads, stores = iir_dsp.state_words(plan, offsets, name)
+    doc = cfmt.block_comment(DSP_DOC)
+    always = f"{api.base}_ALWAYS_INLINE".upper()
+    return render("iir_dsp.c.in", prefix, doc=doc, name=name, always=always, block_signature=api.process, loads=loads,
+                  stores=stores, node_vars=[v.replace("int16_t", "int32_t") for v in node_vars],
+                  round_functions="\n\n".join(render("iir_dsp_round.c.in", prefix, name=name, always=always, shift=q, shift_less=q - 1,
+                                                      half=1 << (q - 1)) for q in iir_dsp.round_shifts(design)),
+                  cascade=iir_dsp.cascade(plan, design, prefix, name, QUANTISER_CALL))
 
 
 def _q15_cascade(design, offsets, prefix: str) -> str:

@@ -30,6 +30,7 @@ import numpy as np
 import pytest
 
 from tests.helpers import ctools
+from tests.helpers.arm_emulated import emulated, instructions_in
 
 from benchmarks import build, emulator
 from compassgen.codegen.common_c import emit_fixed_header
@@ -120,18 +121,7 @@ def _machine(lib: FirLib, core: str, opt: str, out: Path):
     warning set (-Werror), linked bare metal, loaded in the emulator."""
     key = (lib.name, core, opt)
     if key not in _ELF_CACHE:
-        cfg = build.Config(core, opt)
-        stem = f"{lib.name}-{cfg.name}"
-        obj, elf = out / f"{stem}.o", out / f"{stem}.elf"
-        compile_cmd = [build.CC, *cfg.flags, *ctools.WARN_FLAGS, f"-I{lib.root / 'include'}",
-                       "-c", str(lib.source), "-o", str(obj)]
-        proc = subprocess.run(compile_cmd, capture_output=True, text=True)
-        assert proc.returncode == 0, " ".join(compile_cmd) + "\n" + proc.stderr
-        link_cmd = [build.CC, *cfg.flags, "-nostdlib", "-T", str(build.HARNESS / "bench.ld"),
-                    "-Wl,-e,0", str(obj), *build.LIBS, "-o", str(elf)]
-        proc = subprocess.run(link_cmd, capture_output=True, text=True)
-        assert proc.returncode == 0, " ".join(link_cmd) + "\n" + proc.stderr
-        _ELF_CACHE[key] = emulator.Machine(elf, core)
+        _ELF_CACHE[key] = emulated(lib.source, lib.root / "include", core, opt, out, lib.name)
     return _ELF_CACHE[key]
 
 
@@ -180,13 +170,7 @@ class Fir:
 def _dsp_in_fir(machine, prefix: str) -> bool:
     names = [f"{prefix}_fir_process", f"{prefix}_fir_step"] + \
         [s for s in machine.symbols if s.startswith("fir_")]
-    found = set()
-    for fn in names:
-        if fn not in machine.symbols:
-            continue
-        addr, size, _ = machine.symbols[fn]
-        found |= {i.name for a, i in machine.insns.items() if addr <= a < addr + size}
-    return bool(found & DSP_OPS)
+    return bool(instructions_in(machine, names) & DSP_OPS)
 
 
 CASES = [("thesis", "cortex-m4", "-O2"), ("thesis", "cortex-m4", "-Os"), ("thesis", "cortex-m3", "-O2"),

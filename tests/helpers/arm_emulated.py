@@ -1,0 +1,34 @@
+"""One C file cross-built for a Cortex-M core with the benchmarks' flags plus the strict
+warning set (-Werror), linked bare metal and loaded in the benchmarks' Unicorn emulator
+(benchmarks/emulator.py): what the FIR and IIR M4-path tests run their kernels in."""
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+from benchmarks import build, emulator
+from tests.helpers import ctools
+
+
+def emulated(source: Path, include: Path, core: str, opt: str, out: Path, stem: str):
+    """`source` built for `core` at `opt` into `out`/<stem>-<config>.elf, as an emulator.Machine."""
+    cfg = build.Config(core, opt)
+    obj, elf = out / f"{stem}-{cfg.name}.o", out / f"{stem}-{cfg.name}.elf"
+    compile_cmd = [build.CC, *cfg.flags, *ctools.WARN_FLAGS, f"-I{include}", "-c", str(source), "-o", str(obj)]
+    proc = subprocess.run(compile_cmd, capture_output=True, text=True)
+    assert proc.returncode == 0, " ".join(compile_cmd) + "\n" + proc.stderr
+    link_cmd = [build.CC, *cfg.flags, "-nostdlib", "-T", str(build.HARNESS / "bench.ld"),
+                "-Wl,-e,0", str(obj), *build.LIBS, "-o", str(elf)]
+    proc = subprocess.run(link_cmd, capture_output=True, text=True)
+    assert proc.returncode == 0, " ".join(link_cmd) + "\n" + proc.stderr
+    return emulator.Machine(elf, core)
+
+
+def instructions_in(machine, functions) -> set[str]:
+    """The mnemonics of every instruction inside the named functions of the image."""
+    found = set()
+    for fn in functions:
+        if fn in machine.symbols:
+            addr, size, _ = machine.symbols[fn]
+            found |= {i.name for a, i in machine.insns.items() if addr <= a < addr + size}
+    return found
