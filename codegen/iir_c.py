@@ -22,6 +22,9 @@ Arm DSP-extension path (Cortex-M4/M7/M33 with DSP ...), in the block function on
 The block keeps each node's two newest values in one word (newest in the low half) for the whole call (read from hist[] at its start, written back at its end) and ages it by one PKHBT a sample. A section multiplies a word by the packed (coefficient, coefficient) constant with SMLAD, two products in one instruction, or uses SMLABB / SMLATB where one of the two coefficients is 0.
 
 Exactness: the accumulator receives the same products as the portable path's (the numerator's pattern or differenced form expanded into its integer coefficients), in another order. SMLAD and SMLABB add modulo 2^32 (defined; the Q flag they set is never read) and the design proves the exact sum fits in int32_t, so the accumulator equals the portable path's. SSAT #16 with ASR #c of acc + 2^(c-1) is sat16(round_shift(acc, c)) (the emitter checks that the accumulator bound leaves room for 2^(c-1)), so every output and state equals the portable path's bit for bit."""
+SSAT_GUARD = "defined(__GNUC__) && defined(__ARM_FEATURE_SAT)"
+SAT_DOC = """\
+Saturation and rounding of the cascade (both paths): on Arm cores with SSAT (ARMv7-M and later: Cortex-M3, M4, M7, M33 ...) under GCC or Clang, one SSAT each, whose optional arithmetic shift also does a round-to-nearest quantiser's shift; on every other core and compiler the portable {p}_sat16 and {p}_round_shift. Both compute the same values."""
 STRUCTURE_TEXT = {
     "q15": "direct form I cascade of int16 states, 32-bit accumulators, complementary form y = x - w",
     "q31": "direct form I cascade of int32 states, Q30 coefficients, 64-bit accumulator",
@@ -193,34 +196,39 @@ def _q15_bodies(design, prefix: str, api: FilterApi, name: str, words_macro: str
     count = len(design.sections)
     node_vars = [f"int16_t v{j};" for j in range(1, count + 1)]
     portable = step_and_process(api, sample_fn)
+    always = f"{api.base}_ALWAYS_INLINE".upper()
     plan = IirDspPlan.build(design)
     if plan is None:
         dsp_include, processes = [], portable
     else:
         dsp_include = render("iir_dsp_include.c.in").splitlines() + [""]
         processes = render("iir_dsp_guard.c.in", dsp_path=_q15_dsp_path(design, prefix, api, name, plan, offsets,
-                                                                      node_vars),
+                                                                      node_vars, always),
                            step=api.step, sample_fn=sample_fn, step_and_process=portable)
-    source_body = render("iir.c.in", dsp_include=dsp_include, layout=_layout(design, [("hist", range(count + 1))]),
+    sat_helpers = render("iir_sat.c.in", prefix, doc=cfmt.block_comment(SAT_DOC.format(p=prefix)), name=name, always=always,
+                         ssat_guard=SSAT_GUARD, round_functions="\n\n".join(
+                             render("iir_sat_round.c.in", prefix, name=name, always=always, ssat_guard=SSAT_GUARD,
+                                    shift=q, shift_less=q - 1, half=1 << (q - 1))
+                             for q in iir_dsp.round_shifts(design)))
+    source_body = render("iir.c.in", dsp_include=dsp_include, sat_helpers=sat_helpers,
+                         layout=_layout(design, [("hist", range(count + 1))]),
                          sample_fn=sample_fn, state_type=api.state_type, node_vars=node_vars,
-                         cascade=_q15_cascade(design, offsets, prefix), init=api.init, words_macro=words_macro,
+                         cascade=_q15_cascade(design, offsets, prefix, name), init=api.init, words_macro=words_macro,
                          step_and_process=processes)
     return header_body, source_body
 
 
-def _q15_dsp_path(design, prefix: str, api: FilterApi, name: str, plan: IirDspPlan, offsets, node_vars) -> str:
+def _q15_dsp_path(design, prefix: str, api: FilterApi, name: str, plan: IirDspPlan, offsets, node_vars,
+                  always: str) -> str:
     """The Arm DSP-extension block function (templates/iir_dsp.c.in)."""
     loads, stores = iir_dsp.state_words(plan, offsets, name)
     doc = cfmt.block_comment(DSP_DOC)
-    always = f"{api.base}_ALWAYS_INLINE".upper()
     return render("iir_dsp.c.in", prefix, doc=doc, name=name, always=always, block_signature=api.process, loads=loads,
                   stores=stores, node_vars=[v.replace("int16_t", "int32_t") for v in node_vars],
-                  round_functions="\n\n".join(render("iir_dsp_round.c.in", prefix, name=name, always=always, shift=q, shift_less=q - 1,
-                                                      half=1 << (q - 1)) for q in iir_dsp.round_shifts(design)),
                   cascade=iir_dsp.cascade(plan, design, prefix, name, QUANTISER_CALL))
 
 
-def _q15_cascade(design, offsets, prefix: str) -> str:
+def _q15_cascade(design, offsets, prefix: str, name: str) -> str:
     lines = []
     count = len(design.sections)
     for i, s in enumerate(design.sections):
@@ -241,9 +249,7 @@ def _q15_cascade(design, offsets, prefix: str) -> str:
                 lines.append(f"acc {'=' if j == 0 else '+='} {cfmt.int32_term(b, operand)};")
         for a, operand in zip(s.a_int, v_hist):
             lines.append(f"acc -= {cfmt.int32_term(a, operand)};")
-        if i == count - 1:
-            lines.append(f"y = {prefix}_sat16((int32_t)x - {prefix}_round_shift(acc, {design.output_shift}u));")
-        lines.append(f"{v} = {prefix}_sat16({prefix}_{QUANTISER_CALL[s.quantiser]}(acc, {s.frac_bits}u));")
+        lines.extend(iir_dsp.outputs(design, i, prefix, name, QUANTISER_CALL, "(int16_t)"))
         lines.extend(_shift_history("h", offsets[i], design.history[i], u))
     lines.extend(_shift_history("h", offsets[count], design.history[count], f"v{count}"))
     return "\n".join(lines)

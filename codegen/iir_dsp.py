@@ -44,8 +44,7 @@ class IirDspPlan:
 
     @classmethod
     def build(cls, design) -> "IirDspPlan | None":
-        """None (the portable path only) when a coefficient does not fit a 16-bit half, or
-        when an accumulator plus its rounding constant may not fit int32."""
+        """None (the portable path only) when a coefficient does not fit a 16-bit half."""
         sections = []
         for i, s in enumerate(design.sections):
             b = numerator(s)
@@ -54,8 +53,6 @@ class IirDspPlan:
             coefficients = [b[0], *(c for _, pair in words for c in pair)]
             if any(c not in INT16_RANGE for c in coefficients):
                 return None
-            if s.quantiser == "nearest" and s.acc_max_any + (1 << (s.frac_bits - 1)) >= 1 << 31:
-                return None                # the SSAT helper adds the rounding constant in int32
             sections.append((b[0], [(j, pair) for j, pair in words if pair != (0, 0)]))
         return cls(tuple(design.history), tuple(sections))
 
@@ -95,20 +92,36 @@ def cascade(plan: IirDspPlan, design, prefix: str, name: str, quantiser_call: di
         lines.append(f"acc = {cfmt.int32_term(b0, u)};" if b0 else "acc = 0;")
         for j, (lo, hi) in words:
             lines.extend(terms(j, lo, hi))
-        if i == count - 1:
-            lines.append(f"y = {name}_sat16((int32_t)x - {prefix}_round_shift(acc, {design.output_shift}u));")
-        if s.quantiser == "nearest":
-            lines.append(f"v{i + 1} = {name}_round_sat{s.frac_bits}(acc);")
-        else:
-            lines.append(f"v{i + 1} = {name}_sat16({prefix}_{quantiser_call[s.quantiser]}(acc, {s.frac_bits}u));")
+        lines.extend(outputs(design, i, prefix, name, quantiser_call, ""))
     for j in plan.nodes():
         lines.append(f"{word(j)} = {name}_age({'x' if j == 0 else f'v{j}'}, {word(j)});")
     return lines
 
 
+def rounds_in_ssat(s) -> bool:
+    """Whether section s rounds by its SSAT helper: to nearest, and acc + 2^(c-1) always
+    fits in int32 (the helper adds it in int32_t)."""
+    return s.quantiser == "nearest" and s.acc_max_any + (1 << (s.frac_bits - 1)) < 1 << 31
+
+
 def round_shifts(design) -> list[int]:
-    """The shifts of the sections rounding to nearest (one SSAT helper each)."""
-    return sorted({s.frac_bits for s in design.sections if s.quantiser == "nearest"})
+    """The shifts of the sections rounding by an SSAT helper (one helper each)."""
+    return sorted({s.frac_bits for s in design.sections if rounds_in_ssat(s)})
+
+
+def outputs(design, i: int, prefix: str, name: str, quantiser_call: dict, cast: str) -> list[str]:
+    """Section i's quantised state v<i+1> (and y after the last section), saturated by the
+    helpers of templates/iir_sat*.c.in; `cast` converts their int32_t for int16_t locals.
+    Shared by the portable and the DSP path."""
+    s = design.sections[i]
+    lines = []
+    if i == len(design.sections) - 1:
+        lines.append(f"y = {cast}{name}_sat16((int32_t)x - {prefix}_round_shift(acc, {design.output_shift}u));")
+    if rounds_in_ssat(s):
+        lines.append(f"v{i + 1} = {cast}{name}_round_sat{s.frac_bits}(acc);")
+    else:
+        lines.append(f"v{i + 1} = {cast}{name}_sat16({prefix}_{quantiser_call[s.quantiser]}(acc, {s.frac_bits}u));")
+    return lines
 
 
 def state_words(plan: IirDspPlan, offsets, name: str) -> tuple[list[str], list[str]]:

@@ -10,7 +10,7 @@ import pytest
 from compassgen.bindings.api import Filter
 from compassgen.codegen.generate import write_library
 from compassgen.design.spec import parse_spec, spec_to_dict
-from compassgen.kernels import REGISTRY
+from compassgen.kernels import REGISTRY, VARIANTS as KERNEL_VARIANTS
 from compassgen.pipeline import design_library, emit_library, load_library
 from tests.helpers import ctools
 
@@ -32,6 +32,9 @@ VARIANTS = {
         "iir": {"order": "auto", "passband_edge_hz": 100.0, "stopband_edge_hz": 200.0,
                 "min_stopband_attenuation_db": 50.0},  # auto: order 8
     },
+    # the q15 IIR structure (its Arm DSP path and SSAT helpers included): the thesis filters'
+    # variant library of the proofs and benchmarks, under another prefix
+    "iir_q15": {**KERNEL_VARIANTS["filters_iir_q15"], "library": {"prefix": "vc"}},
 }
 
 
