@@ -29,6 +29,27 @@ class RatioGoal:
     mode: str
     limit: float
     against: str | None = None    # a CMSIS function other than the primary (equal precision)
+    variant: bool = False         # ours: the family's variant library's kernel (Family.variant)
+
+
+@dataclass(frozen=True)
+class SizeGoal:
+    """Our init+process smaller than a CMSIS function's init+kernel+coefficients (default:
+    the primary), ours from the committed library or from the family's variant library;
+    `ours` names it in the goal's label (e.g. " (q31)")."""
+    against: str | None = None
+    variant: bool = False
+    ours: str = ""
+
+
+@dataclass(frozen=True)
+class Variant:
+    """The family's kernel of a variant library (compassgen.kernels.VARIANTS, generated
+    into the cache) measured beside the committed one, its rows labelled
+    "<function> (<tag>)": a structure the committed spec does not choose, held to the
+    goals against the CMSIS function of its own precision."""
+    library: str
+    tag: str
 
 
 @dataclass(frozen=True)
@@ -51,7 +72,8 @@ class Family:
     ratio_goals: tuple[RatioGoal, ...] = ()
     error_goal: bool = False      # our max |error| against the primary's
     cycle_goal: CycleGoal | None = None
-    size_goal: bool = False       # our init+process smaller than the primary's init+kernel+coefficients
+    size_goals: tuple[SizeGoal, ...] = ()
+    variant: Variant | None = None  # measured in the repository's run (benchmarks.run) only
     ram_table: bool = False       # in results.md's RAM table, beside its CMSIS counterparts
     # Our function drawn beside the primary in results.png; None draws an empty bar
     # labelled "not generated".  atan2 has been drawn that way since before lc_atan2
@@ -72,7 +94,7 @@ FAMILIES = (
            ratio_goals=(RatioGoal("20-tap FIR, block 64", "block64", 0.7),
                         RatioGoal("20-tap FIR, block 1", "block1", 0.3),
                         RatioGoal("20-tap FIR, one sample via step()", "step", 0.3)),
-           size_goal=True, ram_table=True, chart_ours="lc_fir"),
+           size_goals=(SizeGoal(),), ram_table=True, chart_ours="lc_fir"),
     Family("iir", K.OurFilter, FILTER_MODES, quick=True,
            cmsis=("arm_biquad_cascade_df1_q15", "arm_biquad_cascade_df1_fast_q15",
                   "arm_biquad_cas_df1_32x64_q31", "arm_biquad_cascade_df1_q31"),
@@ -84,15 +106,20 @@ FAMILIES = (
                           "Source/FilteringFunctions/arm_biquad_cascade_df1_32x64_init_q31.c",
                           "Source/FilteringFunctions/arm_biquad_cascade_df1_q31.c",
                           "Source/FilteringFunctions/arm_biquad_cascade_df1_init_q31.c"),
-           # the thesis IIR is the q31 structure (int32 states, 64-bit accumulator): its
-           # equal-precision counterpart is the 32x64 function (a q15 structure: df1_q15)
-           ratio_goals=(RatioGoal("5th-order IIR, block 64", "block64", 0.7),
-                        RatioGoal("5th-order IIR, block 1", "block1", 0.7),
+           # Like with like: the thesis IIR is the q31 structure (int32 states, 64-bit
+           # accumulator), held to the 32x64 function of its precision; the q15 structure
+           # (int16 states) is measured on the variant library and held to df1_q15.
+           ratio_goals=(RatioGoal("5th-order IIR, q15 structure vs arm_biquad_cascade_df1_q15, block 64", "block64",
+                                  0.7, variant=True),
+                        RatioGoal("5th-order IIR, q15 structure vs arm_biquad_cascade_df1_q15, block 1", "block1",
+                                  0.7, variant=True),
                         RatioGoal("5th-order IIR (q31) vs arm_biquad_cas_df1_32x64_q31, block 64", "block64",
                                   0.7, against="arm_biquad_cas_df1_32x64_q31"),
                         RatioGoal("5th-order IIR (q31) vs arm_biquad_cas_df1_32x64_q31, block 1", "block1",
                                   0.7, against="arm_biquad_cas_df1_32x64_q31")),
-           size_goal=True, ram_table=True, chart_ours="lc_iir"),
+           size_goals=(SizeGoal(variant=True, ours=", q15 structure"),
+                       SizeGoal(against="arm_biquad_cas_df1_32x64_q31", ours=" (q31)")),
+           variant=Variant("filters_iir_q15", "q15"), ram_table=True, chart_ours="lc_iir"),
     Family("atan2", K.OurAtan2, BLOCK_MODES, quick=True,
            cmsis=("arm_atan2_q15",), cmsis_adapter=K.CmsisAtan2,
            cmsis_sources=("Source/FastMathFunctions/arm_atan2_q15.c",

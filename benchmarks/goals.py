@@ -19,12 +19,17 @@ def _entry(goal: str, config, limit, ratio=None, ratio_lo=None, met=None, status
             "met": met, "status": status}
 
 
+def variant_label(function: str, family: F.Family) -> str:
+    """The function label of the family's variant-library rows."""
+    return f"{function} ({family.variant.tag})"
+
+
 def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[str]) -> list[dict]:
     idx = index(result["rows"])
 
-    def ratio(cfg, mode, field, against):
+    def ratio(cfg, mode, field, against, fn):
         cmode = "block1" if mode == "step" else mode        # our step() vs CMSIS(…, 1)
-        o = idx.get(row_key(family.kind, ours, cfg, mode))
+        o = idx.get(row_key(family.kind, fn, cfg, mode))
         c = idx.get(row_key(family.kind, against, cfg, cmode))
         if not o or not c:
             return None
@@ -32,12 +37,13 @@ def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[
 
     out = []
     for goal in family.ratio_goals:
+        fn = variant_label(ours, family) if goal.variant and ours is not None else ours
         for cfg in configs:
-            if ours is None:
+            if fn is None:
                 out.append(_entry(goal.label, cfg, goal.limit))
                 continue
             against = goal.against or family.primary
-            r, rl = ratio(cfg, goal.mode, "cycles", against), ratio(cfg, goal.mode, "cycles_lo", against)
+            r, rl = ratio(cfg, goal.mode, "cycles", against, fn), ratio(cfg, goal.mode, "cycles_lo", against, fn)
             if r is None:
                 continue
             met = r <= goal.limit and rl <= goal.limit
@@ -70,17 +76,20 @@ def cycle_goal(result: dict, family: F.Family) -> list[dict]:
     return out
 
 
-def size_goal(result: dict, family: F.Family, configs: list[str]) -> list[dict]:
-    """Ours (init+process) below CMSIS's (init+kernel+coefficients)."""
+def size_goals(result: dict, family: F.Family, ours: str | None, configs: list[str]) -> list[dict]:
+    """Ours (init+process) below CMSIS's (init+kernel+coefficients), per SizeGoal."""
     out = []
-    for cfg in configs:
-        o = next((s for s in result["sizes"] if s["kind"] == family.kind and s["library"] == OURS
-                  and s["config"] == cfg), None)
-        c = next((s for s in result["sizes"] if s["function"] == family.primary and s["config"] == cfg), None)
-        if o and c:
-            out.append(_entry(f"code size {family.kind} below {family.primary}", cfg, c["total"],
-                              round(o["total"] / c["total"], 3), None, o["total"] < c["total"],
-                              f"{o['total']} B vs {c['total']} B"))
+    for goal in family.size_goals:
+        against = goal.against or family.primary
+        fn = variant_label(ours, family) if goal.variant and ours is not None else ours
+        label = f"code size {family.kind}{goal.ours} below {against}"
+        for cfg in configs:
+            o = next((s for s in result["sizes"] if s["kind"] == family.kind and s["library"] == OURS
+                      and s["function"] == fn and s["config"] == cfg), None)
+            c = next((s for s in result["sizes"] if s["function"] == against and s["config"] == cfg), None)
+            if o and c:
+                out.append(_entry(label, cfg, c["total"], round(o["total"] / c["total"], 3), None,
+                                  o["total"] < c["total"], f"{o['total']} B vs {c['total']} B"))
     return out
 
 
@@ -89,7 +98,7 @@ def goals(result: dict) -> list[dict]:
     # issue 5 set the goals for the thesis's cores; the Cortex-M0+ rows are shown, not held to them
     configs = sorted({r["config"] for r in result["rows"] if r["core"] in GOAL_CORES}, key=config_order)
     ours = {f.kind: next((r["function"] for r in result["rows"]
-                          if r["kind"] == f.kind and r["library"] == OURS), None)
+                          if r["kind"] == f.kind and r["library"] == OURS and not r.get("variant")), None)
             for f in F.FAMILIES}
     out = []
     for f in F.FAMILIES:
@@ -101,8 +110,7 @@ def goals(result: dict) -> list[dict]:
         if f.cycle_goal:
             out += cycle_goal(result, f)
     for f in F.FAMILIES:
-        if f.size_goal:
-            out += size_goal(result, f, configs)
+        out += size_goals(result, f, ours[f.kind], configs)
     return out
 
 

@@ -76,8 +76,36 @@ def plan(manifest: dict, quick: bool, reference) -> list:
     return items
 
 
-def measure(library_dir: Path, quick: bool = False, configs: tuple[str, ...] | None = None) -> dict:
-    """Every config (quick: QUICK_CONFIGS; or the ones named in `configs`) on the plan."""
+def variant_plans(quick: bool) -> list:
+    """[(family, library directory, manifest, [(kind, adapter, modes)])]: every family's
+    variant-library kernel (families.Variant), generated into the cache, its rows
+    labelled by goals.variant_label and marked with the variant's tag."""
+    from compassgen.kernels import VARIANTS
+    from compassgen.pipeline import spec_library
+
+    from .goals import variant_label
+
+    out = []
+    for family in F.FAMILIES:
+        if family.variant is None or (quick and not family.quick):
+            continue
+        _, directory = spec_library(family.variant.library, VARIANTS[family.variant.library])
+        manifest = json.loads((directory / "manifest.json").read_text())
+        reference = K.HostReference(directory)
+        items = []
+        for name, entry in kernels_by_kind(manifest).get(family.kind, []):
+            adapter = family.ours.for_kernel(name, entry, manifest, reference)
+            adapter.label = variant_label(adapter.label, family)
+            adapter.variant = family.variant.tag
+            items.append((family.kind, adapter, family.modes))
+        out.append((family, directory, manifest, items))
+    return out
+
+
+def measure(library_dir: Path, quick: bool = False, configs: tuple[str, ...] | None = None,
+            variants: bool = False) -> dict:
+    """Every config (quick: QUICK_CONFIGS; or the ones named in `configs`) on the plan;
+    with `variants`, the families' variant libraries too (the repository's run)."""
     missing = check_tools()
     if missing:
         raise SystemExit("benchmark tools missing:\n  " + "\n  ".join(missing))
@@ -88,40 +116,27 @@ def measure(library_dir: Path, quick: bool = False, configs: tuple[str, ...] | N
     configs = [c for c in build.CONFIGS if chosen is None or c.name in chosen]
     reference = K.HostReference(library_dir)
     items = plan(manifest, quick, reference)
-    total = len(configs) * sum(len(m) for _, _, m in items)
+    extra = variant_plans(quick) if variants else []
+    total = len(configs) * sum(len(m) for _, _, m in items + [i for *_, its in extra for i in its])
     done = 0
     t0 = time.time()
     rows, sizes = [], []
     for cfg in configs:
         log(f"building {cfg.name} ({' '.join(cfg.flags)}) ...")
         image = build.build_image(cfg, manifest, library_dir, root, log=log)
-        machine = emulator.Machine(image.elf, cfg.core)
-        for kind, adapter, modes in items:
-            for mode in modes:
-                done += 1
-                log(f"[{done:3d}/{total}] {cfg.name:6s} {adapter.label:34s} {mode:8s} "
-                    f"({time.time() - t0:5.1f} s)")
-                block = BLOCK[mode]
-                if mode == "step":
-                    run = adapter.run(machine, block, step=True)
-                else:
-                    run = adapter.run(machine, block)
-                rows.append({
-                    "key": row_key(kind, adapter.label, cfg.name, mode),
-                    "kind": kind, "library": adapter.library, "function": adapter.label,
-                    "config": cfg.name, "core": cfg.core, "opt": cfg.opt, "mode": mode,
-                    "samples": run.samples, "instructions": run.instructions,
-                    "cycles": run.hi, "cycles_lo": run.lo,
-                    "instructions_per_sample": round(run.instructions / run.samples, 3),
-                    "cycles_per_sample": round(run.hi / run.samples, 3),
-                    "cycles_lo_per_sample": round(run.lo / run.samples, 3),
-                    "ram_bytes": adapter.ram_bytes(machine, block),
-                    "verified": run.verified, "note": run.note,
-                    "error_deg": getattr(run, "error_deg", None),
-                    "by_rule": {k: list(v) for k, v in sorted(run.by_rule.items())},
-                })
-            if not quick:
-                sizes.append(size_row(image, kind, adapter))
+        runs = [(image, items)]
+        for _, directory, vmanifest, vitems in extra:
+            runs.append((build.build_image(cfg, vmanifest, directory, root, log=log), vitems))
+        for image, its in runs:
+            machine = emulator.Machine(image.elf, cfg.core)
+            for kind, adapter, modes in its:
+                for mode in modes:
+                    done += 1
+                    log(f"[{done:3d}/{total}] {cfg.name:6s} {adapter.label:34s} {mode:8s} "
+                        f"({time.time() - t0:5.1f} s)")
+                    rows.append(measured_row(machine, cfg, kind, adapter, mode))
+                if not quick:
+                    sizes.append(size_row(image, kind, adapter))
     by_kind = kernels_by_kind(manifest)
     return {
         "schema": 1,
@@ -139,6 +154,29 @@ def measure(library_dir: Path, quick: bool = False, configs: tuple[str, ...] | N
         "model_rules": tm.RULES,
         "host_reference": reference.error or "bindings/ (cffi) build of libcompass/",
     }
+
+
+def measured_row(machine, cfg, kind: str, adapter, mode: str) -> dict:
+    """One (kernel, config, mode) run in the emulator: the results.json row."""
+    block = BLOCK[mode]
+    run = adapter.run(machine, block, step=True) if mode == "step" else adapter.run(machine, block)
+    row = {
+        "key": row_key(kind, adapter.label, cfg.name, mode),
+        "kind": kind, "library": adapter.library, "function": adapter.label,
+        "config": cfg.name, "core": cfg.core, "opt": cfg.opt, "mode": mode,
+        "samples": run.samples, "instructions": run.instructions,
+        "cycles": run.hi, "cycles_lo": run.lo,
+        "instructions_per_sample": round(run.instructions / run.samples, 3),
+        "cycles_per_sample": round(run.hi / run.samples, 3),
+        "cycles_lo_per_sample": round(run.lo / run.samples, 3),
+        "ram_bytes": adapter.ram_bytes(machine, block),
+        "verified": run.verified, "note": run.note,
+        "error_deg": getattr(run, "error_deg", None),
+        "by_rule": {k: list(v) for k, v in sorted(run.by_rule.items())},
+    }
+    if getattr(adapter, "variant", None):
+        row["variant"] = adapter.variant
+    return row
 
 
 def size_row(image, kind, adapter) -> dict:

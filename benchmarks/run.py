@@ -53,7 +53,7 @@ def run(args) -> int:
         measure.log(f"--check compares with the committed {render.RESULTS_JSON}: run it in a source checkout")
         return 2
     quick = args.quick or args.check
-    result = measure.measure(args.library, quick=quick)
+    result = measure.measure(args.library, quick=quick, variants=getattr(args, "variants", False))
     bad = [r["key"] for r in result["rows"] if r["verified"] is False]
     if bad:
         measure.log("emulated outputs differ from the host reference: " + ", ".join(bad))
@@ -78,7 +78,8 @@ def main(argv=None) -> int:
     """The repository's run: its committed library, results into benchmarks/."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     configure_parser(ap)
-    ap.set_defaults(out=BENCH)
+    # the committed library's run also measures the families' variant libraries (families.Variant)
+    ap.set_defaults(out=BENCH, variants=True)
     ap.add_argument("--library", type=Path, default=BENCH.parent / "libcompass")
     return run(ap.parse_args(argv))
 
