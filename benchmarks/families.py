@@ -130,6 +130,11 @@ FAMILIES = (
     Family("compass", K.OurCompass, BLOCK_MODES, quick=False,
            cycle_goal=CycleGoal("compass step", "M3", 1500)),
 )
+def variant_label(function: str, family: Family) -> str:
+    """The function label of the family's variant-library rows, e.g. "lc_iir (q15)"."""
+    return f"{function} ({family.variant.tag})"
+
+
 FILTER = Family("filter", K.OurFilter, FILTER_MODES, quick=False)
 BY_KIND = {f.kind: f for f in FAMILIES}
 

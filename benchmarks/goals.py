@@ -19,11 +19,6 @@ def _entry(goal: str, config, limit, ratio=None, ratio_lo=None, met=None, status
             "met": met, "status": status}
 
 
-def variant_label(function: str, family: F.Family) -> str:
-    """The function label of the family's variant-library rows."""
-    return f"{function} ({family.variant.tag})"
-
-
 def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[str]) -> list[dict]:
     idx = index(result["rows"])
 
@@ -37,7 +32,7 @@ def ratio_goals(result: dict, family: F.Family, ours: str | None, configs: list[
 
     out = []
     for goal in family.ratio_goals:
-        fn = variant_label(ours, family) if goal.variant and ours is not None else ours
+        fn = F.variant_label(ours, family) if goal.variant and ours is not None else ours
         for cfg in configs:
             if fn is None:
                 out.append(_entry(goal.label, cfg, goal.limit))
@@ -81,7 +76,7 @@ def size_goals(result: dict, family: F.Family, ours: str | None, configs: list[s
     out = []
     for goal in family.size_goals:
         against = goal.against or family.primary
-        fn = variant_label(ours, family) if goal.variant and ours is not None else ours
+        fn = F.variant_label(ours, family) if goal.variant and ours is not None else ours
         label = f"code size {family.kind}{goal.ours} below {against}"
         for cfg in configs:
             o = next((s for s in result["sizes"] if s["kind"] == family.kind and s["library"] == OURS

@@ -79,11 +79,9 @@ def plan(manifest: dict, quick: bool, reference) -> list:
 def variant_plans(quick: bool) -> list:
     """[(family, library directory, manifest, [(kind, adapter, modes)])]: every family's
     variant-library kernel (families.Variant), generated into the cache, its rows
-    labelled by goals.variant_label and marked with the variant's tag."""
+    labelled by families.variant_label and marked with the variant's tag."""
     from compassgen.kernels import VARIANTS
     from compassgen.pipeline import spec_library
-
-    from .goals import variant_label
 
     out = []
     for family in F.FAMILIES:
@@ -95,7 +93,7 @@ def variant_plans(quick: bool) -> list:
         items = []
         for name, entry in kernels_by_kind(manifest).get(family.kind, []):
             adapter = family.ours.for_kernel(name, entry, manifest, reference)
-            adapter.label = variant_label(adapter.label, family)
+            adapter.label = F.variant_label(adapter.label, family)
             adapter.variant = family.variant.tag
             items.append((family.kind, adapter, family.modes))
         out.append((family, directory, manifest, items))

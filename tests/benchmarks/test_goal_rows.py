@@ -89,4 +89,4 @@ def test_the_iir_variant_library_forces_the_q15_structure():
     data = VARIANTS[family.variant.library]
     assert data["iir"]["structure"] == "q15"
     assert parse_spec(data, source="variant").iir.structure == "q15"
-    assert goals.variant_label("lc_iir", family) == "lc_iir (q15)"
+    assert F.variant_label("lc_iir", family) == "lc_iir (q15)"
