@@ -30,7 +30,7 @@ import numpy as np
 import pytest
 
 from tests.helpers import ctools
-from tests.helpers.arm_emulated import emulated, instructions_in
+from tests.helpers.arm_emulated import emulated, instructions_in, mixed_calls
 
 from benchmarks import build, emulator
 from compassgen.codegen.common_c import emit_fixed_header
@@ -203,19 +203,7 @@ def test_fir_bit_exact_mixed_calls(fir_libs, elf_dir, name, core, opt):
     m = _machine(lib, core, opt, elf_dir)
     x = fir_input(lib.design, seed=17)
     expected = fir_oracle(lib.design, x)
-    fir = Fir(m, lib.prefix, len(x))
-    sizes = [1, 64, 2, 3, 1, 63, 2, 2, 3, 64, 1, 1, 63]
-    got, i, k = [], 0, 0
-    while i < len(x):
-        n = min(sizes[k % len(sizes)], len(x) - i)
-        if k % 4 == 3:
-            got += [fir.step(v) for v in x[i:i + n]]
-        else:
-            m.write_i16(fir.inp, x[i:i + n])
-            m.call(f"{lib.prefix}_fir_process", fir.state, fir.inp, fir.inp, n, count=False)
-            got += list(m.read_i16(fir.inp, n))
-        i, k = i + n, k + 1
-    got = np.asarray(got, dtype=np.int16)
+    got = mixed_calls(m, f"{lib.prefix}_fir_process", Fir(m, lib.prefix, len(x)), x, step_every=4)
     bad = np.flatnonzero(got != expected)
     assert bad.size == 0, f"{bad.size} outputs differ, first at sample {bad[0]}"
 

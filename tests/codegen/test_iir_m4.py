@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 from tests.helpers import ctools
-from tests.helpers.arm_emulated import emulated, instructions_in
+from tests.helpers.arm_emulated import emulated, instructions_in, mixed_calls
 
 from benchmarks import build, emulator
 from compassgen.codegen.iir_dsp import IirDspPlan, numerator
@@ -149,19 +149,7 @@ def test_iir_bit_exact_mixed_calls(iir_libs, elf_dir, name, core, opt):
     m = _machine(lib, core, opt, elf_dir)
     x = iir_input(seed=23)
     expected = iir_oracle(lib.design, x)
-    iir = Iir(m, len(x))
-    sizes = [1, 64, 2, 3, 1, 63, 2, 2, 3, 64, 1, 1, 63]
-    got, i, k = [], 0, 0
-    while i < len(x):
-        n = min(sizes[k % len(sizes)], len(x) - i)
-        if k % 3 == 2:
-            got += [iir.step(v) for v in x[i:i + n]]
-        else:
-            m.write_i16(iir.inp, x[i:i + n])
-            m.call("lc_iir_process", iir.state, iir.inp, iir.inp, n, count=False)
-            got += list(m.read_i16(iir.inp, n))
-        i, k = i + n, k + 1
-    got = np.asarray(got, dtype=np.int16)
+    got = mixed_calls(m, "lc_iir_process", Iir(m, len(x)), x, step_every=3)
     assert not _first_difference(got, expected), _first_difference(got, expected)
 
 

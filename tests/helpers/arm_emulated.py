@@ -6,6 +6,8 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
+import numpy as np
+
 from benchmarks import build, emulator
 from tests.helpers import ctools
 
@@ -32,3 +34,22 @@ def instructions_in(machine, functions) -> set[str]:
             addr, size, _ = machine.symbols[fn]
             found |= {i.name for a, i in machine.insns.items() if addr <= a < addr + size}
     return found
+
+
+MIXED_SIZES = (1, 64, 2, 3, 1, 63, 2, 2, 3, 64, 1, 1, 63)
+
+
+def mixed_calls(machine, process: str, kernel, x, step_every: int) -> np.ndarray:
+    """x through `process` in place (in == out), in the block sizes of MIXED_SIZES, every
+    step_every-th block through kernel.step() instead (kernel: .state, .inp, .step(v))."""
+    got, i, k = [], 0, 0
+    while i < len(x):
+        n = min(MIXED_SIZES[k % len(MIXED_SIZES)], len(x) - i)
+        if k % step_every == step_every - 1:
+            got += [kernel.step(v) for v in x[i:i + n]]
+        else:
+            machine.write_i16(kernel.inp, x[i:i + n])
+            machine.call(process, kernel.state, kernel.inp, kernel.inp, n, count=False)
+            got += list(machine.read_i16(kernel.inp, n))
+        i, k = i + n, k + 1
+    return np.asarray(got, dtype=np.int16)
