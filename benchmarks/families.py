@@ -7,8 +7,9 @@ they need, the goals of issue 5 it is held to, and where results.md / results.pn
 it.  Adding a kernel family is one row here (and an adapter in kernels.py if none fits).
 
 A manifest kernel whose kind has no row is measured as a filter (FILTER) when it has a
-state struct and init/step/process, and not at all otherwise (calibration: its cost is
-part of the compass step).
+state struct and init/step/process, and not at all otherwise. The kinds of
+kernels.PER_CALL (disturbance, calibration and the fits' per-sample add, set/reset, frame,
+WMM table) are measured per call, for the cycle budget (budget.py).
 """
 from __future__ import annotations
 
@@ -100,8 +101,10 @@ FAMILIES = (
                           "Source/BasicMathFunctions/arm_abs_q15.c"),
            ratio_goals=(RatioGoal("atan2 (per call)", "block64", 0.3),), error_goal=True),
     Family("heading", K.OurHeading, BLOCK_MODES, quick=False),
+    # the cycle budget's per-call kernels (kernels.PER_CALL): 64 calls, their mean
+    *(Family(kind, K.OurCall, ("block64",), quick=False) for kind in K.PER_CALL),
     Family("compass", K.OurCompass, BLOCK_MODES, quick=False,
-           cycle_goal=CycleGoal("compass step", "M3", 1500)),
+           cycle_goal=CycleGoal("compass step", "M3", 1000)),
 )
 FILTER = Family("filter", K.OurFilter, FILTER_MODES, quick=False)
 BY_KIND = {f.kind: f for f in FAMILIES}

@@ -66,7 +66,8 @@ def cycle_goal(result: dict, family: F.Family) -> list[dict]:
         met = per <= goal.limit
         out.append(_entry(label, r["config"], goal.limit, round(per / goal.limit, 3),
                           round(per_lo / goal.limit, 3), met,
-                          f"{per:.0f} est. cycles/sample ({'met' if met else 'missed'})"))
+                          f"{per:.0f} est. cycles/sample, {r['instructions'] / r['samples']:.0f} instructions "
+                          f"({'met' if met else 'missed'})"))
     return out
 
 

@@ -531,3 +531,103 @@ class OurHeading(OurCompass):
 
     def prepare(self, m) -> tuple:
         return ()
+
+
+# --- per-call kernels of the budget table (issue 18) ------------------------------------
+
+def compass_inputs(rng) -> tuple[np.ndarray, np.ndarray]:
+    """One sample set of the compass step's inputs: a level-ish compass with noise."""
+    mag = np.round([4000, -1500, 6000] + rng.normal(0, 40, 3)).astype(np.int16)
+    acc = np.round([300, -200, 8192] + rng.normal(0, 30, 3)).astype(np.int16)
+    return mag, acc
+
+
+@dataclass(frozen=True)
+class Call:
+    """One function of a kernel measured per call for the cycle budget: its name (with
+    the prefix), the state it needs (bytes; 0: none) and its initialisers, and what each
+    call gets after the state: "vectors" (the compass inputs: mag, accel, an output
+    buffer), "mag" (mag, an output buffer), "set_reset" (set, reset, an output buffer),
+    "calibration" (identity calibration parameters, mag, output), "frame" (identity
+    parameters, LC_FRAME_MAG) or "position" (latitude and longitude in 1e-7 deg, output)."""
+    function: str
+    inputs: str
+    init: tuple[tuple, ...] = ()      # (function, extra int arguments...) called on the state
+    state: bool = True
+
+
+# kind -> the calls of its per-sample (or per-use) work; the prefix is prepended
+PER_CALL = {
+    "disturbance": (Call("disturbance_update", "vectors",
+                         (("disturbance_init",), ("disturbance_set_reference", 8192, 8192, 0))),),
+    "calibration": (Call("cal_correct", "calibration", state=False),
+                    Call("cal_minmax_add", "mag", (("cal_minmax_init",),)),
+                    Call("cal_ellipse_add", "mag", (("cal_ellipse_init",),))),
+    "calibration3d": (Call("cal3d_add", "mag", (("cal3d_init",),)),),
+    "setreset": (Call("setreset_update", "set_reset", (("setreset_init",),)),),
+    "frame": (Call("frame_check", "frame", state=False),),
+    "wmm_table": (Call("wmm_table_lookup", "position", state=False),),
+}
+STATE_BYTES = 4096      # every state struct of the library fits
+
+
+class OurCall:
+    """A kernel function measured per call (the cycle budget's kernels without a filter
+    API): `block` calls on inputs that vary per call, their mean per call. Outputs are
+    not compared with the host (as for the heading and the compass step)."""
+    library = "libcompass"
+
+    def __init__(self, prefix: str, call: Call):
+        self.prefix = prefix
+        self.call = call
+        self.func = f"{prefix}_{call.function}"
+        self.label = self.func
+        self.functions = [self.func]
+
+    @classmethod
+    def for_kernel(cls, name: str, entry: dict, manifest: dict, reference) -> list:
+        return [cls(manifest["prefix"], c) for c in PER_CALL[entry.get("kind", name)]]
+
+    def ram_bytes(self, m, block: int) -> int:
+        return 0
+
+    def _args(self, m, rng, params: int) -> list[int]:
+        kind = self.call.inputs
+        out = m.alloc(128)
+        if kind == "frame":
+            return [params, 0]
+        if kind == "position":
+            lat = int(rng.uniform(-55.0, 70.0) * 1e7)
+            lon = int(rng.uniform(-180.0, 180.0) * 1e7)
+            return [lat, lon, out]
+        mag, acc = compass_inputs(rng)
+        if kind == "vectors":
+            return [m.array_i16(mag), m.array_i16(acc), out]
+        if kind == "set_reset":
+            return [m.array_i16(mag + 200), m.array_i16(-mag + 200), out]
+        if kind == "calibration":
+            return [params, m.array_i16(mag), out]
+        return [m.array_i16(mag), out]
+
+    def run(self, m, block: int) -> Run:
+        m.reset_heap()
+        rng = np.random.default_rng(SEED)
+        state = m.alloc(STATE_BYTES) if self.call.state else None
+        params = m.alloc(256)
+        m.call(f"{self.prefix}_cal_params_identity", params, count=False)
+        for fn, *extra in self.call.init:
+            m.call(f"{self.prefix}_{fn}", state, *extra, count=False)
+        head = [state] if state is not None else []
+        for _ in range(WARMUP):
+            m.call(self.func, *head, *self._args(m, rng, params), count=False)
+        total = [0, 0, 0]
+        rules: dict = {}
+        for _ in range(block):
+            r = m.call(self.func, *head, *self._args(m, rng, params))
+            ins, lo, hi, rr = _cost(r)
+            total = [total[0] + ins, total[1] + lo, total[2] + hi]
+            for k, (a, b) in rr.items():
+                c0, c1 = rules.get(k, (0, 0))
+                rules[k] = (c0 + a, c1 + b)
+        return Run(total[0], total[1], total[2], block, rules, None,
+                   note=f"per call, after {WARMUP} warm-up calls; inputs: {self.call.inputs}")

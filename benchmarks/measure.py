@@ -64,7 +64,9 @@ def plan(manifest: dict, quick: bool, reference) -> list:
             family = F.family_of(kind, entry)
             if family is None or (quick and not family.quick):
                 continue
-            items.append((kind, family.ours.for_kernel(name, entry, manifest, reference), family.modes))
+            adapters = family.ours.for_kernel(name, entry, manifest, reference)
+            for adapter in adapters if isinstance(adapters, list) else [adapters]:   # OurCall: several
+                items.append((kind, adapter, family.modes))
     for family in F.FAMILIES:
         if quick and not family.quick:
             continue

@@ -1,12 +1,14 @@
 """The results on disk: benchmarks/results.json, results.md, results.png, and the tables
 between the ``<!-- results:begin -->`` / ``<!-- results:end -->`` markers of
-benchmarks/README.md (comparison + goals) and of the project README.md (goals).
+benchmarks/README.md (comparison + goals) and of the project README.md (goals and the
+cycle budget, budget.py), and budget.json.
 """
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+from . import budget as B
 from . import families as F
 from .measure import OURS, config_order, index, log, row_key
 
@@ -107,9 +109,9 @@ def goals_table(gs: list[dict]) -> list[str]:
 
 def other_kernels_table(result: dict) -> list[str]:
     idx = index(result["rows"])
-    lines = ["| kernel | config | step() instr | step() est. cycles (model) | block 1 est. cycles | "
+    lines = ["| kernel | config | step() instr | step() est. cycles (model) | block 1 instr | block 1 est. cycles | "
              "block 64 instr/sample | block 64 est. cycles/sample (model) | RAM state bytes |",
-             "|---|---|---:|---:|---:|---:|---:|---:|"]
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|"]
     fns = sorted({(r["kind"], r["function"]) for r in result["rows"] if r["library"] == OURS})
     for kind, fn in fns:
         for cfg in _configs(result):
@@ -117,7 +119,8 @@ def other_kernels_table(result: dict) -> list[str]:
             if not b64:
                 continue
             lines.append(f"| {fn} | {cfg} | {_fmt(s and s['instructions'])} | {_fmt(s and s['cycles'])} | "
-                         f"{_fmt(b1 and b1['cycles'])} | {_fmt(b64['instructions_per_sample'])} | "
+                         f"{_fmt(b1 and b1['instructions'])} | {_fmt(b1 and b1['cycles'])} | "
+                         f"{_fmt(b64['instructions_per_sample'])} | "
                          f"{_fmt(b64['cycles_per_sample'])} | {b64['ram_bytes']} |")
     return lines
 
@@ -149,7 +152,7 @@ def ram_table(result: dict) -> list[str]:
     return lines
 
 
-def markdown(result: dict) -> str:
+def markdown(result: dict, budget: dict | None = None) -> str:
     host = result.get("host_throughput") or {}
     parts = [
         "# Benchmark results",
@@ -172,6 +175,7 @@ def markdown(result: dict) -> str:
         "",
         *goals_table(result["goals"]),
         "",
+        *budget_section(budget),
         "## Cortex-M0+",
         "",
         M0PLUS_NOTE,
@@ -238,6 +242,13 @@ def chart(result: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def budget_section(budget: dict | None) -> list[str]:
+    """The cycle budget (budget.py) under its heading, or nothing without one."""
+    if budget is None:
+        return []
+    return ["## Cycle budget (issue 18)", "", *B.markdown(budget), ""]
+
+
 def update_readme(md_table: str, readme: Path = README) -> None:
     """Replace the text between the results markers of a README (if it has them)."""
     begin, end = "<!-- results:begin -->", "<!-- results:end -->"
@@ -251,20 +262,23 @@ def update_readme(md_table: str, readme: Path = README) -> None:
     readme.write_text(head + begin + "\n" + md_table + "\n" + end + tail)
 
 
-def write(result: dict, out_dir: Path = BENCH) -> None:
-    """results.json, results.md and results.png into out_dir; for the repository's own run
-    (out_dir = benchmarks/) also both READMEs' tables."""
+def write(result: dict, out_dir: Path = BENCH, budget: dict | None = None) -> None:
+    """results.json, results.md, results.png (and budget.json) into out_dir; for the
+    repository's own run (out_dir = benchmarks/) also both READMEs' tables."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / RESULTS_JSON.name).write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
-    (out_dir / RESULTS_MD.name).write_text(markdown(result))
+    (out_dir / RESULTS_MD.name).write_text(markdown(result, budget))
+    if budget is not None:
+        B.write(budget, out_dir)
     chart(result, out_dir / RESULTS_PNG.name)
     log(f"wrote results.json, results.md, results.png in {out_dir}")
     if out_dir.resolve() != BENCH.resolve():
         return
     update_readme("\n".join(comparison_table(result) + ["", *goals_table(result["goals"])]))
     # The project README shows the goals; the full tables live in benchmarks/.
-    update_readme("\n".join(goals_table(result["goals"]) + ["", M0PLUS_NOTE, "", *core_table(result, M0PLUS)] + [
+    update_readme("\n".join(goals_table(result["goals"]) + ["", *budget_section(budget), M0PLUS_NOTE, "",
+                                                           *core_table(result, M0PLUS)] + [
         "", "Full tables: [benchmarks/results.md](benchmarks/results.md) (`compassgen bench`). "
         "Instruction counts are exact; cycles are estimated cycles (model), zero-wait-state memory."]),
         PROJECT_README)

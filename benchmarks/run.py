@@ -8,6 +8,9 @@
     python -m benchmarks.run --check   the quick subset against the committed results.json:
                                        exit 1 on an instruction-count regression > 2 %
 
+Both also write budget.json (budget.py: the cycle budget the next `compassgen generate`
+embeds in manifest.json when it was measured on that library).
+
 Instruction counts are exact (emulated, deterministic); cycles are "estimated cycles
 (model)" from benchmarks/timing_model.py.  Host throughput (cffi) is host-dependent and
 never checked.  What is measured: measure.py (families.py: the table of kernel families);
@@ -16,6 +19,7 @@ the files written: render.py; the goals and the regression check: goals.py.
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -39,7 +43,7 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     # Imported here: the emulator needs the [bench] extras, the command line does not.
-    from . import goals, measure, render
+    from . import budget, goals, measure, render
 
     if getattr(args, "spec_given", False):
         from compassgen.pipeline import library_designs
@@ -69,7 +73,8 @@ def run(args) -> int:
         print("\n".join(render.comparison_table(result)))
         return 0
     result["host_throughput"] = measure.host_throughput(args.library)
-    render.write(result, args.out)
+    manifest = json.loads((Path(args.library) / "manifest.json").read_text())
+    render.write(result, args.out, budget.build(result, manifest, args.library))
     print("\n".join(render.comparison_table(result)))
     return 0
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from ..design.target import TargetDesign, design_target
 from .build_files import emit_build_files
 from .common_c import emit_fixed_header, fixed_header_name
+from .cycle_budget import manifest_entry, sources_sha256
 from .kernel import EmittedKernel
 
 MANIFEST_VERSION = 1
@@ -34,11 +35,13 @@ def origin(spec_name: str, version: str, digest: str) -> str:
 
 
 def assemble_library(prefix: str, kernels: list[EmittedKernel], spec_dict: dict, spec_name: str,
-                     version: str, target: TargetDesign | None = None) -> dict[str, str]:
+                     version: str, target: TargetDesign | None = None, budgets: list[dict] = ()) -> dict[str, str]:
     """All generated files as {relative path: text}: the shared fixed-point header (with the
     generator version and spec digest macros), every emitted kernel (in the given order, which the manifest keeps),
     manifest.json and the firmware build files. spec_name is the banner's origin(); target
-    (default: the generic core) picks the header's square root and the build files' C dialect."""
+    (default: the generic core) picks the header's square root and the build files' C dialect;
+    budgets: loaded budget files, the one measured on these sources goes into the manifest
+    (cycle_budget.py)."""
     target = target or design_target(None)
     digest = spec_sha256(spec_dict)
     files = {f"include/{fixed_header_name(prefix)}": emit_fixed_header(prefix, spec_name, version, digest,
@@ -56,6 +59,7 @@ def assemble_library(prefix: str, kernels: list[EmittedKernel], spec_dict: dict,
         "target": target.as_dict(),
         "sources": sorted(path for path in files if path.startswith("src/")),
         "kernels": {kernel.name: kernel.manifest for kernel in kernels},
+        "cycle_budget": manifest_entry(list(budgets), digest, sources_sha256(files)),
     }
     files["manifest.json"] = json.dumps(manifest, indent=2) + "\n"
     # Firmware build files (CMakeLists.txt, sources.mk): the same source list.

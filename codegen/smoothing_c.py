@@ -120,10 +120,25 @@ def _median(design, macro):
 
 def _median_average(design, macro):
     # No sorted window: the output needs only the window's sum and its two extremes.
+    # pos: the fill count and the oldest sample's place in one field (the template says how)
     members = [("int32_t", "sum", 4), ("int16_t", f"ring[{macro}]", 2 * design.window),
-               ("int16_t", "low", 2), ("int16_t", "high", 2), ("uint16_t", "head", 2), ("uint16_t", "count", 2)]
-    return _pad(members), {"macro": macro, "extreme": f"{design.name}_extreme", **_means(design),
-                           "corrupt_sum": _corrupt_sum(design.window), "ring_init": _ring_init(macro)}
+               ("int16_t", "low", 2), ("int16_t", "high", 2), ("uint16_t", "pos", 2)]
+    return _pad(members), {"macro": macro, "lowest": f"{design.name}_lowest", "highest": f"{design.name}_highest",
+                           "lowest_scan": _scan(design.window, macro, "<"),
+                           "highest_scan": _scan(design.window, macro, ">"),
+                           **_means(design), "corrupt_sum": _corrupt_sum(design.window)}
+
+
+# Windows up to this size search their extremes written out per sample; longer ones loop
+# (the written-out search grows the code by a few instructions a sample).
+SCAN_UNROLL_MAX = 16
+
+
+def _scan(n: int, macro: str, better: str) -> list[str] | str:
+    """The search of ring[1..n-1] for a sample `better` than best."""
+    if n > SCAN_UNROLL_MAX:
+        return render("median_average_scan.c.in", macro=macro, better=better)
+    return [f"best = (state->ring[{i}] {better} best) ? state->ring[{i}] : best;" for i in range(1, n)]
 
 
 def _median_average_block(design, macro):

@@ -50,6 +50,15 @@ def find_data(name: str) -> Path | None:
     return None
 
 
+def budget_files() -> list[Path]:
+    """The cycle budgets the generator may embed (codegen/cycle_budget.py): the checkout's
+    committed benchmarks/budget.json first, then ./bench/budget.json (`compassgen bench`)."""
+    candidates = [DEFAULT_BENCH_DIR / "budget.json"]
+    if CHECKOUT is not None:
+        candidates.insert(0, CHECKOUT / "benchmarks" / "budget.json")
+    return [p for p in candidates if p.is_file()]
+
+
 def bench_results(library_dir: Path) -> Path | None:
     """The benchmark results of a library: ./bench/results.json (`compassgen bench`), or for
     the checkout's own library the committed benchmarks/results.json."""

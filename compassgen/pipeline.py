@@ -8,11 +8,12 @@ from typing import Callable
 
 from .bindings.api import Library
 from . import __version__
+from .codegen.cycle_budget import load as load_budgets
 from .codegen.generate import GENERATED_DIRS, assemble_library, origin, spec_sha256, write_library
 from .design.library import LibraryDesign
 from .design.spec import Spec, SpecError, load_spec, parse_spec, spec_to_dict
 from .kernels import REGISTRY
-from .paths import cache_dir, find_data
+from .paths import budget_files, cache_dir, find_data
 from .report.context import ReportContext
 from .outputs import staged_folder
 from .report.full import REPORT_NAME, write_full_report
@@ -43,7 +44,8 @@ def emit_library(designs: LibraryDesign, spec_dict: dict, spec_name: str) -> dic
         family = families[name]
         options = family.target_options(target) if family.target_options is not None else {}
         kernels.append(family.emit(design, designs.prefix, stamp, **options))
-    return assemble_library(designs.prefix, kernels, spec_dict, stamp, __version__, target)
+    return assemble_library(designs.prefix, kernels, spec_dict, stamp, __version__, target,
+                            budgets=load_budgets(budget_files()))
 
 
 def load_library(library_dir: Path, **build_options) -> Library:

@@ -114,6 +114,7 @@ MAGNITUDE_COUNTS_MAX = 56755      # largest |v| of an int16 vector (sqrt(3) * 32
 WMM_TABLE_BYTES_MAX = 262144
 INT_BITS = (16, 32)
 BUDGET_BYTES_MAX = 1 << 32
+CLOCK_HZ_MAX = 10 ** 10
 SETRESET_SHIFT_MAX = 10          # design/setreset.py: the running estimate's Q14 state keeps 2^(k-1) LSB error
 SETRESET_INTERVAL_MAX = 65535
 ACCEL_CORRECTED_MAX = 16384      # corrected |a| at 1 g: room for 2 g of motion in int16
@@ -168,6 +169,9 @@ SCHEMA: tuple[Table, ...] = (
         Key("ram_bytes", "integer", "RAM the library may take (static data, the deepest call's stack and one "
             "state of every stateful kernel), checked like flash_bytes.", default=None, minimum=1,
             maximum=BUDGET_BYTES_MAX, unit="bytes"),
+        Key("clock_hz", "integer", "CPU clock: the cycle budget (`compassgen bench`, the manifest's "
+            "cycle_budget, the report) states each kernel's CPU load at the sample rate on this clock; absent: "
+            "no load is stated.", default=None, minimum=1, maximum=CLOCK_HZ_MAX, unit="Hz"),
         Key("on_device_fit", "boolean", "Generate the on-device calibration fits (<prefix>_cal_fit.c: min/max "
             "and ellipse; <prefix>_cal3d.c and <prefix>_cal3d_online.c: sphere and ellipsoid; the integer steps "
             "they share, <prefix>_cal_num.c); false leaves them out, for parts that calibrate offline with `compassgen calibrate` "

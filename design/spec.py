@@ -12,7 +12,7 @@ Schema (defaults in brackets; "req" = required):
     [library]   prefix (req)
     [target]    optional: core ["generic"], int_bits ["auto"], hardware_divide ["auto"],
                 long_multiply ["auto"], flash_bytes, ram_bytes (budgets, absent = not
-                checked), on_device_fit [true]
+                checked), clock_hz (absent: no CPU load stated), on_device_fit [true]
     [sampling]  rate_hz (req), data_format ["q15"]
     [fir]       taps (req, or "auto" with a target), passband_edge_hz (req),
                 stopband_edge_hz (req), max_passband_ripple_db [1.0], window ["kaiser"],
@@ -159,6 +159,7 @@ class TargetSpec:
     flash_bytes: int | None         # budget; None = not checked
     ram_bytes: int | None
     on_device_fit: bool
+    clock_hz: int | None = None     # None = no CPU load stated
 
 
 @dataclass(frozen=True)
@@ -458,7 +459,7 @@ def _target_dict(t: TargetSpec) -> dict:
     for key in ("int_bits", "hardware_divide", "long_multiply"):
         value = getattr(t, key)
         out[key] = AUTO if value is None else value
-    for key in ("flash_bytes", "ram_bytes"):   # absent budgets stay absent (TOML has no null)
+    for key in ("flash_bytes", "ram_bytes", "clock_hz"):   # absent budgets stay absent (TOML has no null)
         if getattr(t, key) is not None:
             out[key] = getattr(t, key)
     out["on_device_fit"] = t.on_device_fit
@@ -496,7 +497,7 @@ def _parse_target(v: _Validator, t: dict) -> TargetSpec:
     return TargetSpec(core=core, int_bits=int_bits, hardware_divide=v.read(t, "target", "hardware_divide"),
                       long_multiply=v.read(t, "target", "long_multiply"),
                       flash_bytes=v.read(t, "target", "flash_bytes"), ram_bytes=v.read(t, "target", "ram_bytes"),
-                      on_device_fit=v.read(t, "target", "on_device_fit"))
+                      on_device_fit=v.read(t, "target", "on_device_fit"), clock_hz=v.read(t, "target", "clock_hz"))
 
 
 def _parse_sampling(v: _Validator, t: dict) -> tuple[float, str]:

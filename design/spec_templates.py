@@ -28,7 +28,8 @@ THESIS = SpecTemplate(
     values={
         "library": {"prefix": "lc"},
         "target": {"core": "cortex-m3", "int_bits": "auto", "hardware_divide": "auto", "long_multiply": "auto",
-                   "flash_bytes": 262144, "ram_bytes": 49152, "on_device_fit": True},
+                   "flash_bytes": 262144, "ram_bytes": 49152, "clock_hz": 72000000,
+                   "on_device_fit": True},
         "sampling": {"rate_hz": 200.0, "data_format": "q15"},
         "fir": {"taps": 20, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0, "max_passband_ripple_db": 1.0,
                 "window": "kaiser", "beta": "auto", "cutoff_hz": "auto"},
@@ -56,6 +57,7 @@ THESIS = SpecTemplate(
     notes={
         "target.core": "The thesis's STM32F103 is a Cortex-M3: 32-bit int, UDIV, UMULL/SMULL.",
         "target.flash_bytes": "The STM32F103RC: 256 KB flash, 48 KB RAM.",
+        "target.clock_hz": "The STM32F103 runs at up to 72 MHz.",
         "sampling.rate_hz": "The thesis designs its filters for fs = 200 Hz.",
         "sampling.data_format": "The Cortex-M3 target has no FPU.",
         "fir.taps": "Thesis: \"FIR by the Kaiser window, order 20\"; the project card says a 20-tap FIR. "

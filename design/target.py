@@ -77,6 +77,7 @@ class TargetDesign:
     flash_bytes: int | None           # budget, None: not checked
     ram_bytes: int | None
     on_device_fit: bool
+    clock_hz: int | None = None       # None: no CPU load stated
 
     @property
     def sqrt(self) -> str:
@@ -99,6 +100,7 @@ class TargetDesign:
             "flash_bytes": self.flash_bytes,
             "ram_bytes": self.ram_bytes,
             "on_device_fit": self.on_device_fit,
+            "clock_hz": self.clock_hz,
             "choices": {
                 "sqrt": {"method": self.sqrt, "what": SQRT_METHODS[self.sqrt],
                          "why": "hardware divide" if self.hardware_divide else "no hardware divide"},
@@ -122,4 +124,4 @@ def design_target(spec) -> TargetDesign:
 
     return TargetDesign(core, given(spec.int_bits, core.int_bits), given(spec.hardware_divide, core.hardware_divide),
                         given(spec.long_multiply, core.long_multiply), spec.flash_bytes, spec.ram_bytes,
-                        spec.on_device_fit)
+                        spec.on_device_fit, spec.clock_hz)

@@ -14,6 +14,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from ..benchmarks.budget import markdown as budget_markdown
 from ..calibrate.logs import read_log
 from ..codegen import cfmt
 from ..design.spec import spec_to_dict
@@ -47,7 +48,7 @@ def write_full_report(ctx: ReportContext, sections: Sections,
     progress("kernel sections: " + ", ".join(name for name, _ in sections))
     md_path = write_kernel_report(ctx, sections)
     parts = [md_path.read_text(encoding="utf-8").rstrip(), _spec_section(ctx.designs),
-             _functions_section(ctx), _footprint_section(ctx),
+             _functions_section(ctx), _budget_section(ctx), _footprint_section(ctx),
              grid_results.markdown(grid_results.load())]  # recorded by the grid runs, not run here
     progress("filter comparison (thesis Fig 4-8)")
     parts.append(_comparison_section(ctx))
@@ -111,6 +112,15 @@ def _functions_section(ctx: ReportContext) -> str:
     rows.append("Cycles: the benchmark's results.json (Cortex-M3, -O2, block 64 per sample, or per call), "
                 "estimated cycles of the documented timing model; `-` where not benchmarked.")
     return "\n".join(rows)
+
+
+def _budget_section(ctx: ReportContext) -> str:
+    """The manifest's cycle budget (benchmarks/budget.py), or why there is none."""
+    manifest = ctx.manifest
+    if manifest is None:
+        return ""
+    entry = manifest.get("cycle_budget") or {"note": "no cycle budget in this manifest"}
+    return "\n".join(["## Cycle budget", "", *budget_markdown(entry)])
 
 
 def _footprint_section(ctx: ReportContext) -> str:

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit:
+ * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average: median-average (anti-pulse) filter: of the last 10 samples, drop
@@ -30,8 +30,8 @@ typedef struct {
     int16_t ring[LC_MEDIAN_AVERAGE_N];
     int16_t low;
     int16_t high;
-    uint16_t head;
-    uint16_t count;
+    uint16_t pos;
+    uint16_t reserved;
 } lc_median_average_state_t;
 
 /* Reset to the initial (empty) state. */

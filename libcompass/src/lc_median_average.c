@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit:
+ * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average: see lc_median_average.h.
@@ -19,7 +19,7 @@ static inline int16_t median_average_full_mean(int32_t middle)
     return lc_sat16((int32_t)quotient - 32768);
 }
 
-/* The median-average of the first m (1 <= m < N) samples, of sum `sum` and extremes low
+/* The median-average of the first m (1 <= m <= N) samples, of sum `sum` and extremes low
    and high: the mean of all of them while there are fewer than three. */
 static int16_t median_average_warm_mean(int32_t sum, int16_t low, int16_t high, uint32_t m)
 {
@@ -32,76 +32,89 @@ static int16_t median_average_warm_mean(int32_t sum, int16_t low, int16_t high, 
     return result;
 }
 
-/* The smallest of sign * sample over the window, times sign: its smallest sample for
-   sign = 1, its largest for sign = -1. Needed only when the sample that left was that
-   extreme and the new one does not take its place (rare on a noisy or slow signal). */
-static int16_t median_average_extreme(const lc_median_average_state_t *state, int32_t sign)
+/* The window's smallest and largest samples, searched again only when the sample that
+   left was that extreme and the new one does not take its place (rare on a noisy or
+   slow signal). Written out per sample (N is a constant): no loop branch per sample. */
+static int16_t median_average_lowest(const lc_median_average_state_t *state)
 {
-    int32_t best = sign * (int32_t)state->ring[0];
-    uint32_t i;
-    for (i = 1u; i < LC_MEDIAN_AVERAGE_N; i++) {
-        const int32_t v = sign * (int32_t)state->ring[i];
-        if (v < best) {
-            best = v;
-        }
-    }
-    return (int16_t)(sign * best);
+    int16_t best = state->ring[0];
+    best = (state->ring[1] < best) ? state->ring[1] : best;
+    best = (state->ring[2] < best) ? state->ring[2] : best;
+    best = (state->ring[3] < best) ? state->ring[3] : best;
+    best = (state->ring[4] < best) ? state->ring[4] : best;
+    best = (state->ring[5] < best) ? state->ring[5] : best;
+    best = (state->ring[6] < best) ? state->ring[6] : best;
+    best = (state->ring[7] < best) ? state->ring[7] : best;
+    best = (state->ring[8] < best) ? state->ring[8] : best;
+    best = (state->ring[9] < best) ? state->ring[9] : best;
+    return best;
+}
+
+static int16_t median_average_highest(const lc_median_average_state_t *state)
+{
+    int16_t best = state->ring[0];
+    best = (state->ring[1] > best) ? state->ring[1] : best;
+    best = (state->ring[2] > best) ? state->ring[2] : best;
+    best = (state->ring[3] > best) ? state->ring[3] : best;
+    best = (state->ring[4] > best) ? state->ring[4] : best;
+    best = (state->ring[5] > best) ? state->ring[5] : best;
+    best = (state->ring[6] > best) ? state->ring[6] : best;
+    best = (state->ring[7] > best) ? state->ring[7] : best;
+    best = (state->ring[8] > best) ? state->ring[8] : best;
+    best = (state->ring[9] > best) ? state->ring[9] : best;
+    return best;
 }
 
 /* The median-average needs the window's sum, smallest and largest sample only: the sum
-   less the two extremes is the sum of the sorted window's middle N - 2. */
+   less the two extremes is the sum of the sorted window's middle N - 2. One position
+   field says both how full the window is and where the oldest sample sits: pos < N:
+   pos samples so far, the next goes to ring[pos]; N <= pos < 2N: full, the oldest is
+   ring[pos - N]. So one comparison checks it (and the wrap is one comparison). */
 static inline int16_t median_average_sample(lc_median_average_state_t *state, int16_t x)
 {
-    uint32_t head = (uint32_t)state->head;
-    uint32_t m = (uint32_t)state->count;
+    uint32_t pos = (uint32_t)state->pos;
     int16_t result;
-    if ((head >= LC_MEDIAN_AVERAGE_N) || (m > LC_MEDIAN_AVERAGE_N) || (state->sum > 327670) || (state->sum < -327680)) {
+    if ((pos >= (2u * LC_MEDIAN_AVERAGE_N)) || (state->sum > 327670) || (state->sum < -327680)) {
         /* only a corrupted state gets here: restart the window (defined behaviour) */
-        head = 0u;
-        m = 0u;
+        pos = 0u;
         state->sum = 0;
     }
-    if (m < LC_MEDIAN_AVERAGE_N) {
+    if (pos < LC_MEDIAN_AVERAGE_N) {
         /* filling: the extremes of the samples so far */
-        if ((m == 0u) || (x < state->low)) {
+        if ((pos == 0u) || (x < state->low)) {
             state->low = x;
         }
-        if ((m == 0u) || (x > state->high)) {
+        if ((pos == 0u) || (x > state->high)) {
             state->high = x;
         }
         state->sum += (int32_t)x;
-        state->ring[head] = x;
-        m++;
-        state->count = (uint16_t)m;
+        state->ring[pos] = x;
+        pos++;
+        state->pos = (uint16_t)pos;
+        result = median_average_warm_mean(state->sum, state->low, state->high, pos);
     } else {
         /* full: x replaces the oldest sample */
+        const uint32_t head = pos - LC_MEDIAN_AVERAGE_N;
         const int16_t oldest = state->ring[head];
         state->sum += (int32_t)x - (int32_t)oldest;
         state->ring[head] = x;
-        if ((oldest == state->low) && (x > oldest)) {
-            state->low = median_average_extreme(state, 1);
-        } else if (x < state->low) {
+        if (x <= state->low) {
             state->low = x;
+        } else if (oldest == state->low) {
+            state->low = median_average_lowest(state);
         } else {
             /* the smallest sample stays */
         }
-        if ((oldest == state->high) && (x < oldest)) {
-            state->high = median_average_extreme(state, -1);
-        } else if (x > state->high) {
+        if (x >= state->high) {
             state->high = x;
+        } else if (oldest == state->high) {
+            state->high = median_average_highest(state);
         } else {
             /* the largest sample stays */
         }
-    }
-    head++;
-    if (head == LC_MEDIAN_AVERAGE_N) {
-        head = 0u;
-    }
-    state->head = (uint16_t)head;
-    if (m == LC_MEDIAN_AVERAGE_N) {
+        pos = (pos == ((2u * LC_MEDIAN_AVERAGE_N) - 1u)) ? LC_MEDIAN_AVERAGE_N : (pos + 1u);
+        state->pos = (uint16_t)pos;
         result = median_average_full_mean(state->sum - (int32_t)state->low - (int32_t)state->high);
-    } else {
-        result = median_average_warm_mean(state->sum, state->low, state->high, m);
     }
     return result;
 }
@@ -112,8 +125,7 @@ void lc_median_average_init(lc_median_average_state_t *state)
     for (i = 0u; i < LC_MEDIAN_AVERAGE_N; i++) {
         state->ring[i] = 0;
     }
-    state->head = 0u;
-    state->count = 0u;
+    state->pos = 0u;
     state->sum = 0;
     state->low = 0;
     state->high = 0;

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 7bbe58f410c2e1319859d36ed5590068386a95f682d401e89e314968c33002c6). Do not edit:
+ * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
  * change the spec and regenerate.
  *
  * lc_median_average_block: see lc_median_average_block.h.
@@ -19,7 +19,7 @@ static inline int16_t median_average_block_full_mean(int32_t middle)
     return lc_sat16((int32_t)quotient - 32768);
 }
 
-/* The median-average of the first m (1 <= m < N) samples, of sum `sum` and extremes low
+/* The median-average of the first m (1 <= m <= N) samples, of sum `sum` and extremes low
    and high: the mean of all of them while there are fewer than three. */
 static int16_t median_average_block_warm_mean(int32_t sum, int16_t low, int16_t high, uint32_t m)
 {

@@ -100,3 +100,18 @@ def test_block_oracle_edge_cases():
     assert list(smoothing_oracle(d, [-32768] * 4)) == [-32768] * 4
     with pytest.raises(ValueError):
         design_smoothing("median_average_block", 2)
+
+
+@pytest.mark.parametrize("field, value", [("pos", 0xFFFF), ("pos", 20), ("sum", 0x7FFFFFF0), ("sum", -400000)])
+def test_a_corrupted_sliding_state_restarts_the_window(designs, library, field, value):
+    """docs/bad-input.md: a corrupted state (its position or running sum out of range)
+    restarts the window: from the next sample on the output is a fresh filter's."""
+    d = design_of(designs, "median_average")
+    k = library["median_average"]
+    rng = np.random.default_rng(7)
+    before, after = (rng.integers(-3000, 3000, n).astype(np.int16) for n in (37, 25))
+    run(library, "median_average", before)
+    raw = k._ffi.buffer(k._state)          # the struct's bytes: sum (int32) first, pos after ring, low, high
+    offset, size = (0, 4) if field == "sum" else (4 + 2 * d.window + 4, 2)
+    raw[offset:offset + size] = int(value).to_bytes(size, "little", signed=field == "sum")
+    assert np.array_equal(k.process(after), smoothing_oracle(d, after))
