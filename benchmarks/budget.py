@@ -5,8 +5,8 @@ spec's clock ([target] clock_hz).
 
 `write` puts it in budget.json beside results.json, keyed by the spec's digest and the
 digest of the library's sources: the generator embeds it in manifest.json only for that
-library (codegen/cycle_budget.py says why); `markdown` renders it for the README, the
-results and the report. Plain data in, plain data out: no emulator needed here."""
+library (codegen/cycle_budget.py says why, and renders it for the README, the results and
+the report: `markdown`). Plain data in, plain data out: no emulator needed here."""
 from __future__ import annotations
 
 import json
@@ -52,31 +52,3 @@ def write(budget: dict, out_dir: Path) -> Path:
     path = Path(out_dir) / FILE
     path.write_text(json.dumps(budget, indent=1, sort_keys=True) + "\n")
     return path
-
-
-def _cell(row: dict | None) -> str:
-    if row is None:
-        return "—"
-    load = "" if row["load_percent"] is None else f" · {row['load_percent']:.2f} %"
-    return f"{row['cycles']:.0f} · {row['instructions']:.0f}{load}"
-
-
-def markdown(budget: dict) -> list[str]:
-    """One line per function, one column per config: est. cycles · instructions · load."""
-    if not budget.get("rows"):
-        return [budget.get("note", "No cycle budget.")]
-    configs = sorted({r["config"] for r in budget["rows"]}, key=config_order)
-    by = {(r["function"], r["config"]): r for r in budget["rows"]}
-    functions = list(dict.fromkeys(r["function"] for r in budget["rows"]))
-    clock = budget.get("clock_hz")
-    rate = budget["sample_rate_hz"]
-    load = (f"CPU load of one call a sample at {rate:g} Hz on a {clock / 1e6:g} MHz clock" if clock
-            else "no CPU load: the spec gives no [target] clock_hz")
-    lines = [f"Each cell: est. cycles (model, worst case) · instructions · {load}. Per sample (filters: "
-             "block 64) or per call (the rest).",
-             "",
-             "| kernel | " + " | ".join(configs) + " |",
-             "|---|" + "---:|" * len(configs)]
-    for fn in functions:
-        lines.append(f"| {fn} | " + " | ".join(_cell(by.get((fn, c))) for c in configs) + " |")
-    return lines

@@ -81,6 +81,7 @@ class Machine:
         self._load()
         self._heap = HEAP_BASE
         self._trace: list[int] = []
+        self.last_trace: list[int] = []
         self.uc.hook_add(unicorn.UC_HOOK_CODE, self._hook, begin=FLASH_BASE,
                          end=FLASH_BASE + FLASH_SIZE - 1)
 
@@ -194,7 +195,7 @@ class Machine:
         if self.uc.reg_read(uc_arm.UC_ARM_REG_PC) & ~1 != SENTINEL:
             raise RuntimeError(f"{func} did not return within {MAX_INSNS} instructions")
         ret = self.uc.reg_read(uc_arm.UC_ARM_REG_R0)
-        trace = self._trace
+        trace = self.last_trace = self._trace     # kept for profile.py
         if not count:
             return CallResult(ret, tm.Cost(), len(trace))
         events = self.events(trace)

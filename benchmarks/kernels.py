@@ -505,8 +505,7 @@ class OurCompass:
         total = [0, 0, 0]
         rules: dict = {}
         for i in range(WARMUP + block):
-            mag = np.round([4000, -1500, 6000] + rng.normal(0, 40, 3)).astype(np.int16)
-            acc = np.round([300, -200, 8192] + rng.normal(0, 30, 3)).astype(np.int16)
+            mag, acc = compass_inputs(rng)
             r = m.call(self.step, *before, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
             if i >= WARMUP:
                 ins, lo, hi, rr = _cost(r)
@@ -544,29 +543,31 @@ def compass_inputs(rng) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass(frozen=True)
 class Call:
-    """One function of a kernel measured per call for the cycle budget: its name (with
-    the prefix), the state it needs (bytes; 0: none) and its initialisers, and what each
-    call gets after the state: "vectors" (the compass inputs: mag, accel, an output
-    buffer), "mag" (mag, an output buffer), "set_reset" (set, reset, an output buffer),
-    "calibration" (identity calibration parameters, mag, output), "frame" (identity
-    parameters, LC_FRAME_MAG) or "position" (latitude and longitude in 1e-7 deg, output)."""
+    """One function of a kernel measured per call for the cycle budget: its name (without
+    the prefix), its arguments after the state (OurCall._args: what each name passes), the
+    initialisers called on the state first ((function, extra int arguments...)), and
+    whether it takes a state at all."""
     function: str
-    inputs: str
-    init: tuple[tuple, ...] = ()      # (function, extra int arguments...) called on the state
+    arguments: tuple[str, ...]
+    init: tuple[tuple, ...] = ()
     state: bool = True
 
 
-# kind -> the calls of its per-sample (or per-use) work; the prefix is prepended
+# The arguments: the compass inputs (mag, accel), a set/reset pair around them, identity
+# calibration parameters, LC_FRAME_MAG (sensor 0), a position in 1e-7 deg (within the
+# thesis table's latitudes), an output buffer.
+
+# kind -> the calls of its per-sample (or per-use) work
 PER_CALL = {
-    "disturbance": (Call("disturbance_update", "vectors",
+    "disturbance": (Call("disturbance_update", ("mag", "accel", "out"),
                          (("disturbance_init",), ("disturbance_set_reference", 8192, 8192, 0))),),
-    "calibration": (Call("cal_correct", "calibration", state=False),
-                    Call("cal_minmax_add", "mag", (("cal_minmax_init",),)),
-                    Call("cal_ellipse_add", "mag", (("cal_ellipse_init",),))),
-    "calibration3d": (Call("cal3d_add", "mag", (("cal3d_init",),)),),
-    "setreset": (Call("setreset_update", "set_reset", (("setreset_init",),)),),
-    "frame": (Call("frame_check", "frame", state=False),),
-    "wmm_table": (Call("wmm_table_lookup", "position", state=False),),
+    "calibration": (Call("cal_correct", ("params", "mag", "out"), state=False),
+                    Call("cal_minmax_add", ("mag",), (("cal_minmax_init",),)),
+                    Call("cal_ellipse_add", ("mag",), (("cal_ellipse_init",),))),
+    "calibration3d": (Call("cal3d_add", ("mag",), (("cal3d_init",),)),),
+    "setreset": (Call("setreset_update", ("set", "reset", "out"), (("setreset_init",),)),),
+    "frame": (Call("frame_check", ("params", "sensor"), state=False),),
+    "wmm_table": (Call("wmm_table_lookup", ("latitude", "longitude", "out"), state=False),),
 }
 STATE_BYTES = 4096      # every state struct of the library fits
 
@@ -592,22 +593,13 @@ class OurCall:
         return 0
 
     def _args(self, m, rng, params: int) -> list[int]:
-        kind = self.call.inputs
-        out = m.alloc(128)
-        if kind == "frame":
-            return [params, 0]
-        if kind == "position":
-            lat = int(rng.uniform(-55.0, 70.0) * 1e7)
-            lon = int(rng.uniform(-180.0, 180.0) * 1e7)
-            return [lat, lon, out]
         mag, acc = compass_inputs(rng)
-        if kind == "vectors":
-            return [m.array_i16(mag), m.array_i16(acc), out]
-        if kind == "set_reset":
-            return [m.array_i16(mag + 200), m.array_i16(-mag + 200), out]
-        if kind == "calibration":
-            return [params, m.array_i16(mag), out]
-        return [m.array_i16(mag), out]
+        values = {"mag": lambda: m.array_i16(mag), "accel": lambda: m.array_i16(acc),
+                  "set": lambda: m.array_i16(mag + 200), "reset": lambda: m.array_i16(-mag + 200),
+                  "params": lambda: params, "sensor": lambda: 0,
+                  "latitude": lambda: int(rng.uniform(-55.0, 70.0) * 1e7),
+                  "longitude": lambda: int(rng.uniform(-180.0, 180.0) * 1e7), "out": lambda: m.alloc(128)}
+        return [values[a]() for a in self.call.arguments]
 
     def run(self, m, block: int) -> Run:
         m.reset_heap()
@@ -630,4 +622,4 @@ class OurCall:
                 c0, c1 = rules.get(k, (0, 0))
                 rules[k] = (c0 + a, c1 + b)
         return Run(total[0], total[1], total[2], block, rules, None,
-                   note=f"per call, after {WARMUP} warm-up calls; inputs: {self.call.inputs}")
+                   note=f"per call, after {WARMUP} warm-up calls; arguments: {', '.join(self.call.arguments)}")

@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from compassgen.codegen.cycle_budget import markdown as budget_markdown
+
 from . import budget as B
 from . import families as F
 from .measure import OURS, config_order, index, log, row_key
@@ -246,7 +248,7 @@ def budget_section(budget: dict | None) -> list[str]:
     """The cycle budget (budget.py) under its heading, or nothing without one."""
     if budget is None:
         return []
-    return ["## Cycle budget (issue 18)", "", *B.markdown(budget), ""]
+    return ["## Cycle budget (issue 18)", "", *budget_markdown(budget), ""]
 
 
 def update_readme(md_table: str, readme: Path = README) -> None:

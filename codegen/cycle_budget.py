@@ -52,3 +52,31 @@ def manifest_entry(budgets: list[dict], spec_sha256: str, sources_sha256_: str) 
         if budget.get("spec_sha256") == spec_sha256 and budget.get("sources_sha256") == sources_sha256_:
             return {"measured": True, **{k: v for k, v in budget.items() if k not in ("spec_sha256",)}}
     return {"measured": False, "note": NOT_MEASURED}
+
+
+def _cell(row: dict | None) -> str:
+    if row is None:
+        return "—"
+    load = "" if row["load_percent"] is None else f" · {row['load_percent']:.2f} %"
+    return f"{row['cycles']:.0f} · {row['instructions']:.0f}{load}"
+
+
+def markdown(budget: dict) -> list[str]:
+    """One line per function, one column per config: est. cycles · instructions · load."""
+    if not budget.get("rows"):
+        return [budget.get("note", "No cycle budget.")]
+    configs = list(dict.fromkeys(r["config"] for r in budget["rows"]))   # rows come in config order
+    by = {(r["function"], r["config"]): r for r in budget["rows"]}
+    functions = list(dict.fromkeys(r["function"] for r in budget["rows"]))
+    clock = budget.get("clock_hz")
+    rate = budget["sample_rate_hz"]
+    load = (f"CPU load of one call a sample at {rate:g} Hz on a {clock / 1e6:g} MHz clock" if clock
+            else "no CPU load: the spec gives no [target] clock_hz")
+    lines = [f"Each cell: est. cycles (model, worst case) · instructions · {load}. Per sample (filters: "
+             "block 64) or per call (the rest).",
+             "",
+             "| kernel | " + " | ".join(configs) + " |",
+             "|---|" + "---:|" * len(configs)]
+    for fn in functions:
+        lines.append(f"| {fn} | " + " | ".join(_cell(by.get((fn, c))) for c in configs) + " |")
+    return lines

@@ -14,7 +14,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..benchmarks.budget import markdown as budget_markdown
+from ..codegen.cycle_budget import markdown as budget_markdown
 from ..calibrate.logs import read_log
 from ..codegen import cfmt
 from ..design.spec import spec_to_dict

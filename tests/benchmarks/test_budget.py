@@ -8,7 +8,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from benchmarks import budget as B
-from compassgen.codegen.cycle_budget import (library_sources_sha256, manifest_entry, sources_sha256)
+from compassgen.codegen.cycle_budget import library_sources_sha256, manifest_entry, markdown, sources_sha256
 from compassgen.codegen.generate import assemble_library, spec_sha256, write_library
 
 REPO = Path(__file__).resolve().parents[2]
@@ -52,13 +52,13 @@ def test_build_takes_our_block64_rows_in_manifest_order(tmp_path):
 def test_markdown_has_cycles_instructions_and_load_per_config(tmp_path):
     result = {"compiler": "gcc", "rows": [_row("lc_compass_step", "M3-O2", 1800, 2700.0),
                                           _row("lc_compass_step", "M4-O2", 1700, 2500.0)]}
-    lines = B.markdown(B.build(result, _manifest(), tmp_path))
+    lines = markdown(B.build(result, _manifest(), tmp_path))
     assert "200 Hz on a 72 MHz clock" in lines[0]
     assert lines[2] == "| kernel | M3-O2 | M4-O2 |"
     assert lines[4] == "| lc_compass_step | 2700 · 1800 · 0.75 % | 2500 · 1700 · 0.69 % |"
-    no_clock = B.markdown(B.build(result, _manifest(clock=None), tmp_path))
+    no_clock = markdown(B.build(result, _manifest(clock=None), tmp_path))
     assert "no CPU load" in no_clock[0] and no_clock[4] == "| lc_compass_step | 2700 · 1800 | 2500 · 1700 |"
-    assert B.markdown({"measured": False, "note": "not measured"}) == ["not measured"]
+    assert markdown({"measured": False, "note": "not measured"}) == ["not measured"]
 
 
 def test_the_entry_is_embedded_only_for_the_library_it_was_measured_on():
