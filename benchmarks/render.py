@@ -244,11 +244,11 @@ def chart(result: dict, path: Path) -> None:
     plt.close(fig)
 
 
-def budget_section(budget: dict | None) -> list[str]:
+def budget_section(budget: dict | None, level: str = "##") -> list[str]:
     """The cycle budget (budget.py) under its heading, or nothing without one."""
     if budget is None:
         return []
-    return ["## Cycle budget (issue 18)", "", *budget_markdown(budget), ""]
+    return [f"{level} Cycle budget (issue 18)", "", *budget_markdown(budget), ""]
 
 
 def update_readme(md_table: str, readme: Path = README) -> None:
@@ -279,7 +279,7 @@ def write(result: dict, out_dir: Path = BENCH, budget: dict | None = None) -> No
         return
     update_readme("\n".join(comparison_table(result) + ["", *goals_table(result["goals"])]))
     # The project README shows the goals; the full tables live in benchmarks/.
-    update_readme("\n".join(goals_table(result["goals"]) + ["", *budget_section(budget), M0PLUS_NOTE, "",
+    update_readme("\n".join(goals_table(result["goals"]) + ["", *budget_section(budget, "###"), M0PLUS_NOTE, "",
                                                            *core_table(result, M0PLUS)] + [
         "", "Full tables: [benchmarks/results.md](benchmarks/results.md) (`compassgen bench`). "
         "Instruction counts are exact; cycles are estimated cycles (model), zero-wait-state memory."]),

@@ -94,3 +94,28 @@ def test_the_committed_library_carries_the_committed_budget():
     for r in entry["rows"]:   # every load is the row's own cycles at the spec's rate and clock
         expected = 100 * r["cycles"] * manifest["spec"]["sampling"]["rate_hz"] / manifest["target"]["clock_hz"]
         assert abs(r["load_percent"] - expected) < 1e-4
+
+
+def test_per_call_kernels_measure_as_committed(tmp_path):
+    """The budget's per-call kernels (benchmarks/kernels.py PER_CALL) run on the emulated
+    M3 at -O2 with the instruction counts benchmarks/results.json holds (within 2 %)."""
+    from tests.benchmarks.conftest import require_tools
+    from benchmarks import build, cmsis_source, emulator, kernels as K, measure
+
+    require_tools()
+    library = REPO / "libcompass"
+    manifest = json.loads((library / "manifest.json").read_text())
+    config = next(c for c in build.CONFIGS if c.name == "M3-O2")
+    image = build.build_image(config, manifest, library, cmsis_source.source_dir())
+    machine = emulator.Machine(image.elf, config.core)
+    committed = measure.index(json.loads((REPO / "benchmarks" / "results.json").read_text())["rows"])
+    checked = 0
+    for name, entry in manifest["kernels"].items():
+        if entry.get("kind", name) not in K.PER_CALL:
+            continue
+        for adapter in K.OurCall.for_kernel(name, entry, manifest, None):
+            run = adapter.run(machine, 64)
+            row = committed[measure.row_key(entry["kind"], adapter.label, "M3-O2", "block64")]
+            assert abs(run.instructions / 64 - row["instructions_per_sample"]) <= 0.02 * row["instructions_per_sample"]
+            checked += 1
+    assert checked == 8

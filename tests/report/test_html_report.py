@@ -12,8 +12,10 @@ from compassgen.report.html import markdown_to_html
 def test_html_report_renders_with_every_image(designs, library, tmp_path):
     md, page = write_report(designs, library, tmp_path)
     for section in ("## Generated functions", "## Filter comparison", "## atan2 and heading", "## Calibration",
-                    "## The spec"):
+                    "## The spec", "## Cycle budget"):
         assert section in md.read_text()
+    budget = md.read_text().split("## Cycle budget", 1)[1]    # the manifest's, measured: a row per config
+    assert "| lc_compass_step | " in budget and "72 MHz clock" in budget
     text = page.read_text()
     n_images = text.count('<img ')
     assert n_images >= 10 and 'src="file' not in text and "data:image/png;base64," in text
