@@ -172,6 +172,15 @@ def _cost(result) -> tuple:
     return result.cost.instructions, result.cost.lo, result.cost.hi, result.cost.by_rule
 
 
+def _accumulate(total: list, rules: dict, result) -> None:
+    """Add one call's cost to the running [instructions, lo, hi] and per-rule totals."""
+    ins, lo, hi, rr = _cost(result)
+    total[0], total[1], total[2] = total[0] + ins, total[1] + lo, total[2] + hi
+    for k, (a, b) in rr.items():
+        c0, c1 = rules.get(k, (0, 0))
+        rules[k] = (c0 + a, c1 + b)
+
+
 def _fn_name(signature: str) -> str:
     return signature.split("(")[0].split()[-1].lstrip("*")
 
@@ -508,11 +517,7 @@ class OurCompass:
             mag, acc = compass_inputs(rng)
             r = m.call(self.step, *before, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
             if i >= WARMUP:
-                ins, lo, hi, rr = _cost(r)
-                total = [total[0] + ins, total[1] + lo, total[2] + hi]
-                for k, (a, b) in rr.items():
-                    c0, c1 = rules.get(k, (0, 0))
-                    rules[k] = (c0 + a, c1 + b)
+                _accumulate(total, rules, r)
         return Run(total[0], total[1], total[2], block, rules, None,
                    note="status " + str(r.ret & 0xFF))
 
@@ -615,11 +620,6 @@ class OurCall:
         total = [0, 0, 0]
         rules: dict = {}
         for _ in range(block):
-            r = m.call(self.func, *head, *self._args(m, rng, params))
-            ins, lo, hi, rr = _cost(r)
-            total = [total[0] + ins, total[1] + lo, total[2] + hi]
-            for k, (a, b) in rr.items():
-                c0, c1 = rules.get(k, (0, 0))
-                rules[k] = (c0 + a, c1 + b)
+            _accumulate(total, rules, m.call(self.func, *head, *self._args(m, rng, params)))
         return Run(total[0], total[1], total[2], block, rules, None,
                    note=f"per call, after {WARMUP} warm-up calls; arguments: {', '.join(self.call.arguments)}")
