@@ -172,6 +172,15 @@ def _cost(result) -> tuple:
     return result.cost.instructions, result.cost.lo, result.cost.hi, result.cost.by_rule
 
 
+def _accumulate(total: list, rules: dict, result) -> None:
+    """Add one call's cost to the running [instructions, lo, hi] and per-rule totals."""
+    ins, lo, hi, rr = _cost(result)
+    total[0], total[1], total[2] = total[0] + ins, total[1] + lo, total[2] + hi
+    for k, (a, b) in rr.items():
+        c0, c1 = rules.get(k, (0, 0))
+        rules[k] = (c0 + a, c1 + b)
+
+
 def _fn_name(signature: str) -> str:
     return signature.split("(")[0].split()[-1].lstrip("*")
 
@@ -505,15 +514,10 @@ class OurCompass:
         total = [0, 0, 0]
         rules: dict = {}
         for i in range(WARMUP + block):
-            mag = np.round([4000, -1500, 6000] + rng.normal(0, 40, 3)).astype(np.int16)
-            acc = np.round([300, -200, 8192] + rng.normal(0, 30, 3)).astype(np.int16)
+            mag, acc = compass_inputs(rng)
             r = m.call(self.step, *before, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
             if i >= WARMUP:
-                ins, lo, hi, rr = _cost(r)
-                total = [total[0] + ins, total[1] + lo, total[2] + hi]
-                for k, (a, b) in rr.items():
-                    c0, c1 = rules.get(k, (0, 0))
-                    rules[k] = (c0 + a, c1 + b)
+                _accumulate(total, rules, r)
         return Run(total[0], total[1], total[2], block, rules, None,
                    note="status " + str(r.ret & 0xFF))
 
@@ -531,3 +535,91 @@ class OurHeading(OurCompass):
 
     def prepare(self, m) -> tuple:
         return ()
+
+
+# --- per-call kernels of the budget table (issue 18) ------------------------------------
+
+def compass_inputs(rng) -> tuple[np.ndarray, np.ndarray]:
+    """One sample set of the compass step's inputs: a level-ish compass with noise."""
+    mag = np.round([4000, -1500, 6000] + rng.normal(0, 40, 3)).astype(np.int16)
+    acc = np.round([300, -200, 8192] + rng.normal(0, 30, 3)).astype(np.int16)
+    return mag, acc
+
+
+@dataclass(frozen=True)
+class Call:
+    """One function of a kernel measured per call for the cycle budget: its name (without
+    the prefix), its arguments after the state (OurCall._args: what each name passes), the
+    initialisers called on the state first ((function, extra int arguments...)), and
+    whether it takes a state at all."""
+    function: str
+    arguments: tuple[str, ...]
+    init: tuple[tuple, ...] = ()
+    state: bool = True
+
+
+# The arguments: the compass inputs (mag, accel), a set/reset pair around them, identity
+# calibration parameters, LC_FRAME_MAG (sensor 0), a position in 1e-7 deg (within the
+# thesis table's latitudes), an output buffer.
+
+# kind -> the calls of its per-sample (or per-use) work
+PER_CALL = {
+    "disturbance": (Call("disturbance_update", ("mag", "accel", "out"),
+                         (("disturbance_init",), ("disturbance_set_reference", 8192, 8192, 0))),),
+    "calibration": (Call("cal_correct", ("params", "mag", "out"), state=False),
+                    Call("cal_minmax_add", ("mag",), (("cal_minmax_init",),)),
+                    Call("cal_ellipse_add", ("mag",), (("cal_ellipse_init",),))),
+    "calibration3d": (Call("cal3d_add", ("mag",), (("cal3d_init",),)),),
+    "setreset": (Call("setreset_update", ("set", "reset", "out"), (("setreset_init",),)),),
+    "frame": (Call("frame_check", ("params", "sensor"), state=False),),
+    "wmm_table": (Call("wmm_table_lookup", ("latitude", "longitude", "out"), state=False),),
+}
+STATE_BYTES = 4096      # every state struct of the library fits
+
+
+class OurCall:
+    """A kernel function measured per call (the cycle budget's kernels without a filter
+    API): `block` calls on inputs that vary per call, their mean per call. Outputs are
+    not compared with the host (as for the heading and the compass step)."""
+    library = "libcompass"
+
+    def __init__(self, prefix: str, call: Call):
+        self.prefix = prefix
+        self.call = call
+        self.func = f"{prefix}_{call.function}"
+        self.label = self.func
+        self.functions = [self.func]
+
+    @classmethod
+    def for_kernel(cls, name: str, entry: dict, manifest: dict, reference) -> list:
+        return [cls(manifest["prefix"], c) for c in PER_CALL[entry.get("kind", name)]]
+
+    def ram_bytes(self, m, block: int) -> int:
+        return 0
+
+    def _args(self, m, rng, params: int) -> list[int]:
+        mag, acc = compass_inputs(rng)
+        values = {"mag": lambda: m.array_i16(mag), "accel": lambda: m.array_i16(acc),
+                  "set": lambda: m.array_i16(mag + 200), "reset": lambda: m.array_i16(-mag + 200),
+                  "params": lambda: params, "sensor": lambda: 0,
+                  "latitude": lambda: int(rng.uniform(-55.0, 70.0) * 1e7),
+                  "longitude": lambda: int(rng.uniform(-180.0, 180.0) * 1e7), "out": lambda: m.alloc(128)}
+        return [values[a]() for a in self.call.arguments]
+
+    def run(self, m, block: int) -> Run:
+        m.reset_heap()
+        rng = np.random.default_rng(SEED)
+        state = m.alloc(STATE_BYTES) if self.call.state else None
+        params = m.alloc(256)
+        m.call(f"{self.prefix}_cal_params_identity", params, count=False)
+        for fn, *extra in self.call.init:
+            m.call(f"{self.prefix}_{fn}", state, *extra, count=False)
+        head = [state] if state is not None else []
+        for _ in range(WARMUP):
+            m.call(self.func, *head, *self._args(m, rng, params), count=False)
+        total = [0, 0, 0]
+        rules: dict = {}
+        for _ in range(block):
+            _accumulate(total, rules, m.call(self.func, *head, *self._args(m, rng, params)))
+        return Run(total[0], total[1], total[2], block, rules, None,
+                   note=f"per call, after {WARMUP} warm-up calls; arguments: {', '.join(self.call.arguments)}")
