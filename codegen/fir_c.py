@@ -20,8 +20,8 @@ from __future__ import annotations
 from . import cfmt
 from .common_c import fixed_header_name
 from .dsp_plan import DspPlan, Item
-from .filter_c import declarations
-from .kernel import EmittedKernel, FilterApi, figures_entry, q15_io, round_floats
+from .filter_c import declarations, manifest_head
+from .kernel import EmittedKernel, FilterApi, figures_entry, round_floats
 from .render import render
 
 
@@ -80,11 +80,7 @@ Cores with the Arm DSP extension (__ARM_FEATURE_DSP == 1: Cortex-M4, M7, M33/M35
                          [f'"{header_name}"', f'"{fixed_header_name(prefix)}"'], source_body)
 
     manifest = {
-        "kind": "fir",
-        "c": {"header": header_name, "state_type": api.state_type, **api.signatures()},
-        "input": q15_io("any int16 sequence"),
-        "output": q15_io("saturated to int16"),
-        "state_bytes": state_bytes,
+        **manifest_head("fir", api, header_name, "saturated to int16", state_bytes),
         "design": {
             "method": "Kaiser window (scipy.signal.firwin)",
             "taps": n,

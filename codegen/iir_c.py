@@ -10,8 +10,8 @@ from __future__ import annotations
 from . import cfmt, iir_dsp
 from .common_c import fixed_header_name
 from .iir_dsp import IirDspPlan
-from .filter_c import declarations, step_and_process
-from .kernel import EmittedKernel, FilterApi, figures_entry, q15_io, round_floats
+from .filter_c import declarations, manifest_head, step_and_process
+from .kernel import EmittedKernel, FilterApi, figures_entry, round_floats
 from .render import render
 
 QUANTISER_CALL = {"nearest": "round_shift", "toward_zero": "shift_toward_zero"}
@@ -44,11 +44,7 @@ def emit_iir(design, prefix: str, spec_name: str, name: str = "iir") -> EmittedK
     source = cfmt.source(spec_name, f"{api.base}: see {header_name}.",
                          [f'"{header_name}"', f'"{fixed_header_name(prefix)}"'], source_body)
     manifest = {
-        "kind": "iir",
-        "c": {"header": header_name, "state_type": api.state_type, **api.signatures()},
-        "input": q15_io("any int16 sequence"),
-        "output": q15_io("saturated to int16"),
-        "state_bytes": state_bytes,
+        **manifest_head("iir", api, header_name, "saturated to int16", state_bytes),
         "design": {
             "method": "Butterworth (scipy.signal.butter), bilinear",
             "order": design.order,

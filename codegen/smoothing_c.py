@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from . import cfmt
 from .common_c import fixed_header_name
-from .filter_c import declarations, step_and_process
-from .kernel import EmittedKernel, FilterApi, q15_io
+from .filter_c import declarations, manifest_head, step_and_process
+from .kernel import EmittedKernel, FilterApi
 from .render import render
 
 # What each kind computes, for its header (N and the threshold are filled in).
@@ -68,11 +68,7 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
     source = cfmt.source(spec_name, f"{api.base}: see {header_name}.",
                          [f'"{header_name}"', f'"{fixed_header_name(prefix)}"'], source_body)
     manifest = {
-        "kind": design.kind,
-        "c": {"header": header_name, "state_type": api.state_type, **api.signatures()},
-        "input": q15_io("any int16 sequence"),
-        "output": q15_io("within the input range"),
-        "state_bytes": state_bytes,
+        **manifest_head(design.kind, api, header_name, "within the input range", state_bytes),
         "design": {"window": n, "threshold": design.threshold, "max_rejects": design.max_rejects,
                    "warm_up": "works on the samples so far until N have arrived" if warmup else "none"},
         "fixed_point": {"accumulator": "int32_t", "rounding": "nearest, ties toward +inf",
