@@ -5,6 +5,7 @@ come from the design."""
 from __future__ import annotations
 
 from ..design.fixedpoint import LSB_DEG
+from ..design.heading import REDUCED_BITS
 from . import cfmt
 from .atan2_c import atan2_names
 from .common_c import fixed_header_name
@@ -62,6 +63,19 @@ def emit_heading(design, prefix: str, spec_name: str, name: str = "heading") -> 
                         for t, g, b in design.targets)
     status_doc = "\n".join(f"  {status[s]} ({design.status_codes[s]}): {design.status_text[s]}" for s in design.status_codes)
 
+    if design.path == "int32":
+        max_tilt = max(t for t, _, _ in design.targets)
+        path_text = ("e is then reduced to 15 significant bits (truncated toward zero) and the pair "
+                     "(e'_x |down|, (e' x down)_x) formed in int32, exact")
+        bound_text = (f"and tilt <= {cfmt.number(max_tilt)} deg (the reduction of e to 15 bits turns the pair by "
+                      f"at most asin(1.0001 sqrt(3) / (2^14 cos(pitch))), pitch = elevation of the body x axis "
+                      f"<= tilt; docs/heading.md)")
+        reduction_text = f", {cfmt.number(bound - design.atan2.bound32_lsb - design.sqrt_term_lsb)} LSB reduction of e"
+    else:
+        path_text = "the pair (e_x |down|, (e x down)_x) is exact in int64"
+        bound_text = ("(independent of tilt, inclination and field magnitude, because everything before the "
+                      "final atan2 is exact)")
+        reduction_text = ""
     doc = f"""\
 {base}: tilt-compensated magnetic and true heading at any attitude, plus pitch and roll (thesis (2-5)) for display.
 
@@ -69,7 +83,7 @@ Axes and signs: body x forward, y right, z down. Heading is the direction of the
 
 Frames (docs/frames.md): sensor axes -> per-sensor calibration -> axis map and mounting rotation -> body frame -> heading. This kernel applies the axis maps: mag[3] and acc[3] are in sensor axes, calibrated (in {prefix}_compass_step also turned by the mounting rotation), int16_t counts, any scale (only directions matter; each vector is scaled by a power of two internally), -32768 included.
 
-Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross products are exact (int32 products, int64 sums) on the normalised vectors (largest |component| in [2^14, 2^15]); |down| is a rounded integer square root; the final pair is reduced to 16 bits and goes to {atan2_32}.
+Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross product d x m is exact (int32 products, int64 sums) on the normalised vectors (largest |component| in [2^14, 2^15]); |down| is a rounded integer square root; {path_text}; the final pair is reduced to 16 bits and goes to {atan2_32}.
 
 Outputs ({htype}, binary angles, 65536 = 360 deg, 1 LSB = {cfmt.number(LSB_DEG)} deg):
   magnetic      uint16_t, [0, 65536)
@@ -85,7 +99,7 @@ where d is the down vector (-accelerometer) in body axes.
 Status (the return value; heading fields are 0 unless OK):
 {status_doc}
 
-Error against the float64 evaluation of the same algorithm on the same inputs, proven for every input where the status is OK (independent of tilt, inclination and field magnitude, because everything before the final atan2 is exact): magnetic heading <= {cfmt.number(bound)} LSB = {cfmt.number(design.heading_bound_deg)} deg ({cfmt.number(design.atan2.bound32_lsb)} LSB atan2 incl. truncation to 16 bits, {cfmt.number(design.sqrt_term_lsb)} LSB square root); true heading <= {cfmt.number(design.true_heading_bound_deg)} deg (declination rounding {cfmt.number(design.declination_rounding_lsb)} LSB); pitch and roll <= {cfmt.number(design.tilt_bound_lsb)} LSB = {cfmt.number(design.tilt_bound_deg)} deg. Spec targets: {targets}. Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
+Error against the float64 evaluation of the same algorithm on the same inputs, proven for every input where the status is OK {bound_text}: magnetic heading <= {cfmt.number(bound)} LSB = {cfmt.number(design.heading_bound_deg)} deg ({cfmt.number(design.atan2.bound32_lsb)} LSB atan2 incl. truncation to 16 bits, {cfmt.number(design.sqrt_term_lsb)} LSB square root{reduction_text}); true heading <= {cfmt.number(design.true_heading_bound_deg)} deg (declination rounding {cfmt.number(design.declination_rounding_lsb)} LSB); pitch and roll <= {cfmt.number(design.tilt_bound_lsb)} LSB = {cfmt.number(design.tilt_bound_deg)} deg. Spec targets: {targets}. Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
 
 State: one static variable, the declination ({names['get_declination'].split('(')[0].split()[-1]}() reads it; a 16-bit store, so set it from one context only); otherwise reentrant. Divisions only inside {atan2_32} and, for a target with a hardware divide, {prefix}_sqrt_round32 ({fixed_header_name(prefix)} says which square root this library has)."""
 
@@ -96,14 +110,18 @@ State: one static variable, the declination ({names['get_declination'].split('('
                          base=base)
     header = cfmt.header(name, prefix, spec_name, doc, ["<stdint.h>"], header_body)
 
+    # every status the design defines is set somewhere in the C (else: an unused value)
+    status_values = {f"status_{code.lower()}": macro for code, macro in status.items()}
+    compass_statuses = ("status_ok", "status_field_vertical", "status_axis_vertical")
+    compass = render(f"heading_compass{design.path[3:]}.c.in", prefix, base=base, htype=htype, atan2_32=atan2_32,
+                     **({"reduced_bits": REDUCED_BITS} if design.path == "int32" else {}),
+                     **{k: status_values.pop(k) for k in compass_statuses})
     source_body = render(
         "heading.c.in", prefix, base=base, htype=htype, atan2_32=atan2_32, heading=names["heading"],
         process=names["process"], declination_offset=design.declination_offset,
         set_declination=names["set_declination"], get_declination=names["get_declination"],
         remap_down=remap_lines("d", "acc", design.accel_map, negate=True),
-        remap_field=remap_lines("m", "mag", design.mag_map, negate=False),
-        # every status the design defines is set somewhere in the C (else: an unused value)
-        **{f"status_{code.lower()}": macro for code, macro in status.items()})
+        remap_field=remap_lines("m", "mag", design.mag_map, negate=False), compass=compass, **status_values)
     source = cfmt.source(spec_name, f"{base}: see {header_name}.",
                          [f'"{header_name}"', f'"{atan2_names(prefix)["base"]}.h"', f'"{fixed_header_name(prefix)}"'],
                          source_body)
@@ -148,13 +166,17 @@ State: one static variable, the declination ({names['get_declination'].split('('
             "sqrt": "round(sqrt(|d|^2)) by the fixed-point header's square root (its method: the manifest's "
                     "target.choices.sqrt), equal to round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt)",
             "final_reduction": "magnitudes truncated to their top 16 bits before atan2",
+            "path": design.path,
+            "path_choice": design.path_choice,
         },
         "error_bound_deg": {
             "magnetic": float(cfmt.number(design.heading_bound_deg)),
             "true_heading": float(cfmt.number(design.true_heading_bound_deg)),
             "pitch_roll": float(cfmt.number(design.tilt_bound_deg)),
             "reference": "float64 evaluation of the same algorithm on the same int16 inputs",
-            "valid_for": "every input with status OK: any attitude, inclination and field magnitude",
+            "valid_for": ("every input with status OK: any attitude, inclination and field magnitude"
+                          if design.path == "int64" else
+                          f"every input with status OK and tilt <= {max(t for t, _, _ in design.targets)} deg"),
             "by_tilt": [{"tilt_deg": t, "target_deg": g, "bound_deg": float(cfmt.number(b))}
                         for t, g, b in design.targets],
         },
@@ -162,6 +184,8 @@ State: one static variable, the declination ({names['get_declination'].split('('
             "atan2_core": float(cfmt.number(design.atan2.bound_lsb)),
             "truncation_to_16_bits": float(cfmt.number(design.atan2.truncation32_lsb)),
             "sqrt_rounding": float(cfmt.number(design.sqrt_term_lsb)),
+            "cross_product_reduction_at_max_tilt": float(cfmt.number(
+                design.heading_bound_lsb - design.atan2.bound32_lsb - design.sqrt_term_lsb)),
         },
     }
     return EmittedKernel(name, {f"include/{header_name}": header, f"src/{base}.c": source}, manifest)

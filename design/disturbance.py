@@ -128,6 +128,8 @@ def design_disturbance(spec, heading: HeadingDesign, sample_rate_hz: float) -> D
         "magnitude": {"max": fx.sqrt_round(np.int64(3 * 32768 * 32768)).item(), "type": "uint16_t"},
         "product": {"max_abs": 32768 * 32768, "limit": 2**31 - 1, "type": "int32_t"},
         "dot_and_cross": {"max_abs": 3 * 32768 * 32768, "limit": 2**63 - 1, "type": "int64_t"},
+        "dot_and_cross_magnitude": {"max": 3 * 32768 * 32768, "limit": 2**32 - 1, "type": "uint32_t",
+                                    "note": "the reduction to 15 bits runs on these in 32 bits"},
         "reduced_squares": {"max": 3 * 32767 * 32767, "limit": 2**32 - 1, "type": "uint32_t"},
         "average": {"max_abs": limit + Q16 + 1, "limit": 2**31 - 1, "type": "int32_t",
                     "note": f"clamped to +-2^16 2^k = {limit} before each update"},

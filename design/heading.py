@@ -30,7 +30,25 @@ the same formula on the same int16 inputs are: the rounding of g (turns the angl
 atan(sqrt(r)) - atan(1/sqrt(r)), r = 1 + 2^-15, i.e. 2^-16 rad, because |d| >= 2^14), the
 truncation of step 5 (< asin(2^-15) rad) and the atan2 core's proven error. None of them
 depends on tilt, inclination or field magnitude, so the bound holds at every attitude where
-heading is defined; the spec's tilt targets (60 deg: 0.05, 85 deg: 0.2) are checked against it.
+heading is defined. This is the "int64" path.
+
+The "int32" path (cheaper: no 64-bit products, no 64-bit reduction) replaces steps 4-5:
+    4'. e reduced to 15 significant bits: e' = trunc(e / 2^s), s = max(0, bitlen(max|e_i|) - 15),
+        so |e'_i| <= 2^15 - 1 and, when s > 0, max |e'_i| >= 2^14;
+    5'. east = e'_x g (< 2^31), north = e'_y d_z - e'_z d_y (< 2^31), int32, exact; then the
+        atan2 core (<prefix>_atan2_32) as before.
+e / 2^s = e' + delta with |delta_i| < 1. Write Phi(v) = (g x.v, |d| u.v), u = d^ x x (the pair
+the C forms from a vector v perpendicular to d; x = body x axis). x and u / |u| are orthonormal and
+|u| = cos(pitch) <= 1, so |Phi(delta)| <= max(g, |d|) |delta| < max(g, |d|) sqrt(3), while e
+(perpendicular to d) gives |Phi(e / 2^s)| >= min(g, |d|) cos(pitch) 2^14. The reduction turns the
+pair by at most asin(rho), rho = (1 + eps) / (1 - eps) sqrt(3) / (2^14 cos(pitch)), eps = 2^-15
+(|g - |d|| <= 1/2, |d| >= 2^14): tilt dependent (pitch = elevation of the body x axis, |pitch| <=
+tilt, so cos(pitch) >= |cos(tilt)|), about 1.1 LSB / cos(pitch). The design proves both paths'
+bounds at every tilt of heading.max_error_deg_by_tilt and takes the cheaper path (estimated
+Cortex-M3 cycles, PATH_CYCLES) whose bound meets every target; the int64 path is the fallback
+for a spec that asks for more (or for tilts up to 90 deg and beyond, where rho reaches 1).
+In the int32 path the pair can truncate to (0, 0) only where rho >= 1 (pitch within ~0.4 deg
+of +-90): the status is then AXIS_VERTICAL, as at exactly +-90.
 
 Pitch and roll for display are the thesis's (2-5), with our signs (pitch > 0 nose up,
 roll > 0 right side down), from the normalised down vector:
@@ -51,6 +69,11 @@ from .declination import DeclinationDesign
 from .spec import HeadingSpec, SpecError
 
 NORM_BITS = 15            # normalised vectors: largest |component| in [2^14, 2^15]
+REDUCED_BITS = 15         # int32 path: e reduced to |e'_i| < 2^15
+# Estimated Cortex-M3 cycles of one <prefix>_heading call per path (the model's worst case,
+# -O2, measured with benchmarks/ on the thesis library): what the path choice compares.
+PATH_CYCLES = {"int32": 947, "int64": 968}
+PATHS = tuple(sorted(PATH_CYCLES, key=PATH_CYCLES.get))   # cheapest first
 STATUS = {                 # C macro suffix -> value
     "OK": 0,
     "NO_GRAVITY": 1,       # accelerometer vector is zero
@@ -106,9 +129,12 @@ class HeadingDesign:
     declination_lsb: int              # round(declination * 65536 / 360), signed
     declination_rounding_lsb: float   # |declination_lsb - exact| <= 0.5
     norm_bits: int
+    path: str                         # "int32" | "int64" (see the module doc)
+    path_choice: str                  # why (both paths' bounds at the spec's tilts, cycles)
     ranges: dict                      # intermediate |max| and their containers (the proofs)
     sqrt_term_lsb: float
-    heading_bound_lsb: float          # |C - float64 same algorithm|, magnetic heading, any attitude
+    heading_bound_lsb: float          # |C - float64 same algorithm|, magnetic heading; int64: any
+                                      # attitude, int32: tilt <= the spec's largest tilt
     true_heading_bound_lsb: float
     tilt_bound_lsb: float             # pitch and roll (2-5)
     targets: tuple[tuple[float, float, float], ...]   # (tilt deg, target deg, bound deg)
@@ -116,6 +142,21 @@ class HeadingDesign:
     @property
     def heading_bound_deg(self) -> float:
         return self.heading_bound_lsb * fx.LSB_DEG
+
+    def bound_lsb_at_pitch(self, pitch_deg) -> np.ndarray:
+        """The proven magnetic-heading bound (LSB) at the body x axis' elevation pitch_deg
+        (element-wise; inf where the int32 path proves nothing, rho >= 1)."""
+        pitch = np.asarray(pitch_deg, dtype=np.float64)
+        base = self.atan2.bound32_lsb + self.sqrt_term_lsb
+        if self.path == "int64":
+            return np.full(pitch.shape, base)
+        return base + reduction_term_lsb(np.cos(np.radians(pitch)))
+
+    def bound_deg_at_pitch(self, pitch_deg) -> np.ndarray:
+        return self.bound_lsb_at_pitch(pitch_deg) * fx.LSB_DEG
+
+    def true_bound_deg_at_pitch(self, pitch_deg) -> np.ndarray:
+        return (self.bound_lsb_at_pitch(pitch_deg) + self.declination_rounding_lsb) * fx.LSB_DEG
 
     @property
     def true_heading_bound_deg(self) -> float:
@@ -140,8 +181,18 @@ class HeadingDesign:
         return self.declination_lsb % fx.TURN_LSB
 
 
-def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
-                   declination: DeclinationDesign) -> HeadingDesign:
+def reduction_term_lsb(cos_pitch) -> np.ndarray:
+    """int32 path: the angle (LSB) by which reducing e to 15 bits can turn the (east, north)
+    pair, asin(rho) (module doc), as a function of cos(pitch) >= 0; inf where rho >= 1."""
+    eps = 0.5 / (1 << (NORM_BITS - 1))
+    c = np.abs(np.asarray(cos_pitch, dtype=np.float64))
+    scale = (1 + eps) / (1 - eps) * math.sqrt(3.0) / (1 << (REDUCED_BITS - 1))
+    with np.errstate(divide="ignore"):
+        rho = np.where(c > 0, scale / np.where(c > 0, c, 1.0), np.inf)
+    return np.where(rho < 1, np.arcsin(np.minimum(rho, 1.0)) * at.K_LSB_PER_RAD, np.inf)
+
+
+def _ranges(path: str) -> dict:
     top = 1 << NORM_BITS                       # largest normalised |component|
     low = 1 << (NORM_BITS - 1)                 # smallest normalised max |component|
     g_max = int(math.floor(math.sqrt(3 * top * top) + 0.5))
@@ -151,21 +202,42 @@ def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
         "cross_d_m": {"max_abs": 2 * top * top, "limit": 2**63 - 1, "type": "int64_t"},
         "gravity_squared": {"max": 3 * top * top, "limit": 2**32 - 1, "type": "uint32_t"},
         "gravity_norm": {"max": g_max, "type": "uint32_t"},
-        "east": {"max_abs": 2 * top * top * g_max, "limit": 2**63 - 1, "type": "int64_t"},
-        "north": {"max_abs": 2 * (2 * top * top) * top, "limit": 2**63 - 1, "type": "int64_t"},
         "tilt_sum_of_two_squares": {"max": 2 * top * top, "limit": 2**32 - 1, "type": "uint32_t"},
     }
+    if path == "int64":
+        ranges["east"] = {"max_abs": 2 * top * top * g_max, "limit": 2**63 - 1, "type": "int64_t"}
+        ranges["north"] = {"max_abs": 2 * (2 * top * top) * top, "limit": 2**63 - 1, "type": "int64_t"}
+    else:
+        reduced = (1 << REDUCED_BITS) - 1
+        ranges["cross_magnitude"] = {"max": 2 * top * top, "limit": 2**32 - 1, "type": "uint32_t"}
+        ranges["reduced_cross"] = {"max_abs": reduced, "type": "int32_t"}
+        ranges["east"] = {"max_abs": reduced * g_max, "limit": 2**31 - 1, "type": "int32_t"}
+        ranges["north"] = {"max_abs": 2 * reduced * top, "limit": 2**31 - 1, "type": "int32_t"}
     for name, r in ranges.items():
         value = r.get("max_abs", r.get("max"))
         if "limit" in r and value > r["limit"]:  # pragma: no cover - fixed by NORM_BITS
             raise AssertionError(f"heading: {name} {value} overflows {r['type']}")
+    return ranges
 
+
+def _path_bounds(path: str, base_lsb: float, tilts) -> list[float]:
+    """The path's proven magnetic bound (LSB) for every tilt up to each of `tilts` (deg):
+    cos(pitch) >= cos(tilt) below 90 deg, and no bound for a range reaching 90 deg."""
+    if path == "int64":
+        return [base_lsb for _ in tilts]
+    return [base_lsb + float(reduction_term_lsb(math.cos(math.radians(t)))) if t < 90.0 else math.inf
+            for t in tilts]
+
+
+def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
+                   declination: DeclinationDesign) -> HeadingDesign:
+    low = 1 << (NORM_BITS - 1)                 # smallest normalised max |component|
     # Rounded sqrt: g = |d| r with |r - 1| <= 1/2 / 2^14; scaling east by r turns the angle
     # by at most atan(sqrt(r)) - atan(1/sqrt(r)) (the worst heading being 45 deg off-axis).
     eps = 0.5 / low
     sqrt_term = max(abs(math.atan(math.sqrt(r)) - math.atan(1 / math.sqrt(r))) for r in (1 + eps, 1 - eps))
     sqrt_term_lsb = sqrt_term * at.K_LSB_PER_RAD
-    heading_bound = atan2_design.bound32_lsb + sqrt_term_lsb
+    base_bound = atan2_design.bound32_lsb + sqrt_term_lsb
 
     # (2-5): the denominator is rounded by <= 1/2 on a vector of length >= 2^14; the
     # numerator is exact; magnitudes < 2^16 so the atan2 core sees them untruncated.
@@ -176,21 +248,33 @@ def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
     decl_lsb = int(math.floor(exact_decl + 0.5))
     decl_rounding = abs(decl_lsb - exact_decl)
 
-    targets = []
-    for tilt, target in spec.max_error_deg_by_tilt:
-        bound_deg = heading_bound * fx.LSB_DEG     # tilt-independent: see the module doc
-        if bound_deg > target:
-            raise SpecError("heading.max_error_deg_by_tilt",
-                            f"tilt {tilt} deg: the fixed-point heading is proven to {bound_deg:.5f} deg, "
-                            f"above the target {target} deg")
-        targets.append((tilt, target, bound_deg))
+    # the cheapest path whose proven bound meets every (tilt, target) of the spec
+    tilts = [t for t, _ in spec.max_error_deg_by_tilt]
+    goals = [g for _, g in spec.max_error_deg_by_tilt]
+    bounds = {p: _path_bounds(p, base_bound, tilts) for p in PATHS}
+    meeting = [p for p in PATHS if all(b * fx.LSB_DEG <= g for b, g in zip(bounds[p], goals))]
+    if not meeting:
+        tilt, target, bound = next((t, g, b) for t, g, b in zip(tilts, goals, bounds["int64"])
+                                   if b * fx.LSB_DEG > g)
+        raise SpecError("heading.max_error_deg_by_tilt",
+                        f"tilt {tilt} deg: the fixed-point heading is proven to {bound * fx.LSB_DEG:.5f} deg, "
+                        f"above the target {target} deg")
+    path = meeting[0]
+    compared = "; ".join(f"{p} (~{PATH_CYCLES[p]} cycles): "
+                         + ", ".join(f"tilt {t:g} deg {b * fx.LSB_DEG:.5f} deg" for t, b in zip(tilts, bounds[p]))
+                         for p in PATHS)
+    path_choice = (f"{path}: the cheapest path (estimated Cortex-M3 cycles) whose proven bound meets every "
+                   f"target of heading.max_error_deg_by_tilt. Compared: {compared}.")
+    targets = tuple((t, g, b * fx.LSB_DEG) for t, g, b in zip(tilts, goals, bounds[path]))
+    heading_bound = max(bounds[path])
 
     return HeadingDesign(
         spec=spec, atan2=atan2_design, mag_map=AxisMap(spec.mag_axes), accel_map=AxisMap(spec.accel_axes),
         declination=declination, declination_lsb=decl_lsb, declination_rounding_lsb=decl_rounding,
-        norm_bits=NORM_BITS, ranges=ranges, sqrt_term_lsb=sqrt_term_lsb, heading_bound_lsb=heading_bound,
+        norm_bits=NORM_BITS, path=path, path_choice=path_choice, ranges=_ranges(path),
+        sqrt_term_lsb=sqrt_term_lsb, heading_bound_lsb=heading_bound,
         true_heading_bound_lsb=heading_bound + decl_rounding, tilt_bound_lsb=tilt_bound,
-        targets=tuple(targets),
+        targets=targets,
     )
 
 
@@ -239,8 +323,12 @@ def heading_oracle(design: HeadingDesign, mag, acc, declination_lsb: int | None 
 
     e = np.cross(d, m)                                   # exact in int64
     g = fx.sqrt_round(sq.sum(axis=1))
-    east = e[:, 0] * g
-    north = e[:, 1] * d[:, 2] - e[:, 2] * d[:, 1]
+    r = e
+    if design.path == "int32":                           # e' = e / 2^s toward zero, < 2^15
+        reduce = np.maximum(fx.bit_length(np.max(np.abs(e), axis=1)) - REDUCED_BITS, 0)
+        r = fx.shift_toward_zero(e, reduce[:, None])
+    east = r[:, 0] * g
+    north = r[:, 1] * d[:, 2] - r[:, 2] * d[:, 1]
     big = np.maximum(np.abs(east), np.abs(north))
     shift = np.maximum(fx.bit_length(big) - at.CORE_MAG_BITS, 0)
     y16 = fx.shift_toward_zero(east, shift)

@@ -110,8 +110,13 @@ def plot_heading_error_vs_tilt(out_dir, lib, design, samples: int = 200_000, see
     show = rng.choice(len(err), size=min(20000, len(err)), replace=False)
     a.plot(tilt[ok][show], err[show], ".", ms=1, alpha=0.4, color="tab:blue", label="samples")
     a.step(edges[:-1], worst, where="post", color="tab:red", lw=1, label="max per 5 deg of tilt")
-    a.axhline(design.heading_bound_deg, color="k", ls="--", lw=0.8,
-              label=f"proven bound {design.heading_bound_deg:.5f} deg (any attitude)")
+    if design.path == "int64":
+        a.axhline(design.heading_bound_deg, color="k", ls="--", lw=0.8,
+                  label=f"proven bound {design.heading_bound_deg:.5f} deg (any attitude)")
+    else:   # int32 path: the bound grows with the x axis' elevation (<= tilt)
+        tilts = np.linspace(0.0, 89.5, 400)
+        a.plot(tilts, design.bound_deg_at_pitch(tilts), color="k", ls="--", lw=0.8,
+               label="proven bound at pitch = tilt (int32 path)")
     for t, target, _ in design.targets:
         a.plot([0, t], [target, target], color="tab:green", lw=0.8)
         a.text(2, target * 1.08, f"issue target tilt <= {t:g} deg: {target} deg", fontsize=7, color="tab:green")

@@ -21,7 +21,7 @@ def run_heading(lib, design, samples: int = 2_000_000, seed: int = 7, bins: int 
     edges = np.linspace(0.0, 180.0, bins + 1)
     worst = {k: np.zeros(bins) for k in ("magnetic", "true_heading", "pitch_roll")}
     counts = np.zeros(bins, dtype=np.int64)
-    total = undefined = 0
+    total = undefined = over = 0
     chunk = 200_000
     for start in range(0, samples, chunk):
         n = min(chunk, samples - start)
@@ -32,7 +32,10 @@ def run_heading(lib, design, samples: int = 2_000_000, seed: int = 7, bins: int 
         c = lib.heading.process(mag, acc)
         f = hd.heading_float64(design, mag, acc)
         ok = c["status"] == 0
-        if not np.array_equal(ok, f["defined"]):
+        # OK only where float64 is defined; defined but not OK only where the design proves
+        # no bound (the int32 path's pair truncated to (0, 0), pitch near +-90 deg)
+        lost = f["defined"] & ~ok
+        if np.any(ok & ~f["defined"]) or not np.all(np.isinf(design.bound_lsb_at_pitch(f["pitch"][lost]))):
             raise AssertionError("C status and float64 'defined' disagree")
         undefined += int(np.sum(~ok))
         total += n
@@ -42,6 +45,11 @@ def run_heading(lib, design, samples: int = 2_000_000, seed: int = 7, bins: int 
             "pitch_roll": np.maximum(np.abs(hd.lsb_to_deg(c["pitch"]) - f["pitch"]),
                                      np.abs(hd.lsb_to_deg(c["roll"]) - f["roll"])),
         }
+        # the magnetic bound depends on the body x axis' elevation in the int32 path
+        limit = {"magnetic": design.bound_deg_at_pitch(f["pitch"]),
+                 "true_heading": design.true_bound_deg_at_pitch(f["pitch"])}
+        over += sum(int(np.sum(ok & (errs[k] > limit[k]))) for k in limit)
+        over += int(np.sum(errs["pitch_roll"] > design.tilt_bound_deg))
         b = np.clip(np.digitize(f["tilt"], edges) - 1, 0, bins - 1)
         for key, e in errs.items():
             e = np.where(ok | (key == "pitch_roll"), e, 0.0)
@@ -57,6 +65,9 @@ def run_heading(lib, design, samples: int = 2_000_000, seed: int = 7, bins: int 
         "max_abs_deg_by_tilt": {k: v.tolist() for k, v in worst.items()},
         "max_abs_deg": {k: float(v.max()) for k, v in worst.items()},
         "bound_deg": bounds,
-        "within_bound": all(float(worst[k].max()) <= bounds[k] for k in bounds),
+        "bound_note": ("magnetic/true: the bound at the spec's largest tilt; every sample is checked against "
+                       "the bound at its own pitch" if design.path == "int32" else "any attitude"),
+        "samples_over_bound": over,
+        "within_bound": over == 0,
         "elapsed_s": round(time.monotonic() - started, 1),
     }

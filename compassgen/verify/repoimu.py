@@ -86,7 +86,7 @@ def run_repoimu(library, design, path: Path | None = None, write_csv: Path | Non
         "fixed_vs_float": {"max_abs_deg": float(np.max(np.abs(diff[ok]))),
                            "rms_deg": float(np.sqrt(np.mean(diff[ok] ** 2))),
                            "bound_deg": design.heading_bound_deg,
-                           "samples_over_bound": int(np.sum(np.abs(diff[ok]) > design.heading_bound_deg))},
+                           "samples_over_bound": int(np.sum((np.abs(diff) > design.bound_deg_at_pitch(f["pitch"]))[ok]))},
         "vs_vicon": {"frame_offset_deg": offset,
                      "rms_deg": float(np.sqrt(np.mean(err_fixed ** 2))),
                      "max_abs_deg": float(np.max(np.abs(err_fixed))),

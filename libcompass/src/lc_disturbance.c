@@ -51,12 +51,11 @@ static uint32_t lc_disturbance_norm(const int16_t v[3])
     return lc_sqrt_round32(((x * x) + (y * y)) + (z * z));
 }
 
-/* v / 2^shift toward zero, for |v| < 2^63. */
-static int32_t lc_disturbance_reduce(int64_t v, uint32_t shift)
+/* v / 2^shift toward zero, from its magnitude (< 2^32) and sign. */
+static int32_t lc_disturbance_reduce(uint32_t magnitude, int64_t v, uint32_t shift)
 {
-    const uint64_t magnitude = lc_magnitude64(v) >> shift;
-    /* magnitude < 2^15 after the common reduction: the mask changes nothing */
-    const uint64_t low = magnitude & 0x7FFFu;
+    /* magnitude >> shift < 2^15 after the common reduction: the mask changes nothing */
+    const uint32_t low = (magnitude >> shift) & 0x7FFFu;
     const int32_t reduced = (int32_t)low;
     int32_t result = reduced;
     if (v < 0) {
@@ -71,7 +70,8 @@ static int16_t lc_disturbance_inclination(const int16_t mag[3], const int16_t ac
     int32_t m[3];
     int32_t d[3];
     int64_t v[4];
-    uint64_t big = 0u;
+    uint32_t a[4];
+    uint32_t big = 0u;
     uint32_t bits;
     uint32_t shift = 0u;
     int32_t r[4];
@@ -89,23 +89,24 @@ static int16_t lc_disturbance_inclination(const int16_t mag[3], const int16_t ac
     v[1] = (int64_t)(m[1] * d[2]) - (int64_t)(m[2] * d[1]);
     v[2] = (int64_t)(m[2] * d[0]) - (int64_t)(m[0] * d[2]);
     v[3] = (int64_t)(m[0] * d[1]) - (int64_t)(m[1] * d[0]);
+    /* |v_i| <= 3 * 2^30 < 2^32: the magnitudes and the reduction are 32-bit */
     for (i = 0u; i < 4u; i++) {
-        const uint64_t a = lc_magnitude64(v[i]);
-        if (a > big) {
-            big = a;
+        a[i] = (uint32_t)lc_magnitude64(v[i]);
+        if (a[i] > big) {
+            big = a[i];
         }
     }
-    bits = lc_bit_length64(big);
+    bits = lc_bit_length32(big);
     if (bits > 15u) {
         shift = bits - 15u;
     }
     for (i = 0u; i < 4u; i++) {
-        r[i] = lc_disturbance_reduce(v[i], shift);
+        r[i] = lc_disturbance_reduce(a[i], v[i], shift);
     }
     /* |r| < 2^15: three squares < 3 * 2^30 < 2^32 */
     for (i = 1u; i < 4u; i++) {
-        const uint32_t a = lc_magnitude32(r[i]);
-        h2 = h2 + (a * a);
+        const uint32_t q = lc_magnitude32(r[i]);
+        h2 = h2 + (q * q);
     }
     value = (int32_t)lc_atan2_32(r[0], (int32_t)lc_sqrt_round32(h2));
     if (value > 32767) {

@@ -2,6 +2,8 @@
 every template in codegen/templates is used and renders completely."""
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from compassgen.codegen import render as render_module
@@ -22,6 +24,7 @@ from compassgen.codegen.smoothing_c import emit_smoothing
 from compassgen.codegen.wmm_table_c import emit_wmm_table
 from compassgen.design.atan2 import design_atan2
 from compassgen.design.calibration.kernel import identity_params
+from compassgen.design.heading import design_heading
 from compassgen.design.iir import design_iir
 from compassgen.design.spec import parse_spec
 
@@ -98,6 +101,12 @@ def every_emitted_text(designs) -> dict[str, str]:
                       "iir": {"order": 5, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0,
                               "structure": "q15", "max_error_lsb": 100.0}})
     kernels.append(emit_iir(design_iir(q15.iir, 200.0), "lc", "q15.toml"))
+    # the exact int64 heading path (a stricter spec than the thesis's)
+    h = designs.heading
+    strict = design_heading(dataclasses.replace(h.spec, max_error_deg_by_tilt=((85.0, 0.01),)), h.atan2,
+                            h.declination)
+    assert strict.path == "int64" and h.path == "int32"
+    kernels.append(emit_heading(strict, "lc", "strict.toml", name="heading_int64"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, rom_tables=True)
     # what other [target] tables choose: the bit-by-bit square root, the correction without the fits

@@ -191,10 +191,19 @@ def test_attitudes_within_bound(designs, library, yaw, pitch, roll, inclination,
     f = hd.heading_float64(designs.heading, mag, acc)
     d = designs.heading
     assert out["status"][0] == 0 and f["defined"][0]
-    assert abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[0] <= d.heading_bound_deg
-    assert abs(wrap(deg(out["true_heading"]) - f["true_heading"]))[0] <= d.true_heading_bound_deg
+    assert abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[0] <= d.bound_deg_at_pitch(f["pitch"])[0]
+    assert abs(wrap(deg(out["true_heading"]) - f["true_heading"]))[0] <= d.true_bound_deg_at_pitch(f["pitch"])[0]
     assert abs(deg(out["pitch"]) - f["pitch"])[0] <= d.tilt_bound_deg
     assert abs(deg(out["roll"]) - f["roll"])[0] <= d.tilt_bound_deg
+
+
+def assert_defined_where_proven(design, ok, f) -> bool:
+    """OK only where the float64 heading is defined; defined but not OK (the int32 path's
+    reduced pair truncated to (0, 0)) only where its proof gives no bound (pitch near +-90)."""
+    assert not np.any(ok & ~f["defined"])
+    lost = f["defined"] & ~ok
+    assert np.all(np.isinf(design.bound_lsb_at_pitch(f["pitch"][lost])))
+    return True
 
 
 INT16 = st.one_of(st.integers(-32768, 32767), st.sampled_from([-32768, -32767, -1, 0, 1, 32767]))
@@ -211,8 +220,9 @@ def test_any_int16_input_equals_model_and_is_within_bound(designs, library, pair
         assert np.array_equal(out[key], model[key]), key
     f = hd.heading_float64(designs.heading, mag, acc)
     ok = out["status"] == 0
-    assert np.array_equal(ok, f["defined"])
-    assert np.all(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[ok] <= designs.heading.heading_bound_deg)
+    assert_defined_where_proven(designs.heading, ok, f)
+    bound = designs.heading.bound_deg_at_pitch(f["pitch"])
+    assert np.all(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[ok] <= bound[ok])
     has_g = out["status"] != 1
     assert np.all(np.abs(deg(out["pitch"]) - f["pitch"])[has_g] <= designs.heading.tilt_bound_deg)
 
@@ -231,7 +241,9 @@ def test_issue_targets_by_tilt(designs, library, max_tilt, target):
     5 deg), inclinations 0..80 deg, field and gravity 5..100 % of full scale."""
     d = designs.heading
     entry = {t: (g, b) for t, g, b in d.targets}
-    assert entry[max_tilt][0] == target and entry[max_tilt][1] == d.heading_bound_deg <= target
+    bound = entry[max_tilt][1]
+    assert entry[max_tilt][0] == target and bound <= target
+    assert bound == pytest.approx(float(d.bound_deg_at_pitch(max_tilt)), rel=1e-12)
     rng = np.random.default_rng(int(max_tilt))
     n = 60000
     yaw = rng.uniform(0, 360, n)
@@ -251,9 +263,9 @@ def test_issue_targets_by_tilt(designs, library, max_tilt, target):
     assert np.all(out["status"] == 0)
     assert np.max(f["tilt"]) <= max_tilt + 0.1
     err = np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))
-    assert err.max() <= d.heading_bound_deg <= target
+    assert err.max() <= bound <= target
     print(f"\ntilt <= {max_tilt}: max |C - float64| {err.max():.6f} deg over {n} attitudes "
-          f"(bound {d.heading_bound_deg:.6f}, target {target})")
+          f"(bound {bound:.6f}, target {target})")
 
 
 # --- statuses and edges -------------------------------------------------------------------------
@@ -282,7 +294,7 @@ def test_near_vertical_still_within_bound(designs, library):
     out = library.heading.process(mag, acc)
     f = hd.heading_float64(designs.heading, mag, acc)
     assert np.all(out["status"] == 0)
-    assert np.max(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))) <= designs.heading.heading_bound_deg
+    assert np.all(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"])) <= designs.heading.bound_deg_at_pitch(f["pitch"]))
 
 
 def test_full_scale_extremes(designs, library):
@@ -296,8 +308,9 @@ def test_full_scale_extremes(designs, library):
         assert np.array_equal(out[key], model[key])
     f = hd.heading_float64(designs.heading, mag, acc)
     ok = out["status"] == 0
-    assert np.array_equal(ok, f["defined"]) and ok.sum() > 0
-    assert np.max(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[ok]) <= designs.heading.heading_bound_deg
+    assert_defined_where_proven(designs.heading, ok, f) and ok.sum() > 0
+    bound = designs.heading.bound_deg_at_pitch(f["pitch"])
+    assert np.all(np.abs(wrap(deg(out["magnetic"]) - f["magnetic"]))[ok] <= bound[ok])
 
 
 def test_true_heading_adds_the_declination(designs, library):
