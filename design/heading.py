@@ -70,9 +70,11 @@ from .spec import HeadingSpec, SpecError
 
 NORM_BITS = 15            # normalised vectors: largest |component| in [2^14, 2^15]
 REDUCED_BITS = 15         # int32 path: e reduced to |e'_i| < 2^15
-# Estimated Cortex-M3 cycles of one <prefix>_heading call per path (the model's worst case,
-# -O2, measured with benchmarks/ on the thesis library): what the path choice compares.
-PATH_CYCLES = {"int32": 947, "int64": 968}
+# Estimated Cortex-M3 cycles of one <prefix>_heading call per path (the timing model's worst
+# case, -O2, one call on the benchmark's sample, benchmarks/ emulator, thesis library with
+# either path): what the path choice compares. The gap is small on M3 (UMULL makes the int64
+# products cheap; -Os: 965 vs 982) and large on M0+ (no 64-bit multiply: 2410 vs 2635).
+PATH_CYCLES = {"int32": 890, "int64": 894}
 PATHS = tuple(sorted(PATH_CYCLES, key=PATH_CYCLES.get))   # cheapest first
 STATUS = {                 # C macro suffix -> value
     "OK": 0,

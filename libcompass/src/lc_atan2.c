@@ -81,13 +81,12 @@ uint16_t lc_atan2_32(int32_t y, int32_t x)
     uint32_t ay = lc_magnitude32(y);
     uint32_t ax = lc_magnitude32(x);
     uint32_t big = ay;
-    uint32_t bits;
     if (ax > big) {
         big = ax;
     }
-    bits = lc_bit_length32(big);
-    if (bits > 16u) {
-        const uint32_t shift = bits - 16u;
+    /* magnitudes < 2^16 (the tilt's pairs) go to the core as they are: no bit length */
+    if (big > 0xFFFFu) {
+        const uint32_t shift = lc_bit_length32(big) - 16u;
         ay = ay >> shift;
         ax = ax >> shift;
     }
