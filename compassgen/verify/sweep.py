@@ -87,6 +87,7 @@ def _sweep_heading(args, designs, manifest) -> bool:
     for k, v in r["max_abs_deg"].items():
         print(f"heading {k}: max |C - float64| {v:.6f} deg over {r['samples']} attitudes "
               f"(bound {r['bound_deg'][k]:.6f} deg)")
+    print(f"  samples over their own bound: {r['samples_over_bound']} ({r['bound_note']})")
     print(f"  undefined (status != OK): {r['undefined']}; -> {_save(r, args.out, 'heading_random.json')}")
     return r["within_bound"]
 
