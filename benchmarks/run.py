@@ -8,6 +8,9 @@
     python -m benchmarks.run --check   the quick subset against the committed results.json:
                                        exit 1 on an instruction-count regression > 2 %
 
+Both also write budget.json (budget.py: the cycle budget the next `compassgen generate`
+embeds in manifest.json when it was measured on that library).
+
 Instruction counts are exact (emulated, deterministic); cycles are "estimated cycles
 (model)" from benchmarks/timing_model.py.  Host throughput (cffi) is host-dependent and
 never checked.  What is measured: measure.py (families.py: the table of kernel families);
@@ -16,6 +19,7 @@ the files written: render.py; the goals and the regression check: goals.py.
 from __future__ import annotations
 
 import argparse
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -39,7 +43,7 @@ def configure_parser(p: argparse.ArgumentParser) -> None:
 
 def run(args) -> int:
     # Imported here: the emulator needs the [bench] extras, the command line does not.
-    from . import goals, measure, render
+    from . import budget, goals, measure, render
 
     if getattr(args, "spec_given", False):
         from compassgen.pipeline import library_designs
@@ -53,7 +57,7 @@ def run(args) -> int:
         measure.log(f"--check compares with the committed {render.RESULTS_JSON}: run it in a source checkout")
         return 2
     quick = args.quick or args.check
-    result = measure.measure(args.library, quick=quick)
+    result = measure.measure(args.library, quick=quick, variants=getattr(args, "variants", False))
     bad = [r["key"] for r in result["rows"] if r["verified"] is False]
     if bad:
         measure.log("emulated outputs differ from the host reference: " + ", ".join(bad))
@@ -69,7 +73,8 @@ def run(args) -> int:
         print("\n".join(render.comparison_table(result)))
         return 0
     result["host_throughput"] = measure.host_throughput(args.library)
-    render.write(result, args.out)
+    manifest = json.loads((Path(args.library) / "manifest.json").read_text())
+    render.write(result, args.out, budget.build(result, manifest, args.library))
     print("\n".join(render.comparison_table(result)))
     return 0
 
@@ -78,7 +83,8 @@ def main(argv=None) -> int:
     """The repository's run: its committed library, results into benchmarks/."""
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     configure_parser(ap)
-    ap.set_defaults(out=BENCH)
+    # the committed library's run also measures the families' variant libraries (families.Variant)
+    ap.set_defaults(out=BENCH, variants=True)
     ap.add_argument("--library", type=Path, default=BENCH.parent / "libcompass")
     return run(ap.parse_args(argv))
 
