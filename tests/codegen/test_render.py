@@ -26,6 +26,7 @@ from compassgen.design.atan2 import design_atan2
 from compassgen.design.calibration.kernel import identity_params
 from compassgen.design.heading import design_heading
 from compassgen.design.iir import design_iir
+from compassgen.design.smoothing import design_smoothing
 from compassgen.design.spec import parse_spec
 
 TEXT = """\
@@ -82,8 +83,8 @@ def test_stray_braces_and_wrong_types_are_errors():
 
 def every_emitted_text(designs) -> dict[str, str]:
     """Every emitter's output for the thesis design, plus what the thesis does not
-    exercise: the polynomial atan2, the q15 IIR structure, a device parameter header and
-    other targets' choices."""
+    exercise: the polynomial atan2, the q15 IIR structure, a long median-average window,
+    a device parameter header and other targets' choices."""
     prefix, spec_name = designs.prefix, "compass.toml"
     kernels = [emit_fir(designs.fir, prefix, spec_name), emit_iir(designs.iir, prefix, spec_name),
                *(emit_smoothing(d, prefix, spec_name) for d in designs.smoothing),
@@ -101,6 +102,8 @@ def every_emitted_text(designs) -> dict[str, str]:
                       "iir": {"order": 5, "passband_edge_hz": 50.0, "stopband_edge_hz": 80.0,
                               "structure": "q15", "max_error_lsb": 100.0}})
     kernels.append(emit_iir(design_iir(q15.iir, 200.0), "lc", "q15.toml"))
+    # a median-average window too long for its extreme searches to be written out per sample
+    kernels.append(emit_smoothing(design_smoothing("median_average", window=40), "lc", "wide.toml"))
     # the exact int64 heading path (a stricter spec than the thesis's)
     h = designs.heading
     strict = design_heading(dataclasses.replace(h.spec, max_error_deg_by_tilt=((85.0, 0.01),)), h.atan2,

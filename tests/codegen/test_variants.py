@@ -24,13 +24,15 @@ VARIANTS = {
         "smoothing": {"limit": {"threshold": 100}, "median": {"window": 4}, "mean": {"window": 1},
                       "median_average": {"window": 3}, "moving_average": {"window": 5}},
     },
-    # long FIR with a given beta, a high-order IIR with a narrow passband
+    # long FIR with a given beta, a high-order IIR with a narrow passband, a median-average
+    # too long for its extreme searches to be written out (codegen/smoothing_c.py)
     "long_high_order": {
         "library": {"prefix": "vb"},
         "sampling": {"rate_hz": 1000.0},
         "fir": {"taps": 31, "passband_edge_hz": 100.0, "stopband_edge_hz": 200.0, "beta": 6.0},
         "iir": {"order": "auto", "passband_edge_hz": 100.0, "stopband_edge_hz": 200.0,
                 "min_stopband_attenuation_db": 50.0},  # auto: order 8
+        "smoothing": {"median_average": {"window": 40}},
     },
     # the q15 IIR structure (its Arm DSP path and SSAT helpers included): the thesis filters'
     # variant library of the proofs and benchmarks, under another prefix
