@@ -171,7 +171,8 @@ def _design_atan2(spec: Spec, designed: Mapping[str, Any]):
 def _design_heading(spec: Spec, designed: Mapping[str, Any]):
     if spec.heading is None:
         return None
-    return design_heading(spec.heading, designed["atan2"], design_declination(spec.declination))
+    return design_heading(spec.heading, designed["atan2"], design_declination(spec.declination),
+                          long_multiply=design_target(spec.target).long_multiply)
 
 
 def _design_wmm_table(spec: Spec, designed: Mapping[str, Any]):

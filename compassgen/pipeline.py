@@ -83,17 +83,20 @@ def write_report(designs: LibraryDesign, library: Library | None, out_dir: Path,
 
 
 def variant_library(name: str, heading: dict | None = None, atan2: dict | None = None,
-                    declination: dict | None = None, build_root: Path | None = None, base: dict | None = None):
+                    declination: dict | None = None, build_root: Path | None = None, base: dict | None = None,
+                    target: dict | None = None):
     """Generate and compile a heading-only library with the given [heading] / [atan2] /
     [declination] tables (e.g. remapped axes), the others taken from `base` (a spec dict;
-    default: the thesis spec), in the cache folder. Returns (LibraryDesign,
-    bindings.api.Library, library directory)."""
+    default: the thesis spec), for the given [target] (default: none, the default core), in
+    the cache folder. Returns (LibraryDesign, bindings.api.Library, library directory)."""
     build_root = Path(build_root) if build_root is not None else cache_dir("variants")
     base = base if base is not None else spec_to_dict(load_spec())
     data = {"library": base["library"], "sampling": base["sampling"],
             "heading": heading if heading is not None else base.get("heading", {}),
             "atan2": atan2 if atan2 is not None else base.get("atan2", {}),
             "declination": declination if declination is not None else base.get("declination", {"degrees": 0.0})}
+    if target is not None:
+        data["target"] = target
     designs, out = spec_library(name, data, build_root)
     return designs, load_library(out, build_dir=Path(build_root) / name / "cffi"), out
 

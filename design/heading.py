@@ -44,9 +44,13 @@ the C forms from a vector v perpendicular to d; x = body x axis). x and u / |u| 
 pair by at most asin(rho), rho = (1 + eps) / (1 - eps) sqrt(3) / (2^14 cos(pitch)), eps = 2^-15
 (|g - |d|| <= 1/2, |d| >= 2^14): tilt dependent (pitch = elevation of the body x axis, |pitch| <=
 tilt, so cos(pitch) >= |cos(tilt)|), about 1.1 LSB / cos(pitch). The design proves both paths'
-bounds at every tilt of heading.max_error_deg_by_tilt and takes the cheaper path (estimated
-Cortex-M3 cycles, PATH_CYCLES) whose bound meets every target; the int64 path is the fallback
-for a spec that asks for more (or for tilts up to 90 deg and beyond, where rho reaches 1).
+bounds at every tilt of heading.max_error_deg_by_tilt. Of the paths whose bound meets every
+target it takes the most accurate, unless a less accurate one saves at least MIN_SAVING of its
+estimated cycles on the target (PATH_CYCLES, measured): the int32 path's gain is the 64-bit
+products, so it saves 0.4 % on a core with a 32 x 32 -> 64 multiply (Cortex-M3: 890 vs 894
+est. cycles a call) and 9 % without one (Cortex-M0+: 2410 vs 2635). A bound three times
+larger is not worth 0.4 %; the int64 path is also the only one for a spec that asks for more
+(or for tilts up to 90 deg and beyond, where rho reaches 1).
 In the int32 path the pair can truncate to (0, 0) only where rho >= 1 (pitch within ~0.4 deg
 of +-90): the status is then AXIS_VERTICAL, as at exactly +-90.
 
@@ -74,8 +78,11 @@ REDUCED_BITS = 15         # int32 path: e reduced to |e'_i| < 2^15
 # case, -O2, one call on the benchmark's sample, benchmarks/ emulator, thesis library with
 # either path): what the path choice compares. The gap is small on M3 (UMULL makes the int64
 # products cheap; -Os: 965 vs 982) and large on M0+ (no 64-bit multiply: 2410 vs 2635).
-PATH_CYCLES = {"int32": 890, "int64": 894}
-PATHS = tuple(sorted(PATH_CYCLES, key=PATH_CYCLES.get))   # cheapest first
+PATHS = ("int32", "int64")
+# Est. cycles of one lc_heading call by path (benchmarks' emulator and timing model, -O2),
+# on a core with a 32 x 32 -> 64 multiply (Cortex-M3) and on one without (Cortex-M0+).
+PATH_CYCLES = {True: {"int32": 890, "int64": 894}, False: {"int32": 2410, "int64": 2635}}
+MIN_SAVING = 0.05           # the share of cycles a less accurate path must save to be taken
 STATUS = {                 # C macro suffix -> value
     "OK": 0,
     "NO_GRAVITY": 1,       # accelerometer vector is zero
@@ -232,7 +239,8 @@ def _path_bounds(path: str, base_lsb: float, tilts) -> list[float]:
 
 
 def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
-                   declination: DeclinationDesign) -> HeadingDesign:
+                   declination: DeclinationDesign, long_multiply: bool = True) -> HeadingDesign:
+    """long_multiply: the target multiplies 32 x 32 -> 64 in one instruction (the path's cost)."""
     low = 1 << (NORM_BITS - 1)                 # smallest normalised max |component|
     # Rounded sqrt: g = |d| r with |r - 1| <= 1/2 / 2^14; scaling east by r turns the angle
     # by at most atan(sqrt(r)) - atan(1/sqrt(r)) (the worst heading being 45 deg off-axis).
@@ -250,7 +258,8 @@ def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
     decl_lsb = int(math.floor(exact_decl + 0.5))
     decl_rounding = abs(decl_lsb - exact_decl)
 
-    # the cheapest path whose proven bound meets every (tilt, target) of the spec
+    # of the paths whose proven bound meets every (tilt, target) of the spec: the most
+    # accurate, unless a less accurate one saves MIN_SAVING of its cycles on this core
     tilts = [t for t, _ in spec.max_error_deg_by_tilt]
     goals = [g for _, g in spec.max_error_deg_by_tilt]
     bounds = {p: _path_bounds(p, base_bound, tilts) for p in PATHS}
@@ -261,12 +270,18 @@ def design_heading(spec: HeadingSpec, atan2_design: at.Atan2Design,
         raise SpecError("heading.max_error_deg_by_tilt",
                         f"tilt {tilt} deg: the fixed-point heading is proven to {bound * fx.LSB_DEG:.5f} deg, "
                         f"above the target {target} deg")
-    path = meeting[0]
-    compared = "; ".join(f"{p} (~{PATH_CYCLES[p]} cycles): "
+    cycles = PATH_CYCLES[long_multiply]
+    accurate = min(meeting, key=lambda p: max(bounds[p]))
+    saving = [p for p in meeting if cycles[p] <= (1.0 - MIN_SAVING) * cycles[accurate]]
+    path = min(saving, key=cycles.get) if saving else accurate
+    compared = "; ".join(f"{p} (~{cycles[p]} cycles): "
                          + ", ".join(f"tilt {t:g} deg {b * fx.LSB_DEG:.5f} deg" for t, b in zip(tilts, bounds[p]))
                          for p in PATHS)
-    path_choice = (f"{path}: the cheapest path (estimated Cortex-M3 cycles) whose proven bound meets every "
-                   f"target of heading.max_error_deg_by_tilt. Compared: {compared}.")
+    core = "with" if long_multiply else "without"
+    why = ("it saves at least {:.0%} of the most accurate path's cycles".format(MIN_SAVING) if path != accurate
+           else "the most accurate; no path meeting the targets saves {:.0%} of its cycles".format(MIN_SAVING))
+    path_choice = (f"{path}: of the paths whose proven bound meets every target of heading.max_error_deg_by_tilt, "
+                   f"{why} (estimated cycles on a core {core} a 32 x 32 -> 64 multiply). Compared: {compared}.")
     targets = tuple((t, g, b * fx.LSB_DEG) for t, g, b in zip(tilts, goals, bounds[path]))
     heading_bound = max(bounds[path])
 

@@ -24,10 +24,9 @@
  * Method (no Euler angles, so roll beyond +-90 deg and upside down work): e = down x
  * mag (east), n = e x down (north), heading = atan2(e_x |down|, n_x). The cross product
  * d x m is exact (int32 products, int64 sums) on the normalised vectors (largest
- * |component| in [2^14, 2^15]); |down| is a rounded integer square root; e is then
- * reduced to 15 significant bits (truncated toward zero) and the pair (e'_x |down|, (e'
- * x down)_x) formed in int32, exact; the final pair is reduced to 16 bits and goes to
- * lc_atan2_32.
+ * |component| in [2^14, 2^15]); |down| is a rounded integer square root; the pair (e_x
+ * |down|, (e x down)_x) is exact in int64; the final pair is reduced to 16 bits and
+ * goes to lc_atan2_32.
  *
  * Outputs (lc_heading_t, binary angles, 65536 = 360 deg, 1 LSB = 0.00549316406 deg):
  *   magnetic      uint16_t, [0, 65536)
@@ -49,16 +48,14 @@
  *   LC_HEADING_AXIS_VERTICAL (4): body x axis vertical (pitch +-90 deg): heading undefined (0); pitch and roll valid
  *
  * Error against the float64 evaluation of the same algorithm on the same inputs, proven
- * for every input where the status is OK and tilt <= 85 deg (the reduction of e to 15
- * bits turns the pair by at most asin(1.0001 sqrt(3) / (2^14 cos(pitch))), pitch =
- * elevation of the body x axis <= tilt; docs/heading.md): magnetic heading <=
- * 13.8579554 LSB = 0.0761240228 deg (1.04644344 LSB atan2 incl. truncation to 16 bits,
- * 0.159157372 LSB square root, 12.6523546 LSB reduction of e); true heading <=
- * 0.0763681634 deg (declination rounding 0.0444444444 LSB); pitch and roll <=
- * 1.04645316 LSB = 0.00574833887 deg. Spec targets: tilt <= 60 deg: target 0.05 deg,
- * proven 0.0187374629 deg; tilt <= 85 deg: target 0.2 deg, proven 0.0761240228 deg.
- * Near the undefined cases the heading is exact arithmetic on noisy inputs: sensor
- * noise, not this code, limits it there.
+ * for every input where the status is OK (independent of tilt, inclination and field
+ * magnitude, because everything before the final atan2 is exact): magnetic heading <=
+ * 1.20560081 LSB = 0.00662256306 deg (1.04644344 LSB atan2 incl. truncation to 16 bits,
+ * 0.159157372 LSB square root); true heading <= 0.00686670368 deg (declination rounding
+ * 0.0444444444 LSB); pitch and roll <= 1.04645316 LSB = 0.00574833887 deg. Spec
+ * targets: tilt <= 60 deg: target 0.05 deg, proven 0.00662256306 deg; tilt <= 85 deg:
+ * target 0.2 deg, proven 0.00662256306 deg. Near the undefined cases the heading is
+ * exact arithmetic on noisy inputs: sensor noise, not this code, limits it there.
  *
  * State: one static variable, the declination (lc_heading_declination() reads it; a
  * 16-bit store, so set it from one context only); otherwise reentrant. Divisions only

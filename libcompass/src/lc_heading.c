@@ -80,24 +80,42 @@ static void lc_heading_tilt(const int32_t d[3], lc_heading_t *out)
     out->roll = lc_heading_signed(lc_atan2_32(d[1], (int32_t)r_xz));
 }
 
-/* v / 2^shift toward zero, from its magnitude (<= 2^31) and sign: < 2^15 after the
-   reduction, the mask changes nothing and states the bound for analysers. */
-static int32_t lc_heading_reduce(uint32_t magnitude, int64_t v, uint32_t shift)
+/* atan2 of an int64 pair (not both 0): truncate the magnitudes to their top 16 bits. */
+static uint16_t lc_heading_atan2_64(int64_t y, int64_t x)
 {
-    const uint32_t low = (magnitude >> shift) & 0x7FFFu;
-    int32_t r = (int32_t)low;
-    if (v < 0) {
-        r = -r;
+    uint64_t my = lc_magnitude64(y);
+    uint64_t mx = lc_magnitude64(x);
+    uint64_t big = my;
+    uint32_t bits;
+    int32_t ys;
+    int32_t xs;
+    if (mx > big) {
+        big = mx;
     }
-    return r;
+    bits = lc_bit_length64(big);
+    if (bits > 16u) {
+        const uint32_t shift = bits - 16u;
+        my = my >> shift;
+        mx = mx >> shift;
+    }
+    /* both < 2^16 now: the masks change nothing and state the bound for analysers */
+    my = my & 0xFFFFu;
+    mx = mx & 0xFFFFu;
+    ys = (int32_t)my;
+    xs = (int32_t)mx;
+    if (y < 0) {
+        ys = -ys;
+    }
+    if (x < 0) {
+        xs = -xs;
+    }
+    return lc_atan2_32(ys, xs);
 }
 
-/* Heading from the normalised down vector d and field m (both non-zero), in 32 bits after
-   the cross product: e is reduced to 15 significant bits (the design's int32 path, its
-   tilt-dependent bound in the header). */
+/* Heading from the normalised down vector d and field m (both non-zero). */
 static uint8_t lc_heading_compass(const int32_t d[3], const int32_t m[3], lc_heading_t *out)
 {
-    /* e = d x m: |d_i m_j| <= 2^30 fits int32_t, the differences (<= 2^31) need int64_t */
+    /* e = d x m: |d_i m_j| <= 2^30 fits int32_t, the differences need int64_t */
     const int32_t p0 = d[1] * m[2];
     const int32_t q0 = d[2] * m[1];
     const int32_t p1 = d[2] * m[0];
@@ -111,43 +129,18 @@ static uint8_t lc_heading_compass(const int32_t d[3], const int32_t m[3], lc_hea
     if ((ex == 0) && (ey == 0) && (ez == 0)) {
         status = LC_HEADING_FIELD_VERTICAL;
     } else {
-        /* |e_i| <= 2^31 fits uint32_t */
-        const uint32_t mx = (uint32_t)lc_magnitude64(ex);
-        const uint32_t my = (uint32_t)lc_magnitude64(ey);
-        const uint32_t mz = (uint32_t)lc_magnitude64(ez);
         const uint32_t ax = lc_magnitude32(d[0]);
         const uint32_t ay = lc_magnitude32(d[1]);
         const uint32_t az = lc_magnitude32(d[2]);
         /* |d|^2 <= 3 * 2^30 < 2^32; g = round(|d|) <= 56756 */
         const uint32_t g = lc_sqrt_round32(((ax * ax) + (ay * ay)) + (az * az));
-        uint32_t big = mx;
-        uint32_t bits;
-        uint32_t shift = 0u;
-        int32_t rx;
-        int32_t ry;
-        int32_t rz;
-        int32_t east;
-        int32_t north;
-        if (my > big) {
-            big = my;
-        }
-        if (mz > big) {
-            big = mz;
-        }
-        bits = lc_bit_length32(big);
-        if (bits > 15u) {
-            shift = bits - 15u;
-        }
-        rx = lc_heading_reduce(mx, ex, shift);
-        ry = lc_heading_reduce(my, ey, shift);
-        rz = lc_heading_reduce(mz, ez, shift);
-        /* |e'_i| < 2^15, g <= 56756, |d_i| <= 2^15: east, north < 2^31, exact */
-        east = rx * (int32_t)g;
-        north = (ry * d[2]) - (rz * d[1]);
+        /* east = e_x |d|, north = (e x d)_x: both < 2^48 in magnitude, exact */
+        const int64_t east = ex * (int64_t)g;
+        const int64_t north = (ey * (int64_t)d[2]) - (ez * (int64_t)d[1]);
         if ((east == 0) && (north == 0)) {
             status = LC_HEADING_AXIS_VERTICAL;
         } else {
-            const uint16_t angle = lc_atan2_32(east, north);
+            const uint16_t angle = lc_heading_atan2_64(east, north);
             out->magnetic = angle;
             out->true_heading = (uint16_t)(((uint32_t)angle + (uint32_t)lc_heading_declination_offset) & 0xFFFFu);
             status = LC_HEADING_OK;

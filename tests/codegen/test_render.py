@@ -2,8 +2,6 @@
 every template in codegen/templates is used and renders completely."""
 from __future__ import annotations
 
-import dataclasses
-
 import pytest
 
 from compassgen.codegen import render as render_module
@@ -104,12 +102,11 @@ def every_emitted_text(designs) -> dict[str, str]:
     kernels.append(emit_iir(design_iir(q15.iir, 200.0), "lc", "q15.toml"))
     # a median-average window too long for its extreme searches to be written out per sample
     kernels.append(emit_smoothing(design_smoothing("median_average", window=40), "lc", "wide.toml"))
-    # the exact int64 heading path (a stricter spec than the thesis's)
+    # the int32 heading path (the thesis's targets on a core without a 32 x 32 -> 64 multiply)
     h = designs.heading
-    strict = design_heading(dataclasses.replace(h.spec, max_error_deg_by_tilt=((85.0, 0.01),)), h.atan2,
-                            h.declination)
-    assert strict.path == "int64" and h.path == "int32"
-    kernels.append(emit_heading(strict, "lc", "strict.toml", name="heading_int64"))
+    reduced = design_heading(h.spec, h.atan2, h.declination, long_multiply=False)
+    assert reduced.path == "int32" and h.path == "int64"
+    kernels.append(emit_heading(reduced, "lc", "m0plus.toml", name="heading_int32"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, rom_tables=True)
     # what other [target] tables choose: the bit-by-bit square root, the correction without the fits

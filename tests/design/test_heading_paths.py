@@ -1,6 +1,6 @@
 """The heading's two arithmetic paths (design/heading.py): the int32 path (e = d x m reduced
 to 15 bits, everything after it in 32 bits) and the exact int64 path, the design's choice
-between them, bit-exactness of the C with the Python model on both, and their proven
+between them (by the target's 32 x 32 -> 64 multiply), bit-exactness of the C with the Python model on both, and their proven
 bounds on random and on boundary inputs (the reduction's threshold, full scale)."""
 from __future__ import annotations
 
@@ -25,9 +25,20 @@ def wrap(v):
     return np.mod(np.asarray(v, float) + 180.0, 360.0) - 180.0
 
 
-def redesign(designs, targets):
+def redesign(designs, targets, long_multiply=False):
+    """The heading designed for other targets; by default for a core without a 32 x 32 -> 64
+    multiply, where the int32 path saves enough to be taken when it meets them."""
     spec = dataclasses.replace(designs.heading.spec, max_error_deg_by_tilt=tuple(tuple(t) for t in targets))
-    return hd.design_heading(spec, designs.heading.atan2, designs.heading.declination)
+    return hd.design_heading(spec, designs.heading.atan2, designs.heading.declination, long_multiply=long_multiply)
+
+
+@pytest.fixture(scope="module")
+def int32():
+    """The thesis's heading targets on a core without a 32 x 32 -> 64 multiply (Cortex-M0+):
+    the int32 path."""
+    designs, lib, _ = variant_library("heading_int32", target={"core": "cortex-m0plus"},
+                                      declination={"degrees": 0.0})
+    return designs.heading, lib
 
 
 @pytest.fixture(scope="module")
@@ -39,14 +50,28 @@ def strict():
 
 # --- the choice ---------------------------------------------------------------------------------
 
-def test_thesis_spec_takes_the_int32_path(designs, library):
+def test_thesis_spec_keeps_the_exact_int64_path(designs, library):
+    """On the thesis's Cortex-M3 (a 32 x 32 -> 64 multiply) the int32 path meets the targets
+    but saves less than MIN_SAVING of the cycles: the design keeps the int64 path's smaller,
+    tilt-independent bound."""
     d = designs.heading
+    assert d.path == "int64"
+    assert library.manifest["kernels"]["heading"]["fixed_point"]["path"] == "int64"
+    cycles = hd.PATH_CYCLES[True]
+    assert cycles["int32"] > (1.0 - hd.MIN_SAVING) * cycles["int64"]
+    assert redesign(designs, d.spec.max_error_deg_by_tilt).path == "int32"   # it does meet them
+    for tilt, target, bound in d.targets:
+        assert bound == d.heading_bound_deg <= target
+
+
+def test_a_core_without_long_multiply_takes_the_int32_path(int32):
+    d, lib = int32
     assert d.path == "int32"
-    assert library.manifest["kernels"]["heading"]["fixed_point"]["path"] == "int32"
+    assert lib.manifest["kernels"]["heading"]["fixed_point"]["path"] == "int32"
     for tilt, target, bound in d.targets:
         assert bound <= target
-    # the int32 path is the cheaper one in the design's estimate
-    assert hd.PATH_CYCLES["int32"] < hd.PATH_CYCLES["int64"]
+    cycles = hd.PATH_CYCLES[False]
+    assert cycles["int32"] <= (1.0 - hd.MIN_SAVING) * cycles["int64"]
 
 
 @pytest.mark.parametrize("targets", [STRICT, [[60.0, 0.05], [120.0, 0.2]], [[90.0, 1.0]]])
@@ -65,7 +90,8 @@ def test_impossible_target_names_the_best_path(designs):
 
 
 def test_int32_bound_grows_with_pitch_and_is_finite_below_the_vertical(designs):
-    d = designs.heading
+    d = redesign(designs, designs.heading.spec.max_error_deg_by_tilt)
+    assert d.path == "int32"
     pitches = np.array([0.0, 30.0, 60.0, 85.0, 89.0, 89.9])
     b = d.bound_deg_at_pitch(pitches)
     assert np.all(np.diff(b) > 0) and np.all(np.isfinite(b))
@@ -128,50 +154,50 @@ def reduction_threshold_inputs():
     return np.array(mag), np.array(acc)
 
 
-def test_reduction_threshold_inputs_are_bit_exact(designs, library, strict):
+def test_reduction_threshold_inputs_are_bit_exact(int32, strict):
     mag, acc = reduction_threshold_inputs()
     assert len(mag) > 20
-    m, d = hd.body_vectors(designs.heading, mag, acc)
+    m, d = hd.body_vectors(int32[0], mag, acc)
     big = np.max(np.abs(np.cross(d, m)), axis=1)
     assert {2**15 - 1, 2**15, 2**15 + 1} <= set(big.tolist())      # the threshold is hit, +-1
-    check(designs.heading, library, mag, acc)
+    check(*int32, mag, acc)
     check(*strict, mag, acc)
 
 
-def test_full_scale_extremes_both_paths(designs, library, strict):
+def test_full_scale_extremes_both_paths(int32, strict):
     vals = [-32768, -32767, -1, 0, 1, 32767]
     grid = np.array(np.meshgrid(vals, vals, vals)).reshape(3, -1).T
     mag = np.repeat(grid, len(grid), axis=0)
     acc = np.tile(grid, (len(grid), 1))
-    out = check(designs.heading, library, mag, acc)
+    out = check(*int32, mag, acc)
     assert np.sum(out["status"] == 0) > 1000
     check(*strict, mag, acc)
 
 
-def test_random_attitudes_near_the_vertical(designs, library):
+def test_random_attitudes_near_the_vertical(int32):
     """Pitch up to 89.9 deg, where the int32 path's bound is large but still proven."""
     rng = np.random.default_rng(18)
     yaw, pitch, roll = random_attitudes(rng, 40000)
     pitch = np.sign(pitch) * rng.uniform(80.0, 89.9, len(pitch))
     mag, acc = synthetic_readings(yaw, pitch, roll, rng.uniform(0, 80, len(yaw)),
                                   rng.uniform(0.05, 1, len(yaw)), rng.uniform(0.05, 1, len(yaw)))
-    out = check(designs.heading, library, mag, acc)
+    out = check(*int32, mag, acc)
     assert np.mean(out["status"] == 0) > 0.999
 
 
-def test_the_int32_path_is_measurably_less_exact_than_int64(designs, library, strict):
+def test_the_int32_path_is_measurably_less_exact_than_int64(int32, strict):
     """Not a tautology check: on the same inputs the int32 path differs from the exact path
     somewhere (the reduction is real), by no more than the two bounds together."""
     rng = np.random.default_rng(3)
     yaw, pitch, roll = random_attitudes(rng, 20000)
     mag, acc = synthetic_readings(yaw, pitch, roll, rng.uniform(0, 80, len(yaw)),
                                   rng.uniform(0.05, 1, len(yaw)), rng.uniform(0.05, 1, len(yaw)))
-    a = library.heading.process(mag, acc)
+    a = int32[1].heading.process(mag, acc)
     b = strict[1].heading.process(mag, acc)
-    f = hd.heading_float64(designs.heading, mag, acc)
+    f = hd.heading_float64(int32[0], mag, acc)
     ok = (a["status"] == 0) & (b["status"] == 0)
     diff = np.abs(wrap((a["magnetic"].astype(float) - b["magnetic"].astype(float)) * LSB_DEG))[ok]
     assert np.any(diff > 0)
-    limit = designs.heading.bound_deg_at_pitch(f["pitch"])[ok] + strict[0].heading_bound_deg
+    limit = int32[0].bound_deg_at_pitch(f["pitch"])[ok] + strict[0].heading_bound_deg
     assert np.all(diff <= limit)
-    assert math.isclose(strict[0].atan2.bound32_lsb, designs.heading.atan2.bound32_lsb)
+    assert math.isclose(strict[0].atan2.bound32_lsb, int32[0].atan2.bound32_lsb)
