@@ -3,10 +3,11 @@
 the octant's table or polynomial coefficients come from the design."""
 from __future__ import annotations
 
+from ..design.atan2 import CORE_MAG_BITS
 from ..design.fixedpoint import LSB_DEG
 from . import cfmt
 from .common_c import fixed_header_name, rom_qualifier
-from .kernel import EmittedKernel, round_floats
+from .kernel import EmittedKernel, round_floats, threshold
 from .render import render
 
 
@@ -70,6 +71,8 @@ Cost: one 32-bit unsigned division (UDIV on Cortex-M3), about {design.cycles} cy
         },
         "input": {"type": "int16_t (int32_t for _32)", "range": "any pair; only the ratio matters",
                   "zero": "(0, 0) returns 0"},
+        "thresholds": {"reduce": threshold([CORE_MAG_BITS], "_32: when the larger magnitude has more than value "
+                                                            "bits, both are shifted right to value bits")},
         "output": {"type": "uint16_t", "format": "binary angle, 65536 = 360 deg, [0, 65536)",
                    "lsb_deg": float(cfmt.number(LSB_DEG))},
         "design": {

@@ -12,7 +12,7 @@ import textwrap
 from ..design.calibration.intmath import monomials
 from . import cfmt
 from .common_c import fixed_header_name
-from .kernel import EmittedKernel
+from .kernel import EmittedKernel, threshold
 from .render import placeholders, render
 
 KERNEL_NAME = "calibration"
@@ -200,6 +200,7 @@ def emit_calibration(design, prefix: str, spec_name: str, on_device_fit: bool = 
             "proofs": design.proofs(),
         },
     }
+    manifest["thresholds"] = _thresholds(design, on_device_fit)
     files = {f"include/{header_name}": header, f"src/{base}.c": correct}
     if on_device_fit:
         files.update({f"include/{num_header}": num_h, f"src/{base}_fit.c": fit, f"src/{base}_num.c": num})
@@ -207,6 +208,28 @@ def emit_calibration(design, prefix: str, spec_name: str, on_device_fit: bool = 
         manifest["on_device"] = {"generated": False, "why": "spec target.on_device_fit = false: fit offline "
                                                               "(compassgen calibrate), compile the parameters in"}
     return EmittedKernel(KERNEL_NAME, files, manifest)
+
+
+def _thresholds(design, on_device_fit: bool) -> dict:
+    """The constants of the input guards of <prefix>_cal.c (and, with the on-device fits,
+    <prefix>_cal_fit.c), for boundary tests (tests/codegen/test_thresholds.py)."""
+    offset_limit = 32768 << design.offset_frac_bits
+    found = {
+        "offset": threshold([-offset_limit, offset_limit], "params_check: an offset outside [values] is "
+                                                           "ERR_PARAMS; correct: the 32-bit path within it"),
+        "shift": threshold([design.max_shift], "params_check: shift > value is ERR_PARAMS"),
+        "method": threshold([len(design.method_codes)], "params_check: method >= value is ERR_PARAMS"),
+    }
+    if on_device_fit:
+        found.update({
+            "minmax_samples": threshold([design.minmax_min_samples], "minmax_finish: count < value is ERR_TOO_FEW"),
+            "minmax_span": threshold([design.minmax_min_span], "minmax_finish: an axis spanning < value counts "
+                                                               "is ERR_DEGENERATE"),
+            "ellipse_samples": threshold([design.ellipse_min_samples], "ellipse_finish: count < value is "
+                                                                       "ERR_TOO_FEW"),
+            "radius": threshold([design.max_radius], "minmax_finish, ellipse_finish: radius > value is ERR_PARAMS"),
+        })
+    return found
 
 
 def _header_body(prefix: str, values: dict, on_device_fit: bool) -> str:

@@ -21,7 +21,7 @@ from . import cfmt
 from .common_c import fixed_header_name
 from .dsp_plan import DspPlan, Item
 from .filter_c import declarations
-from .kernel import EmittedKernel, FilterApi, figures_entry, q15_io, round_floats
+from .kernel import EmittedKernel, FilterApi, figures_entry, q15_io, round_floats, threshold
 from .render import render
 
 
@@ -85,6 +85,8 @@ Cores with the Arm DSP extension (__ARM_FEATURE_DSP == 1: Cortex-M4, M7, M33/M35
         "input": q15_io("any int16 sequence"),
         "output": q15_io("saturated to int16"),
         "state_bytes": state_bytes,
+        "thresholds": {"head": threshold([n], "a state whose head is >= value (only a corrupted state) is "
+                                              "taken as head 0: the sample goes to slot value - 1")},
         "design": {
             "method": "Kaiser window (scipy.signal.firwin)",
             "taps": n,

@@ -4,12 +4,17 @@ The C is templates/heading.*.in; the axis maps, the declination and the status c
 come from the design."""
 from __future__ import annotations
 
+from ..design.atan2 import CORE_MAG_BITS
 from ..design.fixedpoint import LSB_DEG
 from . import cfmt
 from .atan2_c import atan2_names
 from .common_c import fixed_header_name
-from .kernel import EmittedKernel
+from .kernel import EmittedKernel, threshold
 from .render import render
+
+# The normalisation's binary search (templates/heading.c.in writes it out): scale by 2^s
+# while every |component| < 2^(norm_bits - s).
+NORMALISE_SHIFTS = (8, 4, 2, 1)
 
 
 def heading_names(prefix: str) -> dict:
@@ -110,6 +115,13 @@ State: one static variable, the declination ({names['get_declination'].split('('
 
     manifest = {
         "kind": "heading",
+        "thresholds": {
+            "normalise": threshold([1 << (design.norm_bits - s) for s in NORMALISE_SHIFTS],
+                                   "a vector (down = -acc, field = mag, in body axes) is multiplied by 2^s, "
+                                   "s = 8, 4, 2, 1 in turn, while every |component| < value"),
+            "reduce": threshold([CORE_MAG_BITS], "the final (east, north) pair: when the larger magnitude has "
+                                                 "more than value bits, both are shifted right to value bits"),
+        },
         "c": {
             "header": header_name,
             "result_type": htype,

@@ -52,6 +52,12 @@ class FilterApi:
         }
 
 
+def threshold(values, rule: str) -> dict:
+    """A manifest "thresholds" item: the constants one guard of the C compares against, and
+    its rule. Boundary-value tests draw inputs at each value and its neighbours (+-1)."""
+    return {"values": [int(v) for v in values], "rule": rule}
+
+
 def q15_io(range_note: str) -> dict:
     """Manifest description of an int16 Q15 input or output."""
     return {"type": "int16_t", "q_format": "Q15", "range": [-32768, 32767], "note": range_note}

@@ -6,7 +6,7 @@ from __future__ import annotations
 from . import cfmt
 from .common_c import fixed_header_name
 from .filter_c import declarations, step_and_process
-from .kernel import EmittedKernel, FilterApi, q15_io
+from .kernel import EmittedKernel, FilterApi, q15_io, threshold
 from .render import render
 
 # What each kind computes, for its header (N and the threshold are filled in).
@@ -78,6 +78,7 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
         "fixed_point": {"accumulator": "int32_t", "rounding": "nearest, ties toward +inf",
                         "saturation": "none needed"},
         "error_bound_lsb": design.error_bound_lsb,
+        "thresholds": _thresholds(design),
     }
     return EmittedKernel(design.name, {f"include/{header_name}": header, f"src/{api.base}.c": source}, manifest)
 
@@ -137,10 +138,44 @@ def _means(design) -> dict:
     return {"full_mean": f"{design.name}_full_mean", "warm_mean": f"{design.name}_warm_mean"}
 
 
+# The kinds that work in blocks (a count of the block's samples, no head); the others
+# keep a window (a head and a count of the samples in it).
+BLOCK_KINDS = ("mean", "median_average_block")
+SUM_KINDS = ("mean", "moving_average", "median_average", "median_average_block")
+
+
+def _thresholds(design) -> dict:
+    """The constants of the kind's guards (templates/<kind>.c.in), for boundary tests
+    (tests/design/test_corrupted_state.py draws states exactly there and one beyond)."""
+    n = design.window
+    if design.kind == "limit":
+        rejects = (threshold([design.max_rejects], "after value rejections in a row the next sample is accepted")
+                   if design.max_rejects else threshold([65535], "rejections are counted up to value"))
+        return {"jump": threshold([design.threshold], "a sample at most value from the last output is accepted"),
+                "rejects": rejects}
+    block = design.kind in BLOCK_KINDS
+    restart = "restarts the block" if block else "restarts the window"
+    found = {}
+    if not block:
+        found["head"] = threshold([n], f"a state with head >= value (only a corrupted state) {restart}")
+    found["count"] = threshold([n], f"a state with count {'>=' if block else '>'} value "
+                                    f"(only a corrupted state) {restart}")
+    if design.kind in SUM_KINDS:
+        found["sum"] = threshold(_sum_range(n), f"a state whose running sum is outside [values] (only a corrupted "
+                                                f"state) {restart}")
+    return found
+
+
+def _sum_range(n: int) -> tuple[int, int]:
+    """The running sum of at most n int16 samples lies in this range."""
+    return -32768 * n, 32767 * n
+
+
 def _corrupt_sum(n: int) -> str:
     """C condition: the running sum of at most n int16 samples is outside its range,
     which only a corrupted state can give (then the filter restarts, defined)."""
-    return f"(state->sum > {32767 * n}) || (state->sum < {-32768 * n})"
+    low, high = _sum_range(n)
+    return f"(state->sum > {high}) || (state->sum < {low})"
 
 
 _KIND_CODE = {"limit": _limit, "mean": _mean, "moving_average": _moving_average,

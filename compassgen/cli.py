@@ -8,6 +8,7 @@
     compassgen calibrate   fit a magnetometer (or --sensor accel: accelerometer) calibration to a CSV log
     compassgen bench       Cortex-M3/M4/M0+ cycle counts and code size vs CMSIS-DSP
     compassgen sweep       exhaustive atan2 and sqrt sweeps, heading and RepoIMU checks
+    compassgen mutants     mutation testing of the generated C against the behavioural tests
 
 Paths are relative to the current folder: the spec is ./compass.toml, the library
 ./libcompass, the report ./report unless given. Nothing is written into the installed
@@ -148,6 +149,12 @@ def cmd_sweep(args) -> int:
     return sweep_run(args)
 
 
+def cmd_mutants(args) -> int:
+    from .verify.mutants import run as mutants_run
+
+    return mutants_run(args)
+
+
 def cmd_calibrate(args) -> int:
     if args.sensor == "accel":
         from .calibrate.accel import main_accel
@@ -223,6 +230,12 @@ def build_parser() -> argparse.ArgumentParser:
     from .verify.sweep import configure_parser as configure_sweep
 
     configure_sweep(p)
+    p = add("mutants", cmd_mutants, "mutation testing: mutate a fresh generation of the C, run each kernel's "
+            "behavioural tests on every mutant, score the files", "the spec to generate (the one the test suite "
+            "checks); default: %(default)s")
+    from .verify.mutants import configure_parser as configure_mutants
+
+    configure_mutants(p)
     return parser
 
 

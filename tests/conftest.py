@@ -1,19 +1,31 @@
 """Shared fixtures: the default (thesis) design and the committed library, built once;
-the small-target library (the same spec for an AVR without the on-device fits)."""
+the small-target library (the same spec for an AVR without the on-device fits).
+
+The library under test is the committed libcompass/, or the one $COMPASSGEN_TEST_LIBRARY
+names (`compassgen mutants` points it at each mutant; docs/mutation.md)."""
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import pytest
-from hypothesis import HealthCheck, settings
+from hypothesis import HealthCheck, Phase, Verbosity, settings
 
 from compassgen.paths import DEFAULT_LIBRARY_DIR
-from compassgen.pipeline import design_library, load_library, measure_errors, target_library
+from compassgen.pipeline import load_library, measure_errors, target_library
 from compassgen.design.spec import load_spec
+from compassgen.verify.mutant_library import LIBRARY_ENV
+from tests.helpers.designed import designed
 
 # A fixed profile: CI runs are reproducible and bounded in time; `--hypothesis-seed`
 # or HYPOTHESIS_PROFILE=thorough explores further.
 settings.register_profile("ci", max_examples=150, deadline=None, derandomize=True,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("thorough", max_examples=3000, deadline=None)
+# The mutation run: the same examples as "ci", no shrinking (a failure is all it needs)
+# and no example database (a mutant's failures must not replay in later runs).
+settings.register_profile("mutants", parent=settings.get_profile("ci"), database=None, verbosity=Verbosity.quiet,
+                          phases=(Phase.explicit, Phase.reuse, Phase.generate))
 settings.load_profile("ci")
 
 
@@ -22,15 +34,26 @@ def spec():
     return load_spec()
 
 
+def pytest_configure(config):
+    config.addinivalue_line("markers", "kernel(*names): a behavioural test of these kernels' generated C "
+                                       "(joins their subset in `compassgen mutants`; compassgen/verify/mutant_subsets.py)")
+
+
 @pytest.fixture(scope="session")
 def designs(spec):
-    return design_library(spec)
+    return designed(spec)
 
 
 @pytest.fixture(scope="session")
-def library():
-    """The committed libcompass/ (test_c_quality.py::test_generated_up_to_date proves it equals a fresh generation)."""
-    return load_library(DEFAULT_LIBRARY_DIR)
+def library_dir() -> Path:
+    """The library under test: the committed libcompass/ (test_c_quality.py::test_generated_up_to_date
+    proves it equals a fresh generation), or $COMPASSGEN_TEST_LIBRARY."""
+    return Path(os.environ.get(LIBRARY_ENV) or DEFAULT_LIBRARY_DIR)
+
+
+@pytest.fixture(scope="session")
+def library(library_dir):
+    return load_library(library_dir)
 
 
 

@@ -90,9 +90,9 @@ def _write_fir_lib(root: Path, design, prefix: str) -> None:
 
 
 @pytest.fixture(scope="session")
-def fir_libs(designs, tmp_path_factory) -> dict[str, FirLib]:
+def fir_libs(designs, library_dir, tmp_path_factory) -> dict[str, FirLib]:
     ctools.require_generated()
-    libs = {"thesis": FirLib("thesis", ctools.LIBCOMPASS, designs.prefix, designs.fir)}
+    libs = {"thesis": FirLib("thesis", Path(library_dir), designs.prefix, designs.fir)}
     for i, (name, (fs, fir)) in enumerate(sorted(VARIANT_FIRS.items())):
         prefix = f"v{chr(ord('a') + i)}"
         spec = parse_spec({"library": {"prefix": prefix}, "sampling": {"rate_hz": fs}, "fir": fir},
@@ -118,7 +118,7 @@ _ELF_CACHE: dict = {}
 def _machine(lib: FirLib, core: str, opt: str, out: Path):
     """lc_fir.c of `lib` built for `core` with the benchmark's flags plus the strict
     warning set (-Werror), linked bare metal, loaded in the emulator."""
-    key = (lib.name, core, opt)
+    key = (lib.name, core, opt, lib.source.read_text())     # by content: a mutation run's forks share this
     if key not in _ELF_CACHE:
         cfg = build.Config(core, opt)
         stem = f"{lib.name}-{cfg.name}"
@@ -193,9 +193,13 @@ CASES = [("thesis", "cortex-m4", "-O2"), ("thesis", "cortex-m4", "-Os"), ("thesi
          ("thesis", "cortex-m3", "-Os")]
 CASES += [(name, core, "-O2") for name in (*VARIANT_FIRS, *SYNTHETIC) for core in ("cortex-m4", "cortex-m3")]
 IDS = [f"{n}-{c[7:]}{o}" for n, c, o in CASES]
+# The thesis cases run the library under test: they join the fir subset of `compassgen mutants`
+# (the only tests of the M4-only DSP path of lc_fir.c).
+PARAMS = [pytest.param(*case, id=i, marks=[pytest.mark.kernel("fir")] if case[0] == "thesis" else [])
+          for case, i in zip(CASES, IDS)]
 
 
-@pytest.mark.parametrize("name,core,opt", CASES, ids=IDS)
+@pytest.mark.parametrize("name,core,opt", PARAMS)
 def test_fir_bit_exact_in_blocks(fir_libs, elf_dir, name, core, opt):
     lib = fir_libs[name]
     m = _machine(lib, core, opt, elf_dir)
@@ -211,7 +215,7 @@ def test_fir_bit_exact_in_blocks(fir_libs, elf_dir, name, core, opt):
                                f"got {got[bad[0]]}, oracle {expected[bad[0]]}")
 
 
-@pytest.mark.parametrize("name,core,opt", CASES, ids=IDS)
+@pytest.mark.parametrize("name,core,opt", PARAMS)
 def test_fir_bit_exact_mixed_calls(fir_libs, elf_dir, name, core, opt):
     """step() and process() of every block size interleaved on one state, in place
     (in == out is allowed)."""

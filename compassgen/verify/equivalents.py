@@ -1,0 +1,245 @@
+"""Equivalent mutants whose object code differs, each with the reason it cannot change an
+output and the check that shows it. `compassgen mutants` runs the check on a survivor
+(original and mutant library both loaded, in a forked child) and calls the mutant
+equivalent only when the check passes; object-code-identical mutants need no listing
+(verify/object_code.py).
+
+A listing names its site prefix-free: the file stem ("atan2" is <prefix>_atan2.c), the
+function and the changed line as Mutant.describe() writes it, `{p}` / `{P}` standing for
+the prefix. Its check compares the two libraries on every input where the mutated
+expression can decide differently (the "differing set"), which for a comparison with a
+constant is where its two sides are equal: an exhaustive check of the only inputs that
+matter, stated in `method`."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..bindings.api import Library
+from .mutate import Mutant
+
+
+@dataclass(frozen=True)
+class Equivalent:
+    stem: str
+    function: str
+    changes: tuple[str, ...]        # the listed sites (several mutants may share a reason)
+    reason: str
+    method: str
+    check: Callable[[Library, Library], bool]
+
+    def holds(self, original: Path, mutant: Path) -> bool:
+        """Load both libraries (each built in its own folder beside it) and run the check."""
+        from ..pipeline import load_library
+
+        libraries = [load_library(d, build_dir=Path(d).parent / "equivalence-cffi") for d in (original, mutant)]
+        return bool(self.check(*libraries))
+
+
+def _source(library: Library, stem: str) -> str:
+    return (library.directory / "src" / f"{library.manifest['prefix']}_{stem}.c").read_text()
+
+
+def shift_by_zero(stem: str, variable: str):
+    """A check for `if (bits > 16u)` mutated to decide differently at bits = 16 only: the
+    guarded block (in the mutant's own text) shifts `variable`s by bits - 16u and does
+    nothing else, so on the differing set it shifts by 0, the identity (symbolic)."""
+    block = (f"        const uint32_t shift = bits - 16u;\n        {variable[0]} = {variable[0]} >> shift;\n"
+             f"        {variable[1]} = {variable[1]} >> shift;\n    }}\n")
+
+    def check(original: Library, mutant: Library) -> bool:
+        text = _source(mutant, stem)
+        return any(text.count(f"if (bits {cond}) {{\n" + block) == 1 for cond in (">= 16u", "> 15u"))
+
+    return check
+
+
+INT16 = np.arange(-32768, 32768, dtype=np.int64)
+
+
+def _atan2_on_the_x_axis(original: Library, mutant: Library) -> bool:
+    """lc_atan2(0, x) and lc_atan2_32(0, x) for every int16 x and the int32 edges."""
+    zeros = np.zeros_like(INT16)
+    if not np.array_equal(original.atan2.process(zeros, INT16), mutant.atan2.process(zeros, INT16)):
+        return False
+    xs = [-(2**31), -(2**31) + 1, -65537, -65536, -65535, 65535, 65536, 65537, 2**31 - 1, *range(-300, 301)]
+    return all(original.atan2.atan2_32(0, x) == mutant.atan2.atan2_32(0, x) for x in xs)
+
+
+def _inits(library: Library) -> list[tuple[str, str]]:
+    """(init function, state type) of every kernel of the library with a state: the
+    filters' and the compass's (manifest "init"), the fits' (<prefix>_cal_<fit>_init)."""
+    found = []
+    for entry in library.manifest["kernels"].values():
+        c = entry["c"]
+        if "init" in c:
+            name = c["init"].split("(")[0].split()[-1]
+            found.append((name, c.get("state_type", name.removesuffix("_init") + "_state_t")))
+        found += [(f, f.removesuffix("_init") + "_t") for f in c.get("functions", []) if f.endswith("_init")]
+    return found
+
+
+def init_memory_effect(original: Library, mutant: Library) -> bool:
+    """Every init function of the library leaves the same bytes, in its state struct and in
+    64 bytes after it, whatever the memory held before (filled 0x00, 0xA5, 0xFF)."""
+    def effect(library: Library, function: str, state_type: str, fill: int) -> bytes:
+        ffi = library.ffi
+        size = ffi.sizeof(state_type) + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, bytes([fill]) * size, size)
+        getattr(library.lib, function)(ffi.cast(f"{state_type} *", memory))
+        return bytes(ffi.buffer(memory))
+
+    pairs = _inits(mutant)                          # the mutant's library may hold fewer kernels
+    return bool(pairs) and set(pairs) <= set(_inits(original)) and all(
+        effect(original, f, t, fill) == effect(mutant, f, t, fill) for f, t in pairs for fill in (0x00, 0xA5, 0xFF))
+
+
+def flag_only(stem: str, field: str):
+    """A check for a non-zero constant replaced by another one in `field = c;`: every use
+    of the field in the kernel's C is an assignment or a comparison with 0 (symbolic, on
+    the mutant's own text), so 1 and 2 are the same flag."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        # the kernel's own file: the field is a member of its state struct (no other source
+        # of the library names that struct's members)
+        for text in (_source(mutant, stem),):
+            tokens = [t.text for t in tokenize(text)]
+            for i in range(len(tokens) - 2):
+                if "".join(tokens[i:i + 3]) != field:
+                    continue
+                after = tokens[i + 3:i + 5]
+                if after[:1] == ["="]:
+                    value = tokens[i + 4].rstrip("uU")
+                    if not value.isdigit():
+                        return False
+                elif after not in (["==", "0u"], ["!=", "0u"]):
+                    return False
+        return True
+
+    return check
+
+
+def _atan2_32_at_16_bits(original: Library, mutant: Library) -> bool:
+    """lc_atan2_32 where the larger magnitude has exactly 16 bits: 2^16 pairs, both signs."""
+    rng = np.random.default_rng(16)
+    big = rng.integers(32768, 65536, 4096)
+    other = rng.integers(0, 65536, 4096)
+    pairs = [(b, o) for b, o in zip(big, other)] + [(32768, 0), (65535, 65535), (32768, 32768), (65535, 1)]
+    pairs += [(o, b) for b, o in pairs]
+    return all(original.atan2.atan2_32(sy * int(y), sx * int(x)) == mutant.atan2.atan2_32(sy * int(y), sx * int(x))
+               for y, x in pairs for sy in (1, -1) for sx in (1, -1))
+
+
+def _correct_at_the_int16_edges(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_correct where the unsaturated result is exactly 32767 or -32768 (the
+    identity maps raw to itself) and one beyond (a gain of 2 on +-16384)."""
+    prefix = original.manifest["prefix"]
+    outputs = []
+    for library in (original, mutant):
+        ffi, lib = library.ffi, library.lib
+        params = ffi.new(f"{prefix}_cal_params_t *")
+        getattr(lib, f"{prefix}_cal_params_identity")(params)
+        out = ffi.new("int16_t[3]")
+        rows = []
+        for raw in ((32767, -32768, 0), (-32768, 32767, 1), (16384, -16384, 32767)):
+            getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", raw), out)
+            rows.append(tuple(out))
+        params.shift = 0                                         # gain 2: 16384 -> 32768, saturated
+        getattr(lib, f"{prefix}_cal_params_seal")(params)
+        getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", (16384, -16384, -16385)), out)
+        rows.append(tuple(out))
+        outputs.append(rows)
+    return outputs[0] == outputs[1] and (32767, -32768, 0) in outputs[0]
+
+
+def _limit_at_zero_jump(original: Library, mutant: Library) -> bool:
+    """The limit filter where the jump is 0 (x equal to the last output), for every int16
+    level: each level twice in a row, from init (each first one is a jump of 1, accepted)."""
+    x = np.repeat(np.arange(-32768, 32768), 2).astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        library["limit"].reset()
+        outputs.append(library["limit"].process(x))
+    return np.array_equal(outputs[0], outputs[1])
+
+
+LISTED: tuple[Equivalent, ...] = (
+    Equivalent(
+        "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
+        "jump = 0 (the only value where the test decides differently) gives magnitude 0 on either branch: "
+        "-0 = 0",
+        "exhaustive over the differing set: x equal to the last output, for every int16 level", _limit_at_zero_jump),
+    Equivalent(
+        "limit", "limit_sample", ("state->started = [1u -> 2u];",),
+        "started is a flag: every use of it compares it with 0",
+        "symbolic: every use of state->started in the kernel's C is an assignment of a constant or a "
+        "comparison with 0u", flag_only("limit", "state->started")),
+    Equivalent(
+        "median_average_block", "median_average_block_sample", ("state->first_done = [1u -> 2u];",),
+        "first_done is a flag: every use of it compares it with 0",
+        "symbolic: every use of state->first_done in the kernel's C is an assignment of a constant or a "
+        "comparison with 0u", flag_only("median_average_block", "state->first_done")),
+    Equivalent(
+        "atan2", "{p}_atan2_impl",
+        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
+        "y = 0 counted as negative: the angle on the x axis (0 or 32768) is its own reflection, 65536 - a = a "
+        "modulo 2^16",
+        "exhaustive over the differing set: y = 0 with every int16 x", _atan2_on_the_x_axis),
+    Equivalent(
+        "atan2", "{p}_atan2_32",
+        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
+        "y = 0 counted as negative: the angle on the x axis is its own reflection (as in atan2)",
+        "the differing set y = 0: every int16 x, and x at the 16-bit reduction and int32 edges", _atan2_on_the_x_axis),
+    Equivalent(
+        "atan2", "{p}_atan2_32", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
+        "at bits = 16 (the only input where the mutated test decides differently) the block shifts by "
+        "bits - 16 = 0: a shift by zero",
+        "symbolic (the block's text: a shift by bits - 16u and nothing else), and 2^15 pairs whose larger "
+        "magnitude has 16 bits, every sign",
+        lambda original, mutant: shift_by_zero("atan2", ("ay", "ax"))(original, mutant)
+        and _atan2_32_at_16_bits(original, mutant)),
+    Equivalent(
+        "heading", "{p}_heading_atan2_64", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
+        "at bits = 16 the block shifts the (east, north) magnitudes by bits - 16 = 0: a shift by zero",
+        "symbolic (the block's text: a shift by bits - 16u and nothing else)", shift_by_zero("heading", ("my", "mx"))),
+    Equivalent(
+        "cal", "{p}_cal_sat16_64",
+        ("if (value [> -> >=] (int64_t)INT16_MAX) {", "} else if (value [< -> <=] (int64_t)INT16_MIN) {"),
+        "at value = INT16_MAX (INT16_MIN), the only input where the test decides differently, saturating "
+        "gives the value itself",
+        "the differing set is one value each; through <prefix>_cal_correct with results exactly 32767 and "
+        "-32768, and saturated ones", _correct_at_the_int16_edges),
+    Equivalent(
+        "mean", "mean_sample", ("state->first_done = [1u -> 2u];",),
+        "first_done is a flag: every use of it compares it with 0",
+        "symbolic: every use of state->first_done in the kernel's C is an assignment of a constant or a "
+        "comparison with 0u", flag_only("mean", "state->first_done")),
+    Equivalent(
+        "median_average", "{p}_median_average_init",
+        ("for (i = 0u; i [< -> <=] {P}_MEDIAN_AVERAGE_N; i++) {",),
+        "the extra iteration writes ring[N] = sorted[0] and sorted[N] = head, inside the struct, both zeroed by the "
+        "same init right after: undefined behaviour (an index one past an array) that ASan/UBSan report, but the "
+        "same bytes on every build",
+        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
+        "state, so no prior content can matter)", init_memory_effect),
+)
+
+
+def generic(text: str, prefix: str) -> str:
+    """text with the prefix written {p} / {P}."""
+    return text.replace(f"{prefix}_", "{p}_").replace(f"{prefix.upper()}_", "{P}_")
+
+
+def find_equivalent(m: Mutant, prefix: str, text: str) -> Equivalent | None:
+    """The listing of mutant m of the file text, if any."""
+    stem = m.file.removeprefix(f"{prefix}_").removesuffix(".c")
+    change, function = generic(m.describe(text), prefix), generic(m.function, prefix)
+    for listed in LISTED:
+        if (listed.stem, listed.function) == (stem, function) and change in listed.changes:
+            return listed
+    return None
