@@ -92,7 +92,8 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
                         help="N mutants drawn at random over all files (instead of --sample)")
     parser.add_argument("--seed", type=int, default=19, help="the sample's seed; default: %(default)s")
     parser.add_argument("--rerun", type=Path, default=None, metavar="JSON",
-                        help="only the mutants that survived (or erred) in this earlier mutants.json")
+                        help="only the mutants that survived (or erred) in this earlier mutants.json; the "
+                             "results keep its other verdicts")
     parser.add_argument("--only", action="append", default=[], metavar="ID",
                         help="only this mutant, e.g. lc_mean.c:mean_sample:3 (repeatable)")
     parser.add_argument("--jobs", type=int, default=1, help="mutants tested at once; default: %(default)s")
@@ -332,7 +333,17 @@ def results_document(run_args, verdicts: list[Verdict], seconds: float, complete
                           "seed": run_args.seed if run_args.sample or run_args.total else None,
                           "files": run_args.file, "operators": run_args.operator,
                           "rerun": str(run_args.rerun) if run_args.rerun else None, "only": run_args.only},
-            "builds": [b.name for b in BUILDS], "mutants": [asdict(v) for v in verdicts]}
+            "builds": [b.name for b in BUILDS], "mutants": _with_earlier(run_args.rerun, [asdict(v) for v in verdicts])}
+
+
+def _with_earlier(rerun: Path | None, judged: list[dict]) -> list[dict]:
+    """With --rerun: the earlier run's verdicts of the mutants not judged again, then the
+    new ones (so the tables cover the earlier run's whole selection)."""
+    if rerun is None:
+        return judged
+    again = {v["id"] for v in judged}
+    earlier = json.loads(Path(rerun).read_text())["mutants"]
+    return [v for v in earlier if v["id"] not in again] + judged
 
 
 def run(args) -> int:

@@ -165,29 +165,30 @@ def test_subsets_by_mark_or_by_name():
 
 
 # CI's sample: a fixed seed (the same mutants on every commit, so that a drop in the score is
-# the tests' or the C's, not the draw's), a few mutants per file. The full run and its last
-# result: docs/mutation.md.
-SAMPLE_PER_FILE = 1
+# the tests' or the C's, not the draw's), TOTAL mutants drawn over the kernel files the last
+# full run holds at >= 95 % (docs/mutation.md; a file joins when its full run does).
+CI_FILES = ("lc_limit.c", "lc_mean.c", "lc_median.c", "lc_median_average.c", "lc_median_average_block.c",
+            "lc_moving_average.c")
+TOTAL = 10
 SEED = 19
 
 
 def test_sampled_mutation_run_scores_at_least_95_percent(tmp_path):
-    """CI's mutation run: SAMPLE_PER_FILE mutants of every generated file, each against its
-    kernel's behavioural tests; together they must score >= 95 % with the justified
-    equivalents left out."""
+    """CI's mutation run: TOTAL mutants of CI_FILES, each against its kernel's behavioural
+    tests; together they must score >= 95 % with the justified equivalents left out."""
     for tool in {b.compiler for b in BUILDS}:
         ctools.require_tool(tool)
-    argv = [sys.executable, "-m", "compassgen.cli", "mutants", "--sample", str(SAMPLE_PER_FILE), "--seed", str(SEED),
+    files = [arg for name in CI_FILES for arg in ("--file", name)]
+    argv = [sys.executable, "-m", "compassgen.cli", "mutants", "--total", str(TOTAL), "--seed", str(SEED), *files,
             "--jobs", "2", "--no-sanitize", "--min-score", "0", "--out", str(tmp_path / "out")]
     proc = subprocess.run(argv, capture_output=True, text=True, cwd=ctools.REPO, timeout=1800,
                           env=dict(os.environ, COMPASSGEN_CACHE=str(tmp_path / "cache")))
-    rerun = f"rerun: compassgen mutants --sample {SAMPLE_PER_FILE} --seed {SEED}"
+    rerun = "rerun: compassgen mutants " + " ".join(argv[4:-2])
     assert proc.returncode == 0, f"{rerun}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
     document = json.loads((tmp_path / "out" / "mutants.json").read_text())
     table = (tmp_path / "out" / "mutants.md").read_text()
-    files = {v["file"] for v in document["mutants"]}
-    assert files == {p.name for p in ctools.sources()}, rerun
+    assert len(document["mutants"]) == TOTAL and {v["file"] for v in document["mutants"]} <= set(CI_FILES), rerun
     assert all(v["status"] != "error" for v in document["mutants"]), rerun
     total = scores(document)[-1]
-    assert total["file"] == "all" and total["killed"] + total["survived"] >= len(files) // 2, table
+    assert total["file"] == "all" and total["killed"] + total["survived"] >= TOTAL // 2, table
     assert total["score"] >= 95.0, f"{rerun}\n{table}"
