@@ -12,7 +12,9 @@ constant is where its two sides are equal: an exhaustive check of the only input
 matter, stated in `method`."""
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Callable
 
@@ -124,6 +126,58 @@ def flag_only(stem: str, field: str):
     return check
 
 
+def _text_holds(library: Library, stem: str, text: str) -> bool:
+    """Whether the library's <prefix>_<stem>.c holds text ({P} standing for the prefix) once."""
+    return _source(library, stem).count(text.replace("{P}", library.manifest["prefix"].upper())) == 1
+
+
+def init_loop_equivalent(stem: str, macro: str) -> Equivalent:
+    """The ring-clearing loop of a window filter's init run once more (`<` -> `<=`)."""
+    return Equivalent(
+        stem, f"{{p}}_{stem}_init", (f"for (i = 0u; i [< -> <=] {{P}}_{macro}_N; i++) {{",),
+        "the extra iteration writes one element past the ring, into the struct's next member, which the same init "
+        "zeroes (again) before it returns: undefined behaviour (an index one past an array) that UBSan reports, "
+        "but the same bytes",
+        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
+        "state, so no prior content can matter)", init_memory_effect)
+
+
+def tie_equivalent(stem: str, function: str, changes: tuple[str, ...]) -> Equivalent:
+    """An insertion step of a sorted window that moves past equal values too (`<` -> `<=`,
+    `>` -> `>=`): equal int16 values are the same bytes, so the window is the same array."""
+    return Equivalent(
+        stem, function, changes,
+        "the step also moves past samples equal to the new one: equal int16 values are the same bytes, so the "
+        "sorted window (and every output) is the same",
+        f"bounded exhaustive: every sequence of {TIE_LENGTH} samples over {{-1, 0, 1}} from init, outputs "
+        "compared", partial(_ties_exhaustive, stem))
+
+
+TIE_LENGTH = 10
+
+
+def _ties_exhaustive(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter on every sequence of TIE_LENGTH samples over {-1, 0, 1} (3^10), each from init."""
+    sequences = np.array(list(itertools.product((-1, 0, 1), repeat=TIE_LENGTH)), dtype=np.int16)
+    for row in sequences:
+        outputs = []
+        for library in (original, mutant):
+            library[stem].reset()
+            outputs.append(library[stem].process(row))
+        if not np.array_equal(outputs[0], outputs[1]):
+            return False
+    return True
+
+
+def flag_equivalent(stem: str, function: str, field: str) -> Equivalent:
+    """`field = 1u` -> `2u` where the field is a flag (its uses: assignments of constants and
+    comparisons with 0u)."""
+    return Equivalent(stem, function, (f"{field} = [1u -> 2u];",),
+                      f"{field.split('->')[-1]} is a flag: every use of it compares it with 0",
+                      f"symbolic: every use of {field} in the kernel's C is an assignment of a constant or a "
+                      "comparison with 0u", flag_only(stem, field))
+
+
 def _atan2_32_at_16_bits(original: Library, mutant: Library) -> bool:
     """lc_atan2_32 where the larger magnitude has exactly 16 bits: 2^16 pairs, both signs."""
     rng = np.random.default_rng(16)
@@ -174,16 +228,8 @@ LISTED: tuple[Equivalent, ...] = (
         "jump = 0 (the only value where the test decides differently) gives magnitude 0 on either branch: "
         "-0 = 0",
         "exhaustive over the differing set: x equal to the last output, for every int16 level", _limit_at_zero_jump),
-    Equivalent(
-        "limit", "limit_sample", ("state->started = [1u -> 2u];",),
-        "started is a flag: every use of it compares it with 0",
-        "symbolic: every use of state->started in the kernel's C is an assignment of a constant or a "
-        "comparison with 0u", flag_only("limit", "state->started")),
-    Equivalent(
-        "median_average_block", "median_average_block_sample", ("state->first_done = [1u -> 2u];",),
-        "first_done is a flag: every use of it compares it with 0",
-        "symbolic: every use of state->first_done in the kernel's C is an assignment of a constant or a "
-        "comparison with 0u", flag_only("median_average_block", "state->first_done")),
+    flag_equivalent("limit", "limit_sample", "state->started"),
+    flag_equivalent("median_average_block", "median_average_block_sample", "state->first_done"),
     Equivalent(
         "atan2", "{p}_atan2_impl",
         ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
@@ -214,19 +260,22 @@ LISTED: tuple[Equivalent, ...] = (
         "gives the value itself",
         "the differing set is one value each; through <prefix>_cal_correct with results exactly 32767 and "
         "-32768, and saturated ones", _correct_at_the_int16_edges),
+    flag_equivalent("mean", "mean_sample", "state->first_done"),
+    init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
-        "mean", "mean_sample", ("state->first_done = [1u -> 2u];",),
-        "first_done is a flag: every use of it compares it with 0",
-        "symbolic: every use of state->first_done in the kernel's C is an assignment of a constant or a "
-        "comparison with 0u", flag_only("mean", "state->first_done")),
-    Equivalent(
-        "median_average", "{p}_median_average_init",
-        ("for (i = 0u; i [< -> <=] {P}_MEDIAN_AVERAGE_N; i++) {",),
-        "the extra iteration writes ring[N] = sorted[0] and sorted[N] = head, inside the struct, both zeroed by the "
-        "same init right after: undefined behaviour (an index one past an array) that ASan/UBSan report, but the "
-        "same bytes on every build",
-        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
-        "state, so no prior content can matter)", init_memory_effect),
+        "median_average", "median_average_extreme", ("for (i = [1u -> 0u]; i < {P}_MEDIAN_AVERAGE_N; i++) {",),
+        "the extra first iteration compares best = sign ring[0] with itself: v < best is false, nothing changes",
+        "symbolic (the mutant's text: best starts as sign * ring[0], the loop body is that comparison and "
+        "assignment only)", lambda original, mutant: _text_holds(mutant, "median_average", (
+            "    int32_t best = sign * (int32_t)state->ring[0];\n    uint32_t i;\n"
+            "    for (i = 0u; i < {P}_MEDIAN_AVERAGE_N; i++) {\n"
+            "        const int32_t v = sign * (int32_t)state->ring[i];\n"
+            "        if (v < best) {\n            best = v;\n        }\n    }\n"))),
+    init_loop_equivalent("median", "MEDIAN"),
+    init_loop_equivalent("moving_average", "MOVING_AVERAGE"),
+    tie_equivalent("median", "median_push", (
+        "while ((at > 0u) && (state->sorted[at - 1u] [> -> >=] x)) {",
+        "while ((at < (m - 1u)) && (state->sorted[at + 1u] [< -> <=] x)) {")),
 )
 
 

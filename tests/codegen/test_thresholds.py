@@ -94,6 +94,13 @@ def test_every_threshold_is_a_constant_the_c_compares_against(designs, library, 
 
 # --- heading, atan2_32, compass ---------------------------------------------------------------
 
+def assert_heading_is_the_model(designs, library, mag, acc):
+    out = library.heading.process(mag, acc)
+    model = heading_oracle(designs.heading, mag, acc)
+    for key in FIELDS:
+        assert np.array_equal(out[key], model[key]), key
+
+
 @pytest.mark.kernel("heading")
 @pytest.mark.parametrize("which", ["mag", "acc"])
 def test_heading_at_the_normalisation_thresholds(designs, library, which):
@@ -102,10 +109,7 @@ def test_heading_at_the_normalisation_thresholds(designs, library, which):
     near = boundary_vectors(values(library, "heading", "normalise"), 60, 19 if which == "mag" else 23)
     other = np.random.default_rng(5).integers(-32768, 32768, near.shape)
     mag, acc = (near, other) if which == "mag" else (other, near)
-    out = library.heading.process(mag, acc)
-    model = heading_oracle(designs.heading, mag, acc)
-    for key in FIELDS:
-        assert np.array_equal(out[key], model[key]), key
+    assert_heading_is_the_model(designs, library, mag, acc)
 
 
 @pytest.mark.kernel("heading")
@@ -113,10 +117,7 @@ def test_heading_with_both_vectors_at_thresholds(designs, library):
     limits = values(library, "heading", "normalise")
     mag = boundary_vectors(limits, 30, 29)
     acc = np.roll(boundary_vectors(limits, 30, 31), 7, axis=0)
-    out = library.heading.process(mag, acc)
-    model = heading_oracle(designs.heading, mag, acc)
-    for key in FIELDS:
-        assert np.array_equal(out[key], model[key]), key
+    assert_heading_is_the_model(designs, library, mag, acc)
 
 
 @pytest.mark.kernel("atan2")

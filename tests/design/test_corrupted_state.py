@@ -37,6 +37,9 @@ RESTARTS = [(k, g) for k in FILTERS for g, item in MANIFEST["kernels"][k].get("t
 # The kinds that work in blocks: a restart begins a new block, the output held meanwhile.
 BLOCKS = {k for k, g in RESTARTS if "restarts the block" in MANIFEST["kernels"][k]["thresholds"][g]["rule"]}
 RNG_SEED = 19
+# The fields a restart sets as init does (the others - a held output, the window's old
+# samples - it leaves: nothing reads them before they are written again).
+RESTARTED_FIELDS = {"head", "count", "sum"}
 
 
 def marked(cases):
@@ -129,9 +132,18 @@ def test_a_state_beyond_a_guard_restarts_exactly(designs, library, raw, kind, gu
                 if done is not None:
                     fields["first_done"] = done
                 expected = _restarted(kind, design, fields, x)
-                got = filt.process(state, x)
-                assert np.array_equal(got, expected), (kind, guard, value, done)
-                assert state.canary_intact()
+                for k in (1, design.window - 1, len(x)):
+                    state = filt.state(history)
+                    state.fields[guard] = value
+                    if done is not None:
+                        state.fields["first_done"] = done
+                    got = filt.process(state, x[:k])
+                    assert np.array_equal(got, expected[:k]), (kind, guard, value, done, k)
+                    assert state.canary_intact()
+                    # a restart is the initial state's window: its position and counters too
+                    fresh = filt.state(x[:k])
+                    for name in RESTARTED_FIELDS & set(fresh.fields.dtype.names):
+                        assert int(state.fields[name]) == int(fresh.fields[name]), (kind, guard, value, k, name)
 
 
 def _at_bound_histories(kind: str, guard: str, n: int, bounds: list[int]) -> list[np.ndarray]:
@@ -374,3 +386,33 @@ def test_fits_write_only_their_state_and_params(library):
         status = finish(state.pointer, 2, 8192, out.pointer) if kind == "minmax" else \
             finish(state.pointer, 8192, out.pointer)
         assert status == 0 and state.canary_intact() and out.canary_intact(), kind
+
+
+@pytest.mark.kernel("median")
+def test_median_window_without_its_oldest_sample(designs, library, raw):
+    """A corrupted median state that passes the guards but whose sorted window lacks the
+    ring's oldest sample (docs/bad-input.md: not detected, defined): a new sample replaces
+    the oldest one where the sorted window holds it, else the window's largest entry, and is
+    sorted in; the output is the middle of that window; head and count go on as in a
+    consistent state."""
+    filt = raw["median"]
+    n = _design(designs, "median").window
+    history = np.arange(1, n + 1, dtype=np.int16) * 10           # ring = 10, 20, ...; head back at 0
+    x = np.array([25, -7, 32767, 12, 12, -32768, 5], dtype=np.int16)
+    state = filt.state(history)
+    assert int(state.fields["head"]) == 0 and int(state.fields["count"]) == n
+    window = sorted(int(v) for v in history)
+    window[0] += 1                                               # the oldest (10) is missing
+    state.fields["sorted"][:] = window
+    ring = [int(v) for v in history]
+    for k, v in enumerate(x):
+        got = filt.process(state, x[k:k + 1])[0]
+        oldest = ring[k % n]
+        window.remove(oldest if oldest in window else window[-1])
+        window = sorted(window + [int(v)])
+        ring[k % n] = int(v)
+        middle = window[n // 2] if n % 2 else fx.mean_round(window[n // 2 - 1] + window[n // 2], 2)
+        assert got == middle, (k, v, window)
+        assert list(state.fields["sorted"]) == window and int(state.fields["count"]) == n
+        assert int(state.fields["head"]) == (k + 1) % n
+        assert state.canary_intact()
