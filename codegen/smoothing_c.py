@@ -3,6 +3,8 @@ average) from design.smoothing.SmoothingDesign objects: one header and source ea
 the same init/step/process API as the FIR and IIR."""
 from __future__ import annotations
 
+from functools import partial
+
 from . import cfmt
 from .common_c import fixed_header_name
 from .filter_c import declarations, step_and_process
@@ -78,7 +80,7 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
         "fixed_point": {"accumulator": "int32_t", "rounding": "nearest, ties toward +inf",
                         "saturation": "none needed"},
         "error_bound_lsb": design.error_bound_lsb,
-        "thresholds": _thresholds(design),
+        "thresholds": _KIND_THRESHOLDS[design.kind](design),
     }
     return EmittedKernel(design.name, {f"include/{header_name}": header, f"src/{api.base}.c": source}, manifest)
 
@@ -138,32 +140,39 @@ def _means(design) -> dict:
     return {"full_mean": f"{design.name}_full_mean", "warm_mean": f"{design.name}_warm_mean"}
 
 
-# The kinds that work in blocks (a count of the block's samples, no head); the others
-# keep a window (a head and a count of the samples in it).
-BLOCK_KINDS = ("mean", "median_average_block")
-SUM_KINDS = ("mean", "moving_average", "median_average", "median_average_block")
+def _limit_thresholds(design) -> dict:
+    rejects = (threshold([design.max_rejects], "after value rejections in a row the next sample is accepted")
+               if design.max_rejects else threshold([65535], "rejections are counted up to value"))
+    return {"jump": threshold([design.threshold], "a sample at most value from the last output is accepted"),
+            "rejects": rejects}
 
 
-def _thresholds(design) -> dict:
-    """The constants of the kind's guards (templates/<kind>.c.in), for boundary tests
-    (tests/design/test_corrupted_state.py draws states exactly there and one beyond)."""
+def _guard_thresholds(design, block: bool, running_sum: bool) -> dict:
+    """A window kind's guards (head, count; the running sum) or a block kind's (count; the
+    running sum): a state beyond them (only a corrupted one) restarts."""
     n = design.window
-    if design.kind == "limit":
-        rejects = (threshold([design.max_rejects], "after value rejections in a row the next sample is accepted")
-                   if design.max_rejects else threshold([65535], "rejections are counted up to value"))
-        return {"jump": threshold([design.threshold], "a sample at most value from the last output is accepted"),
-                "rejects": rejects}
-    block = design.kind in BLOCK_KINDS
     restart = "restarts the block" if block else "restarts the window"
     found = {}
     if not block:
         found["head"] = threshold([n], f"a state with head >= value (only a corrupted state) {restart}")
     found["count"] = threshold([n], f"a state with count {'>=' if block else '>'} value "
                                     f"(only a corrupted state) {restart}")
-    if design.kind in SUM_KINDS:
+    if running_sum:
         found["sum"] = threshold(_sum_range(n), f"a state whose running sum is outside [values] (only a corrupted "
                                                 f"state) {restart}")
     return found
+
+
+# The constants of each kind's guards (templates/<kind>.c.in), for boundary tests
+# (tests/design/test_corrupted_state.py draws states exactly there and one beyond).
+_KIND_THRESHOLDS = {
+    "limit": _limit_thresholds,
+    "mean": partial(_guard_thresholds, block=True, running_sum=True),
+    "median": partial(_guard_thresholds, block=False, running_sum=False),
+    "median_average": partial(_guard_thresholds, block=False, running_sum=True),
+    "moving_average": partial(_guard_thresholds, block=False, running_sum=True),
+    "median_average_block": partial(_guard_thresholds, block=True, running_sum=True),
+}
 
 
 def _sum_range(n: int) -> tuple[int, int]:
