@@ -143,23 +143,31 @@ def init_loop_equivalent(stem: str, macro: str) -> Equivalent:
 
 
 def tie_equivalent(stem: str, function: str, changes: tuple[str, ...]) -> Equivalent:
-    """An insertion step of a sorted window that moves past equal values too (`<` -> `<=`,
-    `>` -> `>=`): equal int16 values are the same bytes, so the window is the same array."""
+    """A comparison of the new sample with a kept one made non-strict (`<` -> `<=`, `>` ->
+    `>=`): it decides differently only when the two are equal, where moving the new sample
+    past the kept one (a sorted window) or storing it in its place (an extreme) leaves the
+    same int16 values, the same bytes."""
     return Equivalent(
         stem, function, changes,
-        "the step also moves past samples equal to the new one: equal int16 values are the same bytes, so the "
-        "sorted window (and every output) is the same",
-        f"bounded exhaustive: every sequence of {TIE_LENGTH} samples over {{-1, 0, 1}} from init, outputs "
-        "compared", partial(_ties_exhaustive, stem))
+        "decides differently only for a sample equal to the one it is compared with; there both branches leave "
+        "the same values (an equal sample moved past, or stored over its equal)",
+        "bounded exhaustive: every sequence over {-1, 0, 1} of N + 3 samples (over {0, 1} of N + 4 for a window "
+        "too long for that), each from init, outputs compared", partial(_ties_exhaustive, stem))
 
 
-TIE_LENGTH = 10
+TIE_SEQUENCES = 200_000
+
+
+def tie_sequences(window: int) -> np.ndarray:
+    """Every sequence over {-1, 0, 1} of window + 3 samples (the window full, then three
+    replacements), or over {0, 1} of window + 4 where that would be more than TIE_SEQUENCES."""
+    alphabet, length = ((-1, 0, 1), window + 3) if 3 ** (window + 3) <= TIE_SEQUENCES else ((0, 1), window + 4)
+    return np.array(list(itertools.product(alphabet, repeat=length)), dtype=np.int16)
 
 
 def _ties_exhaustive(stem: str, original: Library, mutant: Library) -> bool:
-    """The filter on every sequence of TIE_LENGTH samples over {-1, 0, 1} (3^10), each from init."""
-    sequences = np.array(list(itertools.product((-1, 0, 1), repeat=TIE_LENGTH)), dtype=np.int16)
-    for row in sequences:
+    """The filter on every tie_sequences() sequence, each from init: the same outputs."""
+    for row in tie_sequences(original.manifest["kernels"][stem]["design"]["window"]):
         outputs = []
         for library in (original, mutant):
             library[stem].reset()
@@ -276,6 +284,11 @@ LISTED: tuple[Equivalent, ...] = (
     tie_equivalent("median", "median_push", (
         "while ((at > 0u) && (state->sorted[at - 1u] [> -> >=] x)) {",
         "while ((at < (m - 1u)) && (state->sorted[at + 1u] [< -> <=] x)) {")),
+    tie_equivalent("median_average", "median_average_sample", (
+        "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {",
+        "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {")),
+    tie_equivalent("median_average_block", "median_average_block_sample", (
+        "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {")),
 )
 
 
