@@ -71,23 +71,13 @@ def _atan2_on_the_x_axis(original: Library, mutant: Library) -> bool:
     return all(original.atan2.atan2_32(0, x) == mutant.atan2.atan2_32(0, x) for x in xs)
 
 
-def _inits(library: Library) -> list[tuple[str, str]]:
-    """(init function, state type) of every kernel of the library with a state: the
-    filters' and the compass's (manifest "init"), the fits' (<prefix>_cal_<fit>_init)."""
-    found = []
-    for entry in library.manifest["kernels"].values():
-        c = entry["c"]
-        if "init" in c:
-            name = c["init"].split("(")[0].split()[-1]
-            found.append((name, c.get("state_type", name.removesuffix("_init") + "_state_t")))
-        found += [(f, f.removesuffix("_init") + "_t") for f in c.get("functions", []) if f.endswith("_init")]
-    return found
-
-
-def init_memory_effect(original: Library, mutant: Library) -> bool:
-    """Every init function of the library leaves the same bytes, in its state struct and in
-    64 bytes after it, whatever the memory held before (filled 0x00, 0xA5, 0xFF)."""
-    def effect(library: Library, function: str, state_type: str, fill: int) -> bytes:
+def init_memory_effect(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter `stem`'s init (manifest "init", "state_type") leaves the same bytes in its
+    state struct and in 64 bytes after it, whatever the memory held before (filled 0x00,
+    0xA5, 0xFF), in both libraries."""
+    def effect(library: Library, fill: int) -> bytes:
+        c = library.manifest["kernels"][stem]["c"]
+        function, state_type = c["init"].split("(")[0].split()[-1], c["state_type"]
         ffi = library.ffi
         size = ffi.sizeof(state_type) + 64
         memory = ffi.new("uint8_t[]", size)
@@ -95,9 +85,7 @@ def init_memory_effect(original: Library, mutant: Library) -> bool:
         getattr(library.lib, function)(ffi.cast(f"{state_type} *", memory))
         return bytes(ffi.buffer(memory))
 
-    pairs = _inits(mutant)                          # the mutant's library may hold fewer kernels
-    return bool(pairs) and set(pairs) <= set(_inits(original)) and all(
-        effect(original, f, t, fill) == effect(mutant, f, t, fill) for f, t in pairs for fill in (0x00, 0xA5, 0xFF))
+    return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
 
 
 def flag_only(stem: str, field: str):
@@ -139,7 +127,7 @@ def init_loop_equivalent(stem: str, macro: str) -> Equivalent:
         "zeroes (again) before it returns: undefined behaviour (an index one past an array) that UBSan reports, "
         "but the same bytes",
         "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
-        "state, so no prior content can matter)", init_memory_effect)
+        "state, so no prior content can matter)", partial(init_memory_effect, stem))
 
 
 def tie_equivalent(stem: str, function: str, changes: tuple[str, ...]) -> Equivalent:
@@ -287,6 +275,15 @@ LISTED: tuple[Equivalent, ...] = (
     tie_equivalent("median_average", "median_average_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {",
         "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {")),
+    Equivalent(
+        "median_average", "median_average_sample", (
+            "if ((oldest == state->low) [&& -> ||] (x > oldest)) {", "if ((oldest == state->low) && (x [> -> >=] oldest)) {",
+            "if ((oldest == state->high) [&& -> ||] (x < oldest)) {",
+            "if ((oldest == state->high) && (x [< -> <=] oldest)) {"),
+        "the extreme is recomputed in more cases: the recomputation scans the window (which already holds x) and "
+        "returns its true extreme, which is also what the kept value is in those cases",
+        "bounded exhaustive: every sequence over {0, 1} of N + 4 samples (each from init), outputs compared",
+        partial(_ties_exhaustive, "median_average")),
     tie_equivalent("median_average_block", "median_average_block_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {")),
 )
