@@ -165,6 +165,17 @@ def _ties_exhaustive(stem: str, original: Library, mutant: Library) -> bool:
     return True
 
 
+def _random_runs(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter on 20 000 full-scale random samples and 20 000 of five levels: the same outputs."""
+    rng = np.random.default_rng(19)
+    x = np.r_[rng.integers(-32768, 32768, 20000), rng.choice([-32768, -1, 0, 1, 32767], 20000)].astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        library[stem].reset()
+        outputs.append(library[stem].process(x))
+    return np.array_equal(outputs[0], outputs[1])
+
+
 def flag_equivalent(stem: str, function: str, field: str) -> Equivalent:
     """`field = 1u` -> `2u` where the field is a flag (its uses: assignments of constants and
     comparisons with 0u)."""
@@ -272,6 +283,15 @@ LISTED: tuple[Equivalent, ...] = (
     tie_equivalent("median", "median_push", (
         "while ((at > 0u) && (state->sorted[at - 1u] [> -> >=] x)) {",
         "while ((at < (m - 1u)) && (state->sorted[at + 1u] [< -> <=] x)) {")),
+    Equivalent(
+        "median", "median_push", ("while ((at < (m - 1u)) && (state->sorted[at + [1u -> 0u]] < x)) {",),
+        "the upward loop tests the value it has just moved down instead of the next one, so it runs one step "
+        "further (onto the first value >= x); the downward loop after it moves x back by that step when the value "
+        "is larger, and where it is equal the two places hold equal values: the same window",
+        "bounded exhaustive (every sequence over {-1, 0, 1} of N + 3 samples from init) and 40 000 random samples "
+        "(full scale and five levels), outputs compared",
+        lambda original, mutant: _ties_exhaustive("median", original, mutant)
+        and _random_runs("median", original, mutant)),
     tie_equivalent("median_average", "median_average_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {",
         "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {")),

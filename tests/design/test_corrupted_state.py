@@ -416,3 +416,23 @@ def test_median_window_without_its_oldest_sample(designs, library, raw):
         assert list(state.fields["sorted"]) == window and int(state.fields["count"]) == n
         assert int(state.fields["head"]) == (k + 1) % n
         assert state.canary_intact()
+
+
+@pytest.mark.parametrize("kind", marked([(k,) for k in sorted(BLOCKS)]))
+def test_a_block_at_the_sum_bound_continues(library, raw, kind):
+    """A block kind with N - 1 samples in and its running sum exactly at a bound (a state
+    inside every guard that no history gives): nothing restarts, the block completes with
+    that sum. Seen from outside: the same outputs as the state one unit inside the bound
+    whose next sample is one unit further out (the same block total, the same extremes)."""
+    n = int(library.manifest["kernels"][kind]["design"]["window"])
+    low, high = library.manifest["kernels"][kind]["thresholds"]["sum"]["values"]
+    history = np.resize(np.array([0, 2000], dtype=np.int16), n - 1)
+    after = _signal(n, 17)[: 2 * n]
+    for bound, inward in ((high, -1), (low, 1)):
+        outputs = []
+        for total, x in ((bound, 1000), (bound + inward, 1000 - inward)):
+            state = raw[kind].state(np.r_[np.zeros(n, np.int16), history])   # a first block done, N - 1 in
+            assert int(state.fields["count"]) == n - 1
+            state.fields["sum"] = total
+            outputs.append(raw[kind].process(state, np.r_[x, after].astype(np.int16)))
+        assert np.array_equal(outputs[0], outputs[1]), (kind, bound)
