@@ -178,13 +178,22 @@ def _guard_thresholds(design, block: bool, running_sum: bool) -> dict:
     return found
 
 
+def _position_thresholds(design) -> dict:
+    """The sliding median-average's guards: its one position field (fill count and oldest
+    sample's place, < 2N) and the running sum."""
+    n = design.window
+    return {"pos": threshold([2 * n], "a state with pos >= value (only a corrupted state) restarts the window"),
+            "sum": threshold(_sum_range(n), "a state whose running sum is outside [values] (only a corrupted "
+                                            "state) restarts the window")}
+
+
 # The constants of each kind's guards (templates/<kind>.c.in), for boundary tests
 # (tests/design/test_corrupted_state.py draws states exactly there and one beyond).
 _KIND_THRESHOLDS = {
     "limit": _limit_thresholds,
     "mean": partial(_guard_thresholds, block=True, running_sum=True),
     "median": partial(_guard_thresholds, block=False, running_sum=False),
-    "median_average": partial(_guard_thresholds, block=False, running_sum=True),
+    "median_average": _position_thresholds,
     "moving_average": partial(_guard_thresholds, block=False, running_sum=True),
     "median_average_block": partial(_guard_thresholds, block=True, running_sum=True),
 }

@@ -49,8 +49,16 @@ def boundary_vectors(limits: list[int], rows: int, seed: int) -> np.ndarray:
 # --- the manifest's thresholds are the C's ------------------------------------------------
 
 def compared_constants(text: str, macros: dict[str, int]) -> set[int]:
-    """Every constant a comparison of the C text has on one side (macros resolved)."""
+    """Every constant a comparison of the C text has on one side (macros resolved; a
+    parenthesised product of two constants, `(2u * N)`, on the right counts too)."""
     tokens = [t.text for t in tokenize(text)]
+
+    def value(operand: str) -> int | None:
+        digits = operand.rstrip("uUlL")
+        if digits.isdigit() or digits.lower().startswith("0x"):
+            return int(digits, 0)
+        return macros.get(operand)
+
     found = set()
     for i, t in enumerate(tokens):
         if t not in ("<", "<=", ">", ">=", "==", "!="):
@@ -59,11 +67,12 @@ def compared_constants(text: str, macros: dict[str, int]) -> set[int]:
             operand = tokens[j] if 0 <= j < len(tokens) else ""
             if j == i + 1 and operand == "-":
                 operand, sign = tokens[j + 1], -1
-            digits = operand.rstrip("uUlL")
-            if digits.isdigit() or digits.lower().startswith("0x"):
-                found.add(sign * int(digits, 0))
-            elif operand in macros:
-                found.add(sign * macros[operand])
+            if j == i + 1 and operand == "(" and tokens[j + 2:j + 5:2] == ["*", ")"]:
+                factors = [value(tokens[j + 1]), value(tokens[j + 3])]
+                if None not in factors:
+                    found.add(sign * factors[0] * factors[1])
+            elif value(operand) is not None:
+                found.add(sign * value(operand))
     return found
 
 

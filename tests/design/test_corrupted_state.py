@@ -39,7 +39,7 @@ BLOCKS = {k for k, g in RESTARTS if "restarts the block" in MANIFEST["kernels"][
 RNG_SEED = 19
 # The fields a restart sets as init does (the others - a held output, the window's old
 # samples - it leaves: nothing reads them before they are written again).
-RESTARTED_FIELDS = {"head", "count", "sum"}
+RESTARTED_FIELDS = {"head", "count", "pos", "sum"}
 
 
 def marked(cases):
@@ -102,7 +102,7 @@ def _corrupt_values(kind: str, guard: str, bounds: list[int], field_dtype) -> li
     if guard == "sum":
         low, high = bounds
         return [high + 1, high + 2, int(np.iinfo(field_dtype).max), low - 1, low - 2, int(np.iinfo(field_dtype).min)]
-    first = bounds[0] if (guard == "head" or kind in BLOCKS) else bounds[0] + 1   # head >= N, mean count >= N
+    first = bounds[0] if (guard in ("head", "pos") or kind in BLOCKS) else bounds[0] + 1  # head >= N, pos >= 2N
     return [first, first + 1, top]
 
 
@@ -155,6 +155,8 @@ def _at_bound_histories(kind: str, guard: str, n: int, bounds: list[int]) -> lis
                 np.r_[rng.integers(-32768, 32768, 2 * n), np.full(n, 32767)].astype(np.int16)]
     # head == N - 1 after k N + N - 1 samples; the largest count: N - 1 for the mean (its
     # block count after k N + N - 1 samples), N for a full window
+    if guard == "pos":                                    # pos == 2N - 1 after k N + N - 1 samples, k >= 1
+        return [rng.integers(-32768, 32768, k * n + n - 1).astype(np.int16) for k in (1, 2, 3)]
     lengths = [k * n + n - 1 for k in (0, 1, 2)] if guard == "head" or kind in BLOCKS else [n, 2 * n + 1, 5 * n]
     return [rng.integers(-32768, 32768, length).astype(np.int16) for length in lengths]
 
@@ -176,7 +178,7 @@ def test_a_state_at_a_guard_continues(designs, library, raw, kind, guard):
         field = int(state.fields[guard])
         if guard == "sum":
             assert field in bounds, (kind, field, bounds)
-        elif guard == "head":
+        elif guard in ("head", "pos"):
             assert field == bounds[0] - 1
         else:
             assert field == (bounds[0] - 1 if kind in BLOCKS else bounds[0])
@@ -276,8 +278,8 @@ def _valid(kind: str, fields, thresholds: dict) -> bool:
         values = item["values"]
         if guard == "sum":
             ok &= values[0] <= int(fields["sum"]) <= values[1]
-        elif guard == "head":
-            ok &= int(fields["head"]) < values[0]
+        elif guard in ("head", "pos"):
+            ok &= int(fields[guard]) < values[0]
         elif guard == "count":
             ok &= int(fields["count"]) < values[0] if kind in BLOCKS else int(fields["count"]) <= values[0]
     return ok
