@@ -294,7 +294,10 @@ LISTED: tuple[Equivalent, ...] = (
         and _random_runs("median", original, mutant)),
     tie_equivalent("median_average", "median_average_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {",
-        "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {")),
+        "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {",
+        # the position-field form (one `pos` for the fill count and the oldest sample's place)
+        "if ((pos == 0u) || (x [< -> <=] state->low)) {", "if ((pos == 0u) || (x [> -> >=] state->high)) {",
+        "if (x [<= -> <] state->low) {", "if (x [>= -> >] state->high) {")),
     Equivalent(
         "median_average", "median_average_sample", (
             "if ((oldest == state->low) [&& -> ||] (x > oldest)) {", "if ((oldest == state->low) && (x [> -> >=] oldest)) {",
