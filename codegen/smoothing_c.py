@@ -3,10 +3,12 @@ average) from design.smoothing.SmoothingDesign objects: one header and source ea
 the same init/step/process API as the FIR and IIR."""
 from __future__ import annotations
 
+from functools import partial
+
 from . import cfmt
 from .common_c import fixed_header_name
 from .filter_c import declarations, manifest_head, step_and_process
-from .kernel import EmittedKernel, FilterApi
+from .kernel import EmittedKernel, FilterApi, threshold
 from .render import render
 
 # What each kind computes, for its header (N and the threshold are filled in).
@@ -74,6 +76,7 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
         "fixed_point": {"accumulator": "int32_t", "rounding": "nearest, ties toward +inf",
                         "saturation": "none needed"},
         "error_bound_lsb": design.error_bound_lsb,
+        "thresholds": _KIND_THRESHOLDS[design.kind](design),
     }
     return EmittedKernel(design.name, {f"include/{header_name}": header, f"src/{api.base}.c": source}, manifest)
 
@@ -148,10 +151,60 @@ def _means(design) -> dict:
     return {"full_mean": f"{design.name}_full_mean", "warm_mean": f"{design.name}_warm_mean"}
 
 
+def _limit_thresholds(design) -> dict:
+    rejects = (threshold([design.max_rejects], "after value rejections in a row the next sample is accepted")
+               if design.max_rejects else threshold([65535], "rejections are counted up to value"))
+    return {"jump": threshold([design.threshold], "a sample at most value from the last output is accepted"),
+            "rejects": rejects}
+
+
+def _guard_thresholds(design, block: bool, running_sum: bool) -> dict:
+    """A window kind's guards (head, count; the running sum) or a block kind's (count; the
+    running sum): a state beyond them (only a corrupted one) restarts."""
+    n = design.window
+    restart = "restarts the block" if block else "restarts the window"
+    found = {}
+    if not block:
+        found["head"] = threshold([n], f"a state with head >= value (only a corrupted state) {restart}")
+    found["count"] = threshold([n], f"a state with count {'>=' if block else '>'} value "
+                                    f"(only a corrupted state) {restart}")
+    if running_sum:
+        found["sum"] = threshold(_sum_range(n), f"a state whose running sum is outside [values] (only a corrupted "
+                                                f"state) {restart}")
+    return found
+
+
+def _position_thresholds(design) -> dict:
+    """The sliding median-average's guards: its one position field (fill count and oldest
+    sample's place, < 2N) and the running sum."""
+    n = design.window
+    return {"pos": threshold([2 * n], "a state with pos >= value (only a corrupted state) restarts the window"),
+            "sum": threshold(_sum_range(n), "a state whose running sum is outside [values] (only a corrupted "
+                                            "state) restarts the window")}
+
+
+# The constants of each kind's guards (templates/<kind>.c.in), for boundary tests
+# (tests/design/test_corrupted_state.py draws states exactly there and one beyond).
+_KIND_THRESHOLDS = {
+    "limit": _limit_thresholds,
+    "mean": partial(_guard_thresholds, block=True, running_sum=True),
+    "median": partial(_guard_thresholds, block=False, running_sum=False),
+    "median_average": _position_thresholds,
+    "moving_average": partial(_guard_thresholds, block=False, running_sum=True),
+    "median_average_block": partial(_guard_thresholds, block=True, running_sum=True),
+}
+
+
+def _sum_range(n: int) -> tuple[int, int]:
+    """The running sum of at most n int16 samples lies in this range."""
+    return -32768 * n, 32767 * n
+
+
 def _corrupt_sum(n: int) -> str:
     """C condition: the running sum of at most n int16 samples is outside its range,
     which only a corrupted state can give (then the filter restarts, defined)."""
-    return f"(state->sum > {32767 * n}) || (state->sum < {-32768 * n})"
+    low, high = _sum_range(n)
+    return f"(state->sum > {high}) || (state->sum < {low})"
 
 
 _KIND_CODE = {"limit": _limit, "mean": _mean, "moving_average": _moving_average,

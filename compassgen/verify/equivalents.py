@@ -1,0 +1,327 @@
+"""Equivalent mutants whose object code differs, each with the reason it cannot change an
+output and the check that shows it. `compassgen mutants` runs the check on a survivor
+(original and mutant library both loaded, in a forked child) and calls the mutant
+equivalent only when the check passes; object-code-identical mutants need no listing
+(verify/object_code.py).
+
+A listing names its site prefix-free: the file stem ("atan2" is <prefix>_atan2.c), the
+function and the changed line as Mutant.describe() writes it, `{p}` / `{P}` standing for
+the prefix. Its check compares the two libraries on every input where the mutated
+expression can decide differently (the "differing set"), which for a comparison with a
+constant is where its two sides are equal: an exhaustive check of the only inputs that
+matter, stated in `method`."""
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+from functools import partial
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from ..bindings.api import Library
+from .mutate import Mutant
+
+
+@dataclass(frozen=True)
+class Equivalent:
+    stem: str
+    function: str
+    changes: tuple[str, ...]        # the listed sites (several mutants may share a reason)
+    reason: str
+    method: str
+    check: Callable[[Library, Library], bool]
+
+    def holds(self, original: Path, mutant: Path) -> bool:
+        """Load both libraries (each built in its own folder beside it) and run the check."""
+        from ..pipeline import load_library
+
+        libraries = [load_library(d, build_dir=Path(d).parent / "equivalence-cffi") for d in (original, mutant)]
+        return bool(self.check(*libraries))
+
+
+def _source(library: Library, stem: str) -> str:
+    return (library.directory / "src" / f"{library.manifest['prefix']}_{stem}.c").read_text()
+
+
+def shift_by_zero(stem: str, variable: str):
+    """A check for `if (bits > 16u)` mutated to decide differently at bits = 16 only: the
+    guarded block (in the mutant's own text) shifts `variable`s by bits - 16u and does
+    nothing else, so on the differing set it shifts by 0, the identity (symbolic)."""
+    block = (f"        const uint32_t shift = bits - 16u;\n        {variable[0]} = {variable[0]} >> shift;\n"
+             f"        {variable[1]} = {variable[1]} >> shift;\n    }}\n")
+
+    def check(original: Library, mutant: Library) -> bool:
+        text = _source(mutant, stem)
+        return any(text.count(f"if (bits {cond}) {{\n" + block) == 1 for cond in (">= 16u", "> 15u"))
+
+    return check
+
+
+INT16 = np.arange(-32768, 32768, dtype=np.int64)
+
+
+def _atan2_on_the_x_axis(original: Library, mutant: Library) -> bool:
+    """lc_atan2(0, x) and lc_atan2_32(0, x) for every int16 x and the int32 edges."""
+    zeros = np.zeros_like(INT16)
+    if not np.array_equal(original.atan2.process(zeros, INT16), mutant.atan2.process(zeros, INT16)):
+        return False
+    xs = [-(2**31), -(2**31) + 1, -65537, -65536, -65535, 65535, 65536, 65537, 2**31 - 1, *range(-300, 301)]
+    return all(original.atan2.atan2_32(0, x) == mutant.atan2.atan2_32(0, x) for x in xs)
+
+
+def init_memory_effect(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter `stem`'s init (manifest "init", "state_type") leaves the same bytes in its
+    state struct and in 64 bytes after it, whatever the memory held before (filled 0x00,
+    0xA5, 0xFF), in both libraries."""
+    def effect(library: Library, fill: int) -> bytes:
+        c = library.manifest["kernels"][stem]["c"]
+        function, state_type = c["init"].split("(")[0].split()[-1], c["state_type"]
+        ffi = library.ffi
+        size = ffi.sizeof(state_type) + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, bytes([fill]) * size, size)
+        getattr(library.lib, function)(ffi.cast(f"{state_type} *", memory))
+        return bytes(ffi.buffer(memory))
+
+    return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
+
+
+def flag_only(stem: str, field: str):
+    """A check for a non-zero constant replaced by another one in `field = c;`: every use
+    of the field in the kernel's C is an assignment or a comparison with 0 (symbolic, on
+    the mutant's own text), so 1 and 2 are the same flag."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        # the kernel's own file: the field is a member of its state struct (no other source
+        # of the library names that struct's members)
+        for text in (_source(mutant, stem),):
+            tokens = [t.text for t in tokenize(text)]
+            for i in range(len(tokens) - 2):
+                if "".join(tokens[i:i + 3]) != field:
+                    continue
+                after = tokens[i + 3:i + 5]
+                if after[:1] == ["="]:
+                    value = tokens[i + 4].rstrip("uU")
+                    if not value.isdigit():
+                        return False
+                elif after not in (["==", "0u"], ["!=", "0u"]):
+                    return False
+        return True
+
+    return check
+
+
+def _text_holds(library: Library, stem: str, text: str) -> bool:
+    """Whether the library's <prefix>_<stem>.c holds text ({P} standing for the prefix) once."""
+    return _source(library, stem).count(text.replace("{P}", library.manifest["prefix"].upper())) == 1
+
+
+def init_loop_equivalent(stem: str, macro: str) -> Equivalent:
+    """The ring-clearing loop of a window filter's init run once more (`<` -> `<=`)."""
+    return Equivalent(
+        stem, f"{{p}}_{stem}_init", (f"for (i = 0u; i [< -> <=] {{P}}_{macro}_N; i++) {{",),
+        "the extra iteration writes one element past the ring, into the struct's next member, which the same init "
+        "zeroes (again) before it returns: undefined behaviour (an index one past an array) that UBSan reports, "
+        "but the same bytes",
+        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
+        "state, so no prior content can matter)", partial(init_memory_effect, stem))
+
+
+def tie_equivalent(stem: str, function: str, changes: tuple[str, ...]) -> Equivalent:
+    """A comparison of the new sample with a kept one made non-strict (`<` -> `<=`, `>` ->
+    `>=`): it decides differently only when the two are equal, where moving the new sample
+    past the kept one (a sorted window) or storing it in its place (an extreme) leaves the
+    same int16 values, the same bytes."""
+    return Equivalent(
+        stem, function, changes,
+        "decides differently only for a sample equal to the one it is compared with; there both branches leave "
+        "the same values (an equal sample moved past, or stored over its equal)",
+        "bounded exhaustive: every sequence over {-1, 0, 1} of N + 3 samples (over {0, 1} of N + 4 for a window "
+        "too long for that), each from init, outputs compared", partial(_ties_exhaustive, stem))
+
+
+TIE_SEQUENCES = 200_000
+
+
+def tie_sequences(window: int) -> np.ndarray:
+    """Every sequence over {-1, 0, 1} of window + 3 samples (the window full, then three
+    replacements), or over {0, 1} of window + 4 where that would be more than TIE_SEQUENCES."""
+    alphabet, length = ((-1, 0, 1), window + 3) if 3 ** (window + 3) <= TIE_SEQUENCES else ((0, 1), window + 4)
+    return np.array(list(itertools.product(alphabet, repeat=length)), dtype=np.int16)
+
+
+def _ties_exhaustive(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter on every tie_sequences() sequence, each from init: the same outputs."""
+    for row in tie_sequences(original.manifest["kernels"][stem]["design"]["window"]):
+        outputs = []
+        for library in (original, mutant):
+            library[stem].reset()
+            outputs.append(library[stem].process(row))
+        if not np.array_equal(outputs[0], outputs[1]):
+            return False
+    return True
+
+
+def _random_runs(stem: str, original: Library, mutant: Library) -> bool:
+    """The filter on 20 000 full-scale random samples and 20 000 of five levels: the same outputs."""
+    rng = np.random.default_rng(19)
+    x = np.r_[rng.integers(-32768, 32768, 20000), rng.choice([-32768, -1, 0, 1, 32767], 20000)].astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        library[stem].reset()
+        outputs.append(library[stem].process(x))
+    return np.array_equal(outputs[0], outputs[1])
+
+
+def flag_equivalent(stem: str, function: str, field: str) -> Equivalent:
+    """`field = 1u` -> `2u` where the field is a flag (its uses: assignments of constants and
+    comparisons with 0u)."""
+    return Equivalent(stem, function, (f"{field} = [1u -> 2u];",),
+                      f"{field.split('->')[-1]} is a flag: every use of it compares it with 0",
+                      f"symbolic: every use of {field} in the kernel's C is an assignment of a constant or a "
+                      "comparison with 0u", flag_only(stem, field))
+
+
+def _atan2_32_at_16_bits(original: Library, mutant: Library) -> bool:
+    """lc_atan2_32 where the larger magnitude has exactly 16 bits: 2^16 pairs, both signs."""
+    rng = np.random.default_rng(16)
+    big = rng.integers(32768, 65536, 4096)
+    other = rng.integers(0, 65536, 4096)
+    pairs = [(b, o) for b, o in zip(big, other)] + [(32768, 0), (65535, 65535), (32768, 32768), (65535, 1)]
+    pairs += [(o, b) for b, o in pairs]
+    return all(original.atan2.atan2_32(sy * int(y), sx * int(x)) == mutant.atan2.atan2_32(sy * int(y), sx * int(x))
+               for y, x in pairs for sy in (1, -1) for sx in (1, -1))
+
+
+def _correct_at_the_int16_edges(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_correct where the unsaturated result is exactly 32767 or -32768 (the
+    identity maps raw to itself) and one beyond (a gain of 2 on +-16384)."""
+    prefix = original.manifest["prefix"]
+    outputs = []
+    for library in (original, mutant):
+        ffi, lib = library.ffi, library.lib
+        params = ffi.new(f"{prefix}_cal_params_t *")
+        getattr(lib, f"{prefix}_cal_params_identity")(params)
+        out = ffi.new("int16_t[3]")
+        rows = []
+        for raw in ((32767, -32768, 0), (-32768, 32767, 1), (16384, -16384, 32767)):
+            getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", raw), out)
+            rows.append(tuple(out))
+        params.shift = 0                                         # gain 2: 16384 -> 32768, saturated
+        getattr(lib, f"{prefix}_cal_params_seal")(params)
+        getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", (16384, -16384, -16385)), out)
+        rows.append(tuple(out))
+        outputs.append(rows)
+    return outputs[0] == outputs[1] and (32767, -32768, 0) in outputs[0]
+
+
+def _limit_at_zero_jump(original: Library, mutant: Library) -> bool:
+    """The limit filter where the jump is 0 (x equal to the last output), for every int16
+    level: each level twice in a row, from init (each first one is a jump of 1, accepted)."""
+    x = np.repeat(np.arange(-32768, 32768), 2).astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        library["limit"].reset()
+        outputs.append(library["limit"].process(x))
+    return np.array_equal(outputs[0], outputs[1])
+
+
+LISTED: tuple[Equivalent, ...] = (
+    Equivalent(
+        "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
+        "jump = 0 (the only value where the test decides differently) gives magnitude 0 on either branch: "
+        "-0 = 0",
+        "exhaustive over the differing set: x equal to the last output, for every int16 level", _limit_at_zero_jump),
+    flag_equivalent("limit", "limit_sample", "state->started"),
+    flag_equivalent("median_average_block", "median_average_block_sample", "state->first_done"),
+    Equivalent(
+        "atan2", "{p}_atan2_impl",
+        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
+        "y = 0 counted as negative: the angle on the x axis (0 or 32768) is its own reflection, 65536 - a = a "
+        "modulo 2^16",
+        "exhaustive over the differing set: y = 0 with every int16 x", _atan2_on_the_x_axis),
+    Equivalent(
+        "atan2", "{p}_atan2_32",
+        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
+        "y = 0 counted as negative: the angle on the x axis is its own reflection (as in atan2)",
+        "the differing set y = 0: every int16 x, and x at the 16-bit reduction and int32 edges", _atan2_on_the_x_axis),
+    Equivalent(
+        "atan2", "{p}_atan2_32", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
+        "at bits = 16 (the only input where the mutated test decides differently) the block shifts by "
+        "bits - 16 = 0: a shift by zero",
+        "symbolic (the block's text: a shift by bits - 16u and nothing else), and 2^15 pairs whose larger "
+        "magnitude has 16 bits, every sign",
+        lambda original, mutant: shift_by_zero("atan2", ("ay", "ax"))(original, mutant)
+        and _atan2_32_at_16_bits(original, mutant)),
+    Equivalent(
+        "heading", "{p}_heading_atan2_64", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
+        "at bits = 16 the block shifts the (east, north) magnitudes by bits - 16 = 0: a shift by zero",
+        "symbolic (the block's text: a shift by bits - 16u and nothing else)", shift_by_zero("heading", ("my", "mx"))),
+    Equivalent(
+        "cal", "{p}_cal_sat16_64",
+        ("if (value [> -> >=] (int64_t)INT16_MAX) {", "} else if (value [< -> <=] (int64_t)INT16_MIN) {"),
+        "at value = INT16_MAX (INT16_MIN), the only input where the test decides differently, saturating "
+        "gives the value itself",
+        "the differing set is one value each; through <prefix>_cal_correct with results exactly 32767 and "
+        "-32768, and saturated ones", _correct_at_the_int16_edges),
+    flag_equivalent("mean", "mean_sample", "state->first_done"),
+    init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
+    Equivalent(
+        "median_average", "median_average_extreme", ("for (i = [1u -> 0u]; i < {P}_MEDIAN_AVERAGE_N; i++) {",),
+        "the extra first iteration compares best = sign ring[0] with itself: v < best is false, nothing changes",
+        "symbolic (the mutant's text: best starts as sign * ring[0], the loop body is that comparison and "
+        "assignment only)", lambda original, mutant: _text_holds(mutant, "median_average", (
+            "    int32_t best = sign * (int32_t)state->ring[0];\n    uint32_t i;\n"
+            "    for (i = 0u; i < {P}_MEDIAN_AVERAGE_N; i++) {\n"
+            "        const int32_t v = sign * (int32_t)state->ring[i];\n"
+            "        if (v < best) {\n            best = v;\n        }\n    }\n"))),
+    init_loop_equivalent("median", "MEDIAN"),
+    init_loop_equivalent("moving_average", "MOVING_AVERAGE"),
+    tie_equivalent("median", "median_push", (
+        "while ((at > 0u) && (state->sorted[at - 1u] [> -> >=] x)) {",
+        "while ((at < (m - 1u)) && (state->sorted[at + 1u] [< -> <=] x)) {")),
+    Equivalent(
+        "median", "median_push", ("while ((at < (m - 1u)) && (state->sorted[at + [1u -> 0u]] < x)) {",),
+        "the upward loop tests the value it has just moved down instead of the next one, so it runs one step "
+        "further (onto the first value >= x); the downward loop after it moves x back by that step when the value "
+        "is larger, and where it is equal the two places hold equal values: the same window",
+        "bounded exhaustive (every sequence over {-1, 0, 1} of N + 3 samples from init) and 40 000 random samples "
+        "(full scale and five levels), outputs compared",
+        lambda original, mutant: _ties_exhaustive("median", original, mutant)
+        and _random_runs("median", original, mutant)),
+    tie_equivalent("median_average", "median_average_sample", (
+        "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {",
+        "} else if (x [< -> <=] state->low) {", "} else if (x [> -> >=] state->high) {",
+        # the position-field form (one `pos` for the fill count and the oldest sample's place)
+        "if ((pos == 0u) || (x [< -> <=] state->low)) {", "if ((pos == 0u) || (x [> -> >=] state->high)) {",
+        "if (x [<= -> <] state->low) {", "if (x [>= -> >] state->high) {")),
+    Equivalent(
+        "median_average", "median_average_sample", (
+            "if ((oldest == state->low) [&& -> ||] (x > oldest)) {", "if ((oldest == state->low) && (x [> -> >=] oldest)) {",
+            "if ((oldest == state->high) [&& -> ||] (x < oldest)) {",
+            "if ((oldest == state->high) && (x [< -> <=] oldest)) {"),
+        "the extreme is recomputed in more cases: the recomputation scans the window (which already holds x) and "
+        "returns its true extreme, which is also what the kept value is in those cases",
+        "bounded exhaustive: every sequence over {0, 1} of N + 4 samples (each from init), outputs compared",
+        partial(_ties_exhaustive, "median_average")),
+    tie_equivalent("median_average_block", "median_average_block_sample", (
+        "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {")),
+)
+
+
+def generic(text: str, prefix: str) -> str:
+    """text with the prefix written {p} / {P}."""
+    return text.replace(f"{prefix}_", "{p}_").replace(f"{prefix.upper()}_", "{P}_")
+
+
+def find_equivalent(m: Mutant, prefix: str, text: str) -> Equivalent | None:
+    """The listing of mutant m of the file text, if any."""
+    stem = m.file.removeprefix(f"{prefix}_").removesuffix(".c")
+    change, function = generic(m.describe(text), prefix), generic(m.function, prefix)
+    for listed in LISTED:
+        if (listed.stem, listed.function) == (stem, function) and change in listed.changes:
+            return listed
+    return None
