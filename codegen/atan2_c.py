@@ -71,8 +71,9 @@ Cost: one 32-bit unsigned division (UDIV on Cortex-M3), about {design.cycles} cy
         },
         "input": {"type": "int16_t (int32_t for _32)", "range": "any pair; only the ratio matters",
                   "zero": "(0, 0) returns 0"},
-        "thresholds": {"reduce": threshold([CORE_MAG_BITS], "_32: when the larger magnitude has more than value "
-                                                            "bits, both are shifted right to value bits")},
+        "thresholds": {"reduce": threshold([(1 << CORE_MAG_BITS) - 1],
+                                           "_32: when the larger magnitude exceeds value, both are shifted right "
+                                           f"to {CORE_MAG_BITS} bits")},
         "output": {"type": "uint16_t", "format": "binary angle, 65536 = 360 deg, [0, 65536)",
                    "lsb_deg": float(cfmt.number(LSB_DEG))},
         "design": {

@@ -12,7 +12,8 @@ import pytest
 from compassgen.codegen.build_files import emit_build_files
 from compassgen.codegen.calibration_c import emit_calibration
 from compassgen.codegen.common_c import emit_fixed_header
-from compassgen.design.heading import heading_oracle
+from compassgen.design.fixedpoint import LSB_DEG
+from compassgen.design.heading import heading_float64, heading_oracle
 from compassgen.pipeline import load_library
 
 from tests.helpers.ctools import LIBCOMPASS
@@ -71,12 +72,15 @@ def test_without_the_fits_nothing_of_them_is_declared(designs):
         assert line in full_header, line
 
 
-def test_small_library_computes_what_the_committed_one_does(small_library, library, tmp_path):
+def test_small_library_computes_what_the_committed_one_does(small_library, designs, library, tmp_path):
     """The small library (bit-by-bit root, no fits) compiled on the host through the
     bindings (whose cdef then has no fit function to link): its heading is bit-exact with
-    the oracle and with the committed library on random and edge vectors, its filters
+    its oracle on random and edge vectors and, as the AVR has no 32 x 32 -> 64 multiply,
+    takes the int32 path (design/heading.py): pitch, roll and status equal the committed
+    library's, the heading differs from it by at most the two paths' bounds; its filters
     equal the committed ones."""
-    designs, path = small_library
+    small_designs, path = small_library
+    assert small_designs.heading.path == "int32" and designs.heading.path == "int64"
     small = load_library(path, build_dir=tmp_path / "cffi")
     rng = np.random.default_rng(15)
     mag = rng.integers(-32768, 32768, (4000, 3))
@@ -85,10 +89,19 @@ def test_small_library_computes_what_the_committed_one_does(small_library, libra
                [32767, -32768, 32767], [3, -4, 12]]
     got = small["heading"].process(mag, acc)
     want = library["heading"].process(mag, acc)
-    oracle = heading_oracle(designs.heading, mag, acc)
+    oracle = heading_oracle(small_designs.heading, mag, acc)
     for field in ("magnetic", "true_heading", "pitch", "roll", "status"):
-        assert np.array_equal(got[field], want[field]), field
         assert np.array_equal(np.asarray(got[field], dtype=np.int64), np.asarray(oracle[field], dtype=np.int64)), field
+    for field in ("pitch", "roll"):
+        assert np.array_equal(got[field], want[field]), field
+    f = heading_float64(designs.heading, mag, acc)
+    finite = np.isfinite(small_designs.heading.bound_deg_at_pitch(f["pitch"]))
+    assert np.array_equal(got["status"][finite], want["status"][finite])
+    ok = (got["status"] == 0) & (want["status"] == 0)
+    diff = np.abs(np.mod((got["magnetic"].astype(float) - want["magnetic"].astype(float)) * LSB_DEG + 180.0, 360.0)
+                  - 180.0)
+    limit = small_designs.heading.bound_deg_at_pitch(f["pitch"]) + designs.heading.heading_bound_deg
+    assert np.sum(ok) > 3000 and np.all(diff[ok] <= limit[ok])
     x = rng.integers(-32768, 32768, 512).astype(np.int16)
     for name in ("fir", "iir", "median_average"):
         small[name].reset()

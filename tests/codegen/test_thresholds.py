@@ -133,7 +133,7 @@ def test_heading_with_both_vectors_at_thresholds(designs, library):
 def test_atan2_32_at_the_reduction_threshold(designs, library):
     """Magnitudes at 2^16 +- 1 (where the pair is shifted down to 16 bits), both signs, the
     other component below, at and above it."""
-    limit = 1 << values(library, "atan2", "reduce")[0]
+    limit = values(library, "atan2", "reduce")[0] + 1       # the first magnitude that is reduced
     rng = np.random.default_rng(3)
     pairs = []
     for big in around(limit) + around(2 * limit):
