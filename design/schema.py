@@ -158,7 +158,7 @@ SCHEMA: tuple[Table, ...] = (
             maximum=max(INT_BITS), rule="only 16 or 32, and a known core's own"),
         Key("hardware_divide", "boolean", "Whether a 32-bit division is fast: a divide instruction, or a hardware "
             "divider behind the compiler's division helper (RP2040's SIO with the Pico SDK). With one the square "
-            "root is Newton's (three divisions), without one a bit-by-bit loop (no division); both give the same "
+            "root is Newton's (two divisions), without one a bit-by-bit loop (no division); both give the same "
             "results. \"auto\" takes the core's.", default=AUTO, auto=True),
         Key("long_multiply", "boolean", "Whether the core multiplies 32 x 32 -> 64 bits in one instruction; \"auto\" "
             "takes the core's. Recorded and reported; no implementation depends on it yet.", default=AUTO,

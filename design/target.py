@@ -7,11 +7,13 @@ implementations that give identical results (one Python model, one set of proofs
 cheaper one for the core, and the C dialect the build files ask for:
 
 - the square root of the fixed-point header (<prefix>_sqrt_round32, used by tilt and
-  heading): Newton's iteration, three 32-bit divisions, where division is fast; a
-  bit-by-bit loop with no division where it is not. Estimated cycles per call, measured
-  on the benchmarks' emulator and timing model (-O2, 417 inputs): Cortex-M3 Newton 106,
-  bit-by-bit 171; Cortex-M0+ Newton 420 (three calls of libgcc's __aeabi_uidiv),
-  bit-by-bit 182; end to end, docs/portability.md gives heading and the compass step on
+  heading): Newton's iteration, two 32-bit divisions from a linear seed, where division is
+  fast; a bit-by-bit loop with no division where it is not. Estimated cycles per call,
+  measured on the benchmarks' emulator and timing model (-O2, 417 inputs) when Newton took
+  three divisions: Cortex-M3 Newton 106, bit-by-bit 171; Cortex-M0+ Newton 420 (three
+  calls of libgcc's __aeabi_uidiv), bit-by-bit 182. The seeded two-step Newton took 70 est.
+  cycles off lc_heading on M3-O2 (890 -> 820) and 379 on M0+-O2 (2608 -> 2229; benchmarks.run,
+  three roots a call). End to end, docs/portability.md gives heading and the compass step on
   the M0+ for both roots, with the command that measured them;
 - the build files' C dialect: gnu99 for AVR, so that avr-gcc knows the `__flash` address
   space and <PREFIX>_ROM puts the constant tables in program memory (the sources are
@@ -63,7 +65,7 @@ CORES: dict[str, Core] = {c.name: c for c in (
 )}
 DEFAULT_CORE = "generic"
 SQRT_METHODS = {
-    "newton": "Newton's iteration from a power-of-two start, three 32-bit divisions, one correction",
+    "newton": "Newton's iteration from a linear seed, two 32-bit divisions, one correction",
     "bitwise": "bit-by-bit (restoring) square root, 16 steps of shift, compare and subtract, no division",
 }
 

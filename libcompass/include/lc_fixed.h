@@ -198,21 +198,24 @@ static inline uint32_t lc_bit_length64(uint64_t v)
 
 /*
  * round(sqrt(v)) for every uint32_t v (result 0..65536), |result - sqrt(v)| <= 1/2.
- * Newton's iteration from x0 = 2^e (u + 1) / 2 >= sqrt(v) (v = u 4^e, 1 <= u < 4: within
- * 25 %), three steps rounding up (so x never reaches 0: no division by zero), then one
- * correction to floor(sqrt(v)) and the rounding. Equal to round(sqrt(v)) for all 2^32
- * inputs (compassgen sweep sqrt; a slice in the test suite). This version is for cores
- * with a hardware divide (spec target.hardware_divide): there three UDIVs cost less than
- * the 16-step bit-by-bit loop the generator emits for cores without one.
+ * Newton's iteration from a linear seed: v = u 4^e (1 <= u < 4), x0 = 2^e (2901 + 1450 u)
+ * / 4096 + 1, the line closest to sqrt(u) on [1, 4] that stays above it (within 6.3 %),
+ * so two steps (rounding up: x never reaches 0, no division by zero) leave x within one of
+ * floor(sqrt(v)); then one correction to floor(sqrt(v)) and the rounding. Equal to
+ * round(sqrt(v)) for all 2^32 inputs (compassgen sweep sqrt; a slice in the test suite).
+ * This version is for cores with a hardware divide (spec target.hardware_divide): there
+ * two UDIVs cost less than the 16-step bit-by-bit loop the generator emits for cores
+ * without one.
  */
 static inline uint32_t lc_sqrt_round32(uint32_t v)
 {
     uint32_t root = 0u;
     if (v != 0u) {
         const uint32_t e = (lc_bit_length32(v) - 1u) >> 1u;
-        uint32_t x = ((v >> e) + ((uint32_t)1u << e)) >> 1u;
+        /* (2901 << e) < 2^27 and 1450 (v >> e) < 2^28: the sum fits */
+        uint32_t x = ((((uint32_t)2901u << e) + (1450u * (v >> e))) >> 12u) + 1u;
         uint32_t i;
-        for (i = 0u; i < 3u; i++) {
+        for (i = 0u; i < 2u; i++) {
             x = ((x + (v / x)) + 1u) >> 1u;
         }
         if (x > 65535u) {

@@ -112,7 +112,7 @@ def test_small_library_misra_finds_nothing(platform, small_library, tmp_path):
 
 def test_the_avr_square_root_choice_is_cheaper_on_avr(small_library, tmp_path):
     """simavr's cycle counts of one heading call: the small library's bit-by-bit root
-    against the committed library's Newton root (three __udivmodsi4 calls a root)."""
+    against the committed library's Newton root (two __udivmodsi4 calls a root)."""
     avr = platforms.BY_NAME["avr"]
     newton = probe(avr, LIBCOMPASS, tmp_path / "newton").cost_per_call("heading")
     bitwise = probe(avr, small_library[1], tmp_path / "bitwise").cost_per_call("heading")
