@@ -28,14 +28,20 @@ def asan_runtime() -> str | None:
     return path if os.path.isabs(path) and os.path.exists(path) else None
 
 
+def sanitized_env(runtime: str) -> dict[str, str]:
+    """The environment of a pytest run against sanitized builds: every finding fatal,
+    leaks not checked (CPython's own allocations are not ours)."""
+    return {SANITIZE_ENV: SANITIZERS, "LD_PRELOAD": runtime, "ASAN_OPTIONS": "detect_leaks=0:abort_on_error=1",
+            "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1"}
+
+
 def run_sanitized(rootdir: Path, args: list[str], env: dict[str, str], timeout: float) -> Outcome:
     """pytest args in rootdir under the sanitizers: "failed" with the sanitizer's report line,
     "passed", or "error" (no runtime, a timeout)."""
     runtime = asan_runtime()
     if runtime is None:
         return Outcome("error", 0.0, detail="no libasan.so for gcc")
-    full_env = dict(os.environ, **env, **{SANITIZE_ENV: SANITIZERS}, LD_PRELOAD=runtime,
-                    ASAN_OPTIONS="detect_leaks=0:abort_on_error=1", UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    full_env = dict(os.environ, **env, **sanitized_env(runtime))
     started = time.monotonic()
     try:
         # --capture=no: the sanitizers abort the process, their report must reach our stderr

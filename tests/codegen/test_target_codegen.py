@@ -13,7 +13,7 @@ from compassgen.codegen.build_files import emit_build_files
 from compassgen.codegen.calibration_c import emit_calibration
 from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.design.fixedpoint import LSB_DEG
-from compassgen.design.heading import heading_float64, heading_oracle
+from compassgen.design.heading import angle_difference_deg, heading_float64, heading_oracle
 from compassgen.pipeline import load_library
 
 from tests.helpers.ctools import LIBCOMPASS
@@ -98,8 +98,7 @@ def test_small_library_computes_what_the_committed_one_does(small_library, desig
     finite = np.isfinite(small_designs.heading.bound_deg_at_pitch(f["pitch"]))
     assert np.array_equal(got["status"][finite], want["status"][finite])
     ok = (got["status"] == 0) & (want["status"] == 0)
-    diff = np.abs(np.mod((got["magnetic"].astype(float) - want["magnetic"].astype(float)) * LSB_DEG + 180.0, 360.0)
-                  - 180.0)
+    diff = np.abs(angle_difference_deg(got["magnetic"] * LSB_DEG, want["magnetic"] * LSB_DEG))
     limit = small_designs.heading.bound_deg_at_pitch(f["pitch"]) + designs.heading.heading_bound_deg
     assert np.sum(ok) > 3000 and np.all(diff[ok] <= limit[ok])
     x = rng.integers(-32768, 32768, 512).astype(np.int16)

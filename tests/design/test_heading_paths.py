@@ -21,10 +21,6 @@ from compassgen.verify.attitudes import random_attitudes, synthetic_readings
 STRICT = [[85.0, 0.01]]          # the int32 path is proven to ~0.076 deg at 85 deg: int64 needed
 
 
-def wrap(v):
-    return np.mod(np.asarray(v, float) + 180.0, 360.0) - 180.0
-
-
 def redesign(designs, targets, long_multiply=False):
     """The heading designed for other targets; by default for a core without a 32 x 32 -> 64
     multiply, where the int32 path saves enough to be taken when it meets them."""
@@ -122,7 +118,7 @@ def check(design, lib, mag, acc):
     assert not np.any(ok & ~f["defined"])
     lost = f["defined"] & ~ok
     assert np.all(np.isinf(design.bound_lsb_at_pitch(f["pitch"][lost])))
-    err = np.abs(wrap(out["magnetic"] * LSB_DEG - f["magnetic"]))
+    err = np.abs(hd.angle_difference_deg(out["magnetic"] * LSB_DEG, f["magnetic"]))
     assert np.all(err[ok] <= design.bound_deg_at_pitch(f["pitch"])[ok])
     return out
 
@@ -196,7 +192,7 @@ def test_the_int32_path_is_measurably_less_exact_than_int64(int32, strict):
     b = strict[1].heading.process(mag, acc)
     f = hd.heading_float64(int32[0], mag, acc)
     ok = (a["status"] == 0) & (b["status"] == 0)
-    diff = np.abs(wrap((a["magnetic"].astype(float) - b["magnetic"].astype(float)) * LSB_DEG))[ok]
+    diff = np.abs(hd.angle_difference_deg(a["magnetic"] * LSB_DEG, b["magnetic"] * LSB_DEG))[ok]
     assert np.any(diff > 0)
     limit = int32[0].bound_deg_at_pitch(f["pitch"])[ok] + strict[0].heading_bound_deg
     assert np.all(diff <= limit)

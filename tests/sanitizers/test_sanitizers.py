@@ -9,6 +9,7 @@ import sys
 
 import pytest
 
+from compassgen.verify.sanitizer_run import asan_runtime, sanitized_env
 from tests.helpers import ctools
 
 REPO = ctools.REPO
@@ -26,10 +27,10 @@ C_SUITES = ["bindings/test_filter_contract.py", "design/test_fir.py", "design/te
 SANITIZED_K = "not plot and not geometric and not test_no_false_alarm_on_the_clean_parts_of_the_recordings"
 
 
-def asan_runtime() -> str:
-    gcc = ctools.require_tool("gcc")
-    path = subprocess.run([gcc, "-print-file-name=libasan.so"], capture_output=True, text=True).stdout.strip()
-    if not os.path.isabs(path) or not os.path.exists(path):
+def require_asan_runtime() -> str:
+    ctools.require_tool("gcc")
+    path = asan_runtime()
+    if path is None:
         ctools.missing("libasan.so not found (install gcc's libasan)")
     return path
 
@@ -38,9 +39,7 @@ def asan_runtime() -> str:
 def test_c_suites_pass_under_asan_and_ubsan():
     missing = [s for s in C_SUITES if not (REPO / "tests" / s.split("::")[0]).is_file()]
     assert not missing, f"C_SUITES names test files that do not exist: {missing}"
-    env = dict(os.environ, COMPASSGEN_SANITIZE="address,undefined", LD_PRELOAD=asan_runtime(),
-               ASAN_OPTIONS="detect_leaks=0:abort_on_error=1",   # CPython's own allocations are not ours
-               UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1")
+    env = dict(os.environ, **sanitized_env(require_asan_runtime()))
     # Plotting tests are left out: matplotlib's own C extensions abort under a
     # preloaded ASan runtime, and they exercise no generated C. So does casadi (the
     # recordings' sphere fit, the comparison with the geometric fit); the C they feed
