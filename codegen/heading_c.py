@@ -13,11 +13,6 @@ from .common_c import fixed_header_name
 from .kernel import EmittedKernel, threshold
 from .render import render
 
-# The normalisation's binary search (templates/heading.c.in writes it out): scale by 2^s
-# while every |component| < 2^(norm_bits - s).
-NORMALISE_SHIFTS = (8, 4, 2, 1)
-
-
 def heading_names(prefix: str) -> dict:
     base = f"{prefix}_heading"
     return {
@@ -123,6 +118,7 @@ State: one static variable, the declination ({names['get_declination'].split('('
                      **{k: status_values.pop(k) for k in compass_statuses})
     source_body = render(
         "heading.c.in", prefix, base=base, htype=htype, atan2_32=atan2_32, heading=names["heading"],
+        norm_bits=design.norm_bits,
         process=names["process"], declination_offset=design.declination_offset,
         set_declination=names["set_declination"], get_declination=names["get_declination"],
         remap_down=remap_lines("d", "acc", design.accel_map, negate=True),
@@ -134,9 +130,10 @@ State: one static variable, the declination ({names['get_declination'].split('('
     manifest = {
         "kind": "heading",
         "thresholds": {
-            "normalise": threshold([1 << (design.norm_bits - s) for s in NORMALISE_SHIFTS],
-                                   "a vector (down = -acc, field = mag, in body axes) is multiplied by 2^s, "
-                                   "s = 8, 4, 2, 1 in turn, while every |component| < value"),
+            "normalise": threshold([1 << j for j in range(design.norm_bits)],
+                                   "a vector (down = -acc, field = mag, in body axes) is multiplied by "
+                                   f"2^({design.norm_bits} - b), b the bit length of its largest |component|: "
+                                   "the scale changes at each value", decided_by="bit_length"),
             "reduce": threshold([CORE_MAG_BITS], "the final (east, north) pair: when the larger magnitude has "
                                                  "more than value bits, both are shifted right to value bits"),
         },

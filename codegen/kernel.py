@@ -52,10 +52,18 @@ class FilterApi:
         }
 
 
-def threshold(values, rule: str) -> dict:
-    """A manifest "thresholds" item: the constants one guard of the C compares against, and
-    its rule. Boundary-value tests draw inputs at each value and its neighbours (+-1)."""
-    return {"values": [int(v) for v in values], "rule": rule}
+def threshold(values, rule: str, decided_by: str = "comparison") -> dict:
+    """A manifest "thresholds" item: the values where one guard of the C decides, and its
+    rule. Boundary-value tests draw inputs at each value and its neighbours (+-1).
+    decided_by "comparison": each value is a constant the C compares against;
+    "bit_length": the C compares a bit length (<prefix>_bit_length32), which changes at
+    each value (powers of two)."""
+    if decided_by not in ("comparison", "bit_length"):
+        raise ValueError(f"unknown threshold kind {decided_by!r}")
+    item = {"values": [int(v) for v in values], "rule": rule}
+    if decided_by != "comparison":
+        item["decided_by"] = decided_by
+    return item
 
 
 def q15_io(range_note: str) -> dict:

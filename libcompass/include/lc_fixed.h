@@ -47,9 +47,16 @@ static inline const char *lc_spec_sha256(void)
 #else
 #define LC_ROM
 #endif
-/* Clamp to the int16_t range [-32768, 32767]. */
+/* Clamp to the int16_t range [-32768, 32767]. Arm cores with SSAT (__ARM_FEATURE_SAT:
+   ARMv7-M and later), GCC and Clang: one SSAT in inline assembly (MISRA C:2012 Rule 1.2,
+   a language extension); every other core and compiler: two comparisons, the same values. */
 static inline int16_t lc_sat16(int32_t value)
 {
+#if defined(__GNUC__) && defined(__ARM_FEATURE_SAT)
+    int32_t saturated = value;
+    __asm__("ssat %0, #16, %0" : "+r"(saturated));
+    return (int16_t)saturated;
+#else
     int16_t result;
     if (value > (int32_t)INT16_MAX) {
         result = INT16_MAX;
@@ -59,6 +66,7 @@ static inline int16_t lc_sat16(int32_t value)
         result = (int16_t)value;
     }
     return result;
+#endif
 }
 
 /*
@@ -155,9 +163,17 @@ static inline int64_t lc_as_int64(uint64_t v)
     return r;
 }
 
-/* Significant bits of v: 0 for v = 0, else floor(log2(v)) + 1 (1..32). Binary search. */
+/* Significant bits of v: 0 for v = 0, else floor(log2(v)) + 1 (1..32). Arm cores with
+   CLZ (__ARM_FEATURE_CLZ: ARMv7-M and later), GCC and Clang: 32 - CLZ(v), one instruction
+   in inline assembly (MISRA C:2012 Rule 1.2, a language extension; CLZ(0) = 32); every
+   other core and compiler: a binary search, the same values. */
 static inline uint32_t lc_bit_length32(uint32_t v)
 {
+#if defined(__GNUC__) && defined(__ARM_FEATURE_CLZ)
+    uint32_t zeros = v;
+    __asm__("clz %0, %0" : "+r"(zeros));
+    return 32u - zeros;
+#else
     uint32_t n = 0u;
     uint32_t rest = v;
     if (rest > 0xFFFFu) {
@@ -181,6 +197,7 @@ static inline uint32_t lc_bit_length32(uint32_t v)
         rest = rest >> 1u;
     }
     return n + rest;
+#endif
 }
 
 /* Significant bits of v: 0 for v = 0, else floor(log2(v)) + 1 (1..64). */

@@ -16,41 +16,21 @@ static uint16_t lc_heading_declination_offset = 65354u;
 
 /*
  * Scale v (not all zero, |v_i| <= 32768) by 2^k so that max |v_i| is in [2^14, 2^15]:
- * a binary search of scalings by 2^s (s = 8, 4, 2, 1), each taken when every
- * |v_i| < 2^(15 - s), so the scaled components stay within +-2^15 and every product of
- * two normalised values fits int32_t.
- * The bounds are the comparisons themselves, which static analysers can follow.
- * Left shifts written as multiplications: exact, and no shift of a signed value.
+ * b = the bit length of the largest |v_i| (that of the OR of the magnitudes), k = 15 - b
+ * when b < 15, else 0 (-32768 stays). A multiplication by 2^k (exact: no shift of a
+ * signed value); every scaled value is within int16_t, so the saturation changes nothing
+ * (one SSAT on ARMv7-M) and states the bound for static analysers: every product of two
+ * normalised values fits int32_t.
  */
 static void lc_heading_normalise(int32_t v[3])
 {
-    if ((v[0] < 128) && (v[0] > -128) &&
-        (v[1] < 128) && (v[1] > -128) &&
-        (v[2] < 128) && (v[2] > -128)) {
-        v[0] = v[0] * 256;
-        v[1] = v[1] * 256;
-        v[2] = v[2] * 256;
-    }
-    if ((v[0] < 2048) && (v[0] > -2048) &&
-        (v[1] < 2048) && (v[1] > -2048) &&
-        (v[2] < 2048) && (v[2] > -2048)) {
-        v[0] = v[0] * 16;
-        v[1] = v[1] * 16;
-        v[2] = v[2] * 16;
-    }
-    if ((v[0] < 8192) && (v[0] > -8192) &&
-        (v[1] < 8192) && (v[1] > -8192) &&
-        (v[2] < 8192) && (v[2] > -8192)) {
-        v[0] = v[0] * 4;
-        v[1] = v[1] * 4;
-        v[2] = v[2] * 4;
-    }
-    if ((v[0] < 16384) && (v[0] > -16384) &&
-        (v[1] < 16384) && (v[1] > -16384) &&
-        (v[2] < 16384) && (v[2] > -16384)) {
-        v[0] = v[0] * 2;
-        v[1] = v[1] * 2;
-        v[2] = v[2] * 2;
+    const uint32_t bits = lc_bit_length32((lc_magnitude32(v[0]) | lc_magnitude32(v[1])) | lc_magnitude32(v[2]));
+    if (bits < 15u) {
+        const uint32_t power = (uint32_t)1u << (15u - bits);   /* 2^k <= 2^15 */
+        const int32_t scale = (int32_t)power;
+        v[0] = (int32_t)lc_sat16(v[0] * scale);
+        v[1] = (int32_t)lc_sat16(v[1] * scale);
+        v[2] = (int32_t)lc_sat16(v[2] * scale);
     }
 }
 

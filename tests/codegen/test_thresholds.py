@@ -95,6 +95,12 @@ def test_every_threshold_is_a_constant_the_c_compares_against(designs, library, 
         sources = [library_dir / rel for rel in files[kernel] if rel.startswith("src/")]
         constants = set().union(*(compared_constants(p.read_text(), macros) for p in sources)) if sources else set()
         for name, item in entry.get("thresholds", {}).items():
+            if item.get("decided_by") == "bit_length":
+                # the C decides on a bit length: it changes exactly at the powers of two
+                assert all(v > 0 and v & (v - 1) == 0 for v in item["values"]), (kernel, name)
+                assert any("_bit_length32(" in p.read_text() for p in sources), (kernel, name, sources)
+                checked += len(item["values"])
+                continue
             for v in item["values"]:
                 assert v in constants or -v in constants, (kernel, name, v, sources)
                 checked += 1
