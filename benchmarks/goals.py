@@ -65,7 +65,8 @@ def cycle_goal(result: dict, family: F.Family) -> list[dict]:
     for r in rows:
         per, per_lo = r["cycles"] / r["samples"], r["cycles_lo"] / r["samples"]
         met = per <= goal.limit
-        out.append(_entry(label, r["config"], goal.limit, round(per / goal.limit, 3),
+        tagged = f"{label} ({r['variant']})" if r.get("variant") else label
+        out.append(_entry(tagged, r["config"], goal.limit, round(per / goal.limit, 3),
                           round(per_lo / goal.limit, 3), met,
                           f"{per:.0f} est. cycles/sample, {r['instructions'] / r['samples']:.0f} instructions "
                           f"({'met' if met else 'missed'})"))

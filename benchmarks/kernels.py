@@ -513,13 +513,20 @@ class OurCompass:
         out = m.alloc(256)
         total = [0, 0, 0]
         rules: dict = {}
-        for i in range(WARMUP + block):
+        # a step that evaluates once every `period` steps: measure whole periods
+        period = int(self.entry.get("period", 1))
+        steps = -(-block // period) * period
+        longest = 0
+        for i in range(WARMUP + steps):
             mag, acc = compass_inputs(rng)
             r = m.call(self.step, *before, m.array_i16(mag), m.array_i16(acc), out, count=i >= WARMUP)
             if i >= WARMUP:
                 _accumulate(total, rules, r)
-        return Run(total[0], total[1], total[2], block, rules, None,
-                   note="status " + str(r.ret & 0xFF))
+                longest = max(longest, r.cost.hi)
+        note = "status " + str(r.ret & 0xFF)
+        if period > 1:
+            note += f"; evaluates every {period} steps, the longest step {longest} est. cycles"
+        return Run(total[0], total[1], total[2], steps, rules, None, note=note)
 
 
 class OurHeading(OurCompass):

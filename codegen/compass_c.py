@@ -53,8 +53,10 @@ def emit_compass(design, prefix: str, spec_name: str) -> EmittedKernel:
     members = [f"{FilterApi(prefix, f).state_type} {sensor}_{f}[3];" for sensor, chain in sensors for f in chain]
     has_filters = bool(members)
     extra_members = [f"{dist['state_type']} disturbance;"] if dist else []
+    if design.period > 1:
+        extra_members += [f"{out_t} last;   /* the last evaluated step's output, repeated until the next */"]
     if hold:
-        extra_members += ["uint32_t hold_count;      /* steps the held heading has been reported */",
+        extra_members += ["uint32_t hold_count;      /* evaluations the held heading has been reported */",
                           "uint16_t held_magnetic;   /* the last trusted magnetic heading */",
                           "uint8_t held_valid;"]
     init_sig = f"void {base}_init({state_t} *state)"
@@ -75,8 +77,15 @@ def emit_compass(design, prefix: str, spec_name: str) -> EmittedKernel:
     tilt_doc = (f"TILT is set beyond {cfmt.number(design.max_tilt_deg)} deg (compass.max_tilt_deg; the heading itself "
                 f"is valid at any attitude). " if design.tilt_check else "")
     hold_doc = (f"While DISTURBED the heading fields hold the last trusted magnetic heading (plus the declination in "
-                f"use) for at most {design.hold_samples} steps, with HELD set; trusted is a step with status OK whose "
+                f"use) for at most {design.hold_samples} {'evaluations' if design.period > 1 else 'steps'}, with HELD set; trusted is a step with status OK whose "
                 f"deviations are within their tolerances. " if hold else "")
+    period_doc = (f"Evaluation: both chains end in a block filter of {design.period} samples, whose outputs are new only "
+                  f"at a block's last sample (and at every sample of the first block). Only those steps run the "
+                  f"stages after the filters (calibration, heading, tilt and disturbance checks); every other step "
+                  f"returns the last evaluated step's output unchanged (kept in the state): the same inputs would "
+                  f"give the same output. The disturbance check's durations and the hold count evaluations "
+                  f"(one every {design.period} steps). A calibration struct changed between blocks takes effect at "
+                  f"the next block.\n\n" if design.period > 1 else "")
     doc = f"""\
 {base}: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis filters, per-sensor calibration, mounting rotation, tilt compensation, heading, declination{', magnetic disturbance detection' if dist else ''}, and a status word that says whether the heading can be trusted.
 
@@ -94,7 +103,7 @@ Status word (returned and in out->status): {status_macro(prefix, 'OK')} (0) only
 
 {bit_doc}
 
-Settling: {base}_init() starts the filters from empty windows (from zero for FIR and IIR); the first {design.settle_samples} steps carry NOT_SETTLED: {settle}. {tilt_doc}{hold_doc}
+{period_doc}Settling: {base}_init() starts the filters from empty windows (from zero for FIR and IIR); the first {design.settle_samples} steps carry NOT_SETTLED: {settle}. {tilt_doc}{hold_doc}
 
 Error: the chain composes kernels whose bounds are stated in their headers and manifest.json (filters in LSB of each axis, each correction 0.5 LSB against its stored parameters, heading in degrees for the vectors it receives). Cost: the accelerometer calibration and the alignment are one {prefix}_cal_correct each per sensor, skipped while they are the identity.
 
@@ -115,8 +124,13 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
     header_name = f"{base}.h"
     header = cfmt.header("compass", prefix, spec_name, doc, includes, header_body)
 
+    periodic = design.period > 1
+
     def steps(sensor: str, chain) -> list[str]:
-        return [f"v = {FilterApi(prefix, f).base}_step(&state->{sensor}_{f}[axis], v);" for f in chain]
+        lines = [f"v = {FilterApi(prefix, f).base}_step(&state->{sensor}_{f}[axis], v);" for f in chain]
+        if periodic:   # both chains end in a block filter: a new output only when it says so
+            lines.append(f"fresh |= {FilterApi(prefix, chain[-1]).base}_fresh(&state->{sensor}_{chain[-1]}[axis]);")
+        return lines
 
     init_body = []
     if has_filters:
@@ -125,6 +139,10 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
                       for sensor, chain in sensors for f in chain]
         init_body.append("}")
     hold_init = []
+    if periodic:
+        # what the step repeats before its first evaluation (none: the first step evaluates)
+        init_body = [f"static const {out_t} zero_output = {{0}};", *init_body]
+        hold_init.append("state->last = zero_output;")
     if dist:
         hold_init.append(f"{dist['base']}_init(&state->disturbance);")
     if hold:
@@ -139,8 +157,13 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
     settle_check = ([f"if (state->samples < {prefix.upper()}_COMPASS_SETTLE_SAMPLES) {{",
                      "    state->samples = state->samples + 1u;",
                      f"    status |= {status_macro(prefix, 'NOT_SETTLED')};", "}"] if design.settle_samples else [])
+    if periodic:
+        evaluate = render("compass_periodic.c.in", prefix)
+    else:
+        evaluate = ["status = compass_stages(state, cal, out, status);"]
     source_body = render(
-        "compass.c.in", prefix, init=init_sig, settle_check=settle_check, init_body=init_body, hold_init=hold_init, state_type=state_t,
+        "compass.c.in", prefix, init=init_sig, settle_check=settle_check, evaluate=evaluate,
+        fresh_init=["uint8_t fresh = 0u;   /* any chain's output new this step */"] if periodic else [], init_body=init_body, hold_init=hold_init, state_type=state_t,
         cal_type=cal_t, output_type=out_t, tilt_function=tilt_function or [], tilt_check=tilt_call,
         disturbance_block=disturbance_block,
         mag_steps=steps("mag", design.mag_filters), accel_steps=steps("accel", design.accel_filters),
@@ -177,6 +200,7 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
         "settling": {"samples": design.settle_samples, "terms": [[what, n] for what, n in design.settle_terms]},
         "tilt": {"max_deg": design.max_tilt_deg, "cos2_q16": design.tilt_cos2_q16} if design.tilt_check else None,
         "hold_samples": design.hold_samples if hold else 0,
+        "period": design.period,
         "input": {"mag": "int16_t[3] raw, sensor axes", "accel": "int16_t[3] raw, sensor axes",
                   "cal": f"{cal_t} magnetometer calibration (checked by the step: refused when invalid)",
                   "accel_cal": f"{cal_t} installed by {base}_set_accel_cal (checked there)",

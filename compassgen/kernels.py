@@ -37,7 +37,7 @@ from .codegen.wmm_table_c import emit_wmm_table
 from .design.atan2 import atan2_oracle, design_atan2
 from .design.calibration.kernel import check_model, correct_model, design_calibration_kernel, identity_params
 from .design.calibration.kernel3d import design_calibration3d_kernel
-from .design.compass import design_compass, status_oracle
+from .design.compass import chain_period, design_compass, evaluated_steps, status_oracle
 from .design.declination import design_declination, design_wmm_table, wmm_table_oracle
 from .design.disturbance import FLAGS as DISTURBANCE_FLAGS
 from .design.disturbance import design_disturbance, disturbance_oracle
@@ -106,12 +106,22 @@ def _thesis_filters(**iir) -> dict:
     return data
 
 
-# Libraries that the proof and the fuzzers analyse besides the committed one, generated
-# into the cache (compassgen.pipeline.spec_library): the thesis filters with the IIR in the
-# structure the thesis design does not choose, so that both IIR structures are proven and
-# fuzzed (tests/design/test_iir_structures.py checks the thesis takes the other one).
+def _thesis_block_chain() -> dict:
+    """The thesis spec with both compass chains in the thesis's block median-average: the
+    step evaluates once a block (design/compass.py, the evaluation period)."""
+    thesis = spec_to_dict(load_spec())
+    chain = ["median_average_block"]
+    return {**thesis, "compass": {**thesis["compass"], "mag_filters": chain, "accel_filters": chain}}
+
+
+# Libraries that the proof, the fuzzers and the benchmarks analyse besides the committed
+# one, generated into the cache (compassgen.pipeline.spec_library): the thesis filters with
+# the IIR in the structure the thesis design does not choose, so that both IIR structures
+# are proven and fuzzed (tests/design/test_iir_structures.py checks the thesis takes the
+# other one); the thesis chain in its block form, measured beside the sliding one.
 VARIANTS: Mapping[str, dict] = {
     "filters_iir_q15": _thesis_filters(structure="q15", max_error_lsb=100.0),
+    "compass_block": _thesis_block_chain(),
 }
 
 
@@ -205,7 +215,10 @@ def _calibration_options(target) -> dict:
 def _design_disturbance(spec: Spec, designed: Mapping[str, Any]):
     if spec.disturbance is None:
         return None
-    return design_disturbance(spec.disturbance, designed["heading"], spec.sample_rate_hz)
+    # the compass step runs the detector once every `period` steps (design/compass.py)
+    period = (chain_period((spec.compass.mag_filters, spec.compass.accel_filters), designed)
+              if spec.compass is not None else 1)
+    return design_disturbance(spec.disturbance, designed["heading"], spec.sample_rate_hz / period)
 
 
 def _design_calibration3d(spec: Spec, designed: Mapping[str, Any]):
@@ -233,9 +246,30 @@ def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None, ch
             out = np.stack([oracle(design, out[:, k]) for k in range(3)], axis=1).astype(np.int64)
         return out
 
-    frame = designs["frame"]
     mag_f = chain(designs["compass"].mag_filters, mag)
     acc_f = chain(designs["compass"].accel_filters, acc)
+    # the stages after the filters run on the evaluated steps only; the others repeat the
+    # last evaluated step's output (design.compass: the evaluation period)
+    mask = evaluated_steps(len(mag_f), designs["compass"].period)
+    evaluated = np.nonzero(mask)[0]
+    rows = np.searchsorted(evaluated, np.maximum.accumulate(np.where(mask, np.arange(len(mag_f)), 0)))
+    stages = _compass_stages(designs, mag_f[evaluated], acc_f[evaluated], evaluated, params, accel_cal, alignment,
+                             checksum, declination_lsb)
+    held = {key: _rows(value, rows) for key, value in stages.items()}
+    return {"mag_filtered": mag_f, "accel_filtered": acc_f, **held}
+
+
+def _rows(value, rows):
+    """A per-evaluation output (array or dict of arrays) at the given evaluation rows."""
+    if isinstance(value, dict):
+        return {key: _rows(v, rows) for key, v in value.items()}
+    return np.asarray(value)[rows]
+
+
+def _compass_stages(designs, mag_f, acc_f, steps, params, accel_cal, alignment, checksum, declination_lsb) -> dict:
+    """Calibration, alignment, heading, disturbance and status of the evaluated steps
+    (`steps`: their indices since init), from the filters' outputs there."""
+    frame = designs["frame"]
     cal_valid = check_model(params, params.checksum if checksum is None else checksum) == "OK"
     mag_c = correct_model(params, mag_f).astype(np.int64) if cal_valid else mag_f
     acc_c = correct_model(accel_cal or identity_params(), acc_f).astype(np.int64)
@@ -243,7 +277,7 @@ def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None, ch
         mag_c = aligned_model(frame, alignment, "MAG", mag_c).astype(np.int64)
         acc_c = aligned_model(frame, alignment, "ACCEL", acc_c).astype(np.int64)
     heading = heading_oracle(designs["heading"], mag_c, acc_c, declination_lsb)
-    out = {"mag_filtered": mag_f, "accel_filtered": acc_f, "mag_corrected": mag_c, "accel_corrected": acc_c, **heading}
+    out = {"mag_corrected": mag_c, "accel_corrected": acc_c, **heading}
     flags = None
     if designs.get("disturbance") is not None:
         disturbance = disturbance_oracle(designs["disturbance"], mag_c, acc_c)
@@ -251,7 +285,8 @@ def compass_oracle(designs, mag, acc, params, accel_cal=None, alignment=None, ch
         flags = disturbance["flags"]
     offset = designs["heading"].declination_offset if declination_lsb is None else declination_lsb % 65536
     step = status_oracle(designs["compass"], heading, acc_c, cal_valid, flags, offset,
-                         DISTURBANCE_FLAGS["FIELD"] | DISTURBANCE_FLAGS["INCLINATION"], DISTURBANCE_FLAGS["DISTURBED"])
+                         DISTURBANCE_FLAGS["FIELD"] | DISTURBANCE_FLAGS["INCLINATION"], DISTURBANCE_FLAGS["DISTURBED"],
+                         steps)
     out.update(magnetic=step["magnetic"], true_heading=step["true_heading"], step_status=step["status"])
     return out
 
@@ -342,7 +377,11 @@ REGISTRY: tuple[KernelFamily, ...] = (
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,
         oracle=compass_oracle, binding=Compass, summary=compass_summary,
         proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "frame", "heading", "atan2", "disturbance"),
-                             "lc_compass_main.c", precision=1),),
+                             "lc_compass_main.c", precision=1),
+               # the step that evaluates once a block (the block chain), on its variant library
+               ProofAnalysis("compass_block", ("compass", "median_average_block", "cal", "frame", "heading", "atan2",
+                                               "disturbance"), "lc_compass_main.c", precision=1,
+                             variant="compass_block")),
         fuzz=FuzzHarness("compass", "fuzz_compass.c", 121 + 12 * 128)),
 )
 

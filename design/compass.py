@@ -6,6 +6,14 @@ settle, the tilt limit and the status bits.
 Status word (the step's return value, out->status; 0 = OK, every bit a reason not to
 trust the heading):
 
+Evaluation period: when both chains end in a block filter of the same length N (the
+thesis's block median-average, or the block mean), their outputs change only at a
+block's last sample (and at every sample of the first block); the stages after the
+filters then run on those steps only and the step returns its last output unchanged in
+between (period N): they would compute the same values from the same inputs. The
+stateful ones (the disturbance check, its durations and hold) count evaluations, and are
+designed at the evaluation rate fs / N. Otherwise the period is 1: every step evaluates.
+
     NOT_SETTLED   the chain has run fewer than settle_samples steps since init: the
                   filters' windows are not full (or the IIR's zero start has not decayed
                   below 1 LSB), and the disturbance check has not had its minimum duration
@@ -62,7 +70,8 @@ class CompassDesign:
     tilt_cos_negative: bool = False
     down_z: tuple[int, int] = (2, 1)  # (accelerometer index, sign) of body z
     disturbance: bool = False
-    hold_samples: int = 0
+    hold_samples: int = 0            # evaluations (every `period` steps)
+    period: int = 1                  # steps between evaluations of the stages after the filters
 
     @property
     def status_bits(self) -> dict:
@@ -110,6 +119,23 @@ def settling_samples(design) -> int:
     raise TypeError(f"no settling length for {type(design).__name__}")
 
 
+def chain_period(chains, designed) -> int:
+    """Steps between new outputs of both filter chains: N when each ends in a block filter of
+    the same N (in phase: both start at init), else 1 (some output may change every step)."""
+    def last_period(chain) -> int:
+        last = designed[chain[-1]] if chain else None
+        return last.output_period if isinstance(last, SmoothingDesign) else 1
+    periods = {last_period(chain) for chain in chains}
+    return periods.pop() if len(periods) == 1 else 1
+
+
+def evaluated_steps(n: int, period: int) -> np.ndarray:
+    """Which of the first n steps evaluate the stages after the filters: every step of the
+    first block (its outputs follow the samples so far) and each block's last step."""
+    i = np.arange(n)
+    return (i < period) | ((i + 1) % period == 0)
+
+
 def design_compass(spec, designed=None) -> CompassDesign:
     """The chains of spec.compass; with the designed kernels (a mapping by family name) also
     the settling length, the tilt check and the disturbance hold."""
@@ -122,9 +148,10 @@ def design_compass(spec, designed=None) -> CompassDesign:
         total = sum(n for _, n in chain_terms)
         if total >= longest:
             terms, longest = chain_terms, total
+    period = chain_period(chains, designed)
     disturbance = designed.get("disturbance")
     if disturbance is not None:
-        terms.append(("disturbance minimum duration", disturbance.enter_samples))
+        terms.append(("disturbance minimum duration", disturbance.enter_samples * period))
     tilt = spec.compass.max_tilt_deg
     cos = math.cos(math.radians(tilt))
     heading = designed["heading"]
@@ -135,7 +162,7 @@ def design_compass(spec, designed=None) -> CompassDesign:
         settle_samples=sum(n for _, n in terms), max_tilt_deg=tilt,
         tilt_cos2_q16=int(math.floor(cos * cos * 65536 + 0.5)), tilt_cos_negative=cos < 0,
         down_z=(axis, sign), disturbance=disturbance is not None,
-        hold_samples=disturbance.hold_samples if disturbance is not None else 0)
+        hold_samples=disturbance.hold_samples if disturbance is not None else 0, period=period)
 
 
 # --- bit-exact models of the step's own decisions (the kernels have theirs) -----------------
@@ -154,15 +181,16 @@ def tilt_oracle(design: CompassDesign, accel) -> np.ndarray:
 
 def status_oracle(design: CompassDesign, heading: dict, accel_filtered, cal_valid: bool,
                   disturbance_flags=None, declination_offset: int = 0, field_flags: int = 0x06,
-                  disturbed_flag: int = 0x01) -> dict:
-    """The status word of every step from init, and the heading fields after the hold:
-    heading is heading_oracle's output, disturbance_flags the detector's per step (None
-    without [disturbance]); field_flags / disturbed_flag the detector's FIELD|INCLINATION
-    and DISTURBED bits."""
+                  disturbed_flag: int = 0x01, steps=None) -> dict:
+    """The status word of every evaluation from init, and the heading fields after the
+    hold: heading is heading_oracle's output, disturbance_flags the detector's per
+    evaluation (None without [disturbance]); field_flags / disturbed_flag the detector's
+    FIELD|INCLINATION and DISTURBED bits; steps the step index of each evaluation (default:
+    every step, 0, 1, ...)."""
     bits = STATUS_BITS
     n = len(heading["status"])
-    status = np.zeros(n, dtype=np.int64)
-    status[: min(n, design.settle_samples)] |= bits["NOT_SETTLED"]
+    steps = np.arange(n) if steps is None else np.asarray(steps)
+    status = np.where(steps < design.settle_samples, bits["NOT_SETTLED"], 0).astype(np.int64)
     if not cal_valid:
         status |= bits["CAL_INVALID"]
     status |= np.where(np.asarray(heading["status"]) != 0, bits["NO_HEADING"], 0)

@@ -50,6 +50,11 @@ class SmoothingDesign:
     def variant(self) -> "Variant":
         return VARIANTS[self.kind]
 
+    @property
+    def output_period(self) -> int:
+        """Steps between new outputs once the first block is done: N for a block form, else 1."""
+        return self.window if self.kind in BLOCK_KINDS else 1
+
 
 def _limit_oracle(design: SmoothingDesign, x: list[int]) -> list[int]:
     out, last, rejects, started = [], 0, 0, False
@@ -191,6 +196,9 @@ VARIANTS: dict[str, Variant] = {v.name: v for v in (
             _median_average_block_reference),
 )}
 KINDS = tuple(VARIANTS)
+# The block forms: a new output at each block's last sample (and at every sample of the
+# first block, whose output follows the samples so far), held in between.
+BLOCK_KINDS = ("mean", "median_average_block")
 
 
 def design_smoothing(kind: str, window: int = 1, threshold: int = 0, max_rejects: int = 0) -> SmoothingDesign:

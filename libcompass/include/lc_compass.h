@@ -92,23 +92,6 @@
 #define LC_COMPASS_SETTLE_SAMPLES 19u
 
 typedef struct {
-    lc_median_average_state_t mag_median_average[3];
-    lc_median_average_state_t accel_median_average[3];
-    uint32_t samples;        /* steps since init, saturating at LC_COMPASS_SETTLE_SAMPLES */
-    uint32_t cal_checksum;   /* checksum field of the calibration struct last checked */
-    uint8_t cal_checked;     /* 0: not yet, 1: valid, otherwise refused */
-    lc_disturbance_state_t disturbance;
-    uint32_t hold_count;      /* steps the held heading has been reported */
-    uint16_t held_magnetic;   /* the last trusted magnetic heading */
-    uint8_t held_valid;
-    lc_cal_params_t accel_cal;          /* accelerometer calibration (identity after init) */
-    lc_cal_params_t mag_alignment;      /* the mounting rotation in magnetometer axes */
-    lc_cal_params_t accel_alignment;    /* ... and in accelerometer axes */
-    uint8_t accel_cal_active;           /* 1: accel_cal is not the identity (0: skipped) */
-    uint8_t alignment_active;           /* 1: the alignment is not the identity (0: skipped) */
-} lc_compass_state_t;
-
-typedef struct {
     int16_t mag_filtered[3];
     int16_t mag_corrected[3];
     int16_t accel_filtered[3];
@@ -117,6 +100,23 @@ typedef struct {
     lc_disturbance_t disturbance;
     uint16_t status;         /* LC_COMPASS_* bits, as returned */
 } lc_compass_output_t;
+
+typedef struct {
+    lc_median_average_state_t mag_median_average[3];
+    lc_median_average_state_t accel_median_average[3];
+    uint32_t samples;        /* steps since init, saturating at LC_COMPASS_SETTLE_SAMPLES */
+    uint32_t cal_checksum;   /* checksum field of the calibration struct last checked */
+    uint8_t cal_checked;     /* 0: not yet, 1: valid, otherwise refused */
+    lc_disturbance_state_t disturbance;
+    uint32_t hold_count;      /* evaluations the held heading has been reported */
+    uint16_t held_magnetic;   /* the last trusted magnetic heading */
+    uint8_t held_valid;
+    lc_cal_params_t accel_cal;          /* accelerometer calibration (identity after init) */
+    lc_cal_params_t mag_alignment;      /* the mounting rotation in magnetometer axes */
+    lc_cal_params_t accel_alignment;    /* ... and in accelerometer axes */
+    uint8_t accel_cal_active;           /* 1: accel_cal is not the identity (0: skipped) */
+    uint8_t alignment_active;           /* 1: the alignment is not the identity (0: skipped) */
+} lc_compass_state_t;
 
 /* Reset every filter state, the settling count, the calibration check, the disturbance detector (the spec's reference);
    accelerometer calibration and alignment become the identity. */

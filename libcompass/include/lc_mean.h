@@ -40,4 +40,12 @@ int16_t lc_mean_step(lc_mean_state_t *state, int16_t x);
 /* Filter count samples: out[i] = step(in[i]); in and out may be the same array. */
 void lc_mean_process(lc_mean_state_t *state, const int16_t *in, int16_t *out, uint32_t count);
 
+/* 1 when the last step's output was new: the step completed a block, or was in the
+   first block (whose output follows the samples so far); 0 while the output holds.
+   Inline: the compass step asks it of every axis each step. */
+static inline uint8_t lc_mean_fresh(const lc_mean_state_t *state)
+{
+    return ((state->count == 0u) || (state->first_done == 0u)) ? 1u : 0u;
+}
+
 #endif /* LC_MEAN_H */

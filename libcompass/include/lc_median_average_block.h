@@ -44,4 +44,12 @@ int16_t lc_median_average_block_step(lc_median_average_block_state_t *state, int
 /* Filter count samples: out[i] = step(in[i]); in and out may be the same array. */
 void lc_median_average_block_process(lc_median_average_block_state_t *state, const int16_t *in, int16_t *out, uint32_t count);
 
+/* 1 when the last step's output was new: the step completed a block, or was in the
+   first block (whose output follows the samples so far); 0 while the output holds.
+   Inline: the compass step asks it of every axis each step. */
+static inline uint8_t lc_median_average_block_fresh(const lc_median_average_block_state_t *state)
+{
+    return ((state->count == 0u) || (state->first_done == 0u)) ? 1u : 0u;
+}
+
 #endif /* LC_MEDIAN_AVERAGE_BLOCK_H */

@@ -81,24 +81,14 @@ static uint8_t compass_tilted(const int16_t accel[3])
     return tilted;
 }
 
-static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out)
+/* The stages after the filters, on out's filtered samples: calibrations, alignment,
+   heading, tilt and disturbance checks; status so far in, the step's status out. */
+static uint16_t compass_stages(lc_compass_state_t *state, const lc_cal_params_t *cal, lc_compass_output_t *out, uint16_t status_in)
 {
     uint32_t axis;
-    uint16_t status = LC_COMPASS_OK;
+    uint16_t status = status_in;
     for (axis = 0u; axis < 3u; axis++) {
-        int16_t v = mag[axis];
-        v = lc_median_average_step(&state->mag_median_average[axis], v);
-        out->mag_filtered[axis] = v;
-    }
-    for (axis = 0u; axis < 3u; axis++) {
-        int16_t v = accel[axis];
-        v = lc_median_average_step(&state->accel_median_average[axis], v);
-        out->accel_filtered[axis] = v;
-        out->accel_corrected[axis] = v;
-    }
-    if (state->samples < LC_COMPASS_SETTLE_SAMPLES) {
-        state->samples = state->samples + 1u;
-        status |= LC_COMPASS_NOT_SETTLED;
+        out->accel_corrected[axis] = out->accel_filtered[axis];
     }
     /* the magnetometer calibration struct: checked once, and again when its checksum
        field changes */
@@ -154,6 +144,28 @@ static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t 
         }
     }
     out->status = status;
+    return status;
+}
+
+static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t *cal, const int16_t mag[3], const int16_t accel[3], lc_compass_output_t *out)
+{
+    uint32_t axis;
+    uint16_t status = LC_COMPASS_OK;
+    for (axis = 0u; axis < 3u; axis++) {
+        int16_t v = mag[axis];
+        v = lc_median_average_step(&state->mag_median_average[axis], v);
+        out->mag_filtered[axis] = v;
+    }
+    for (axis = 0u; axis < 3u; axis++) {
+        int16_t v = accel[axis];
+        v = lc_median_average_step(&state->accel_median_average[axis], v);
+        out->accel_filtered[axis] = v;
+    }
+    if (state->samples < LC_COMPASS_SETTLE_SAMPLES) {
+        state->samples = state->samples + 1u;
+        status |= LC_COMPASS_NOT_SETTLED;
+    }
+    status = compass_stages(state, cal, out, status);
     return status;
 }
 
