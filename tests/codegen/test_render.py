@@ -2,6 +2,8 @@
 every template in codegen/templates is used and renders completely."""
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from compassgen.codegen import render as render_module
@@ -107,6 +109,11 @@ def every_emitted_text(designs) -> dict[str, str]:
     reduced = design_heading(h.spec, h.atan2, h.declination, long_multiply=False)
     assert reduced.path == "int32" and h.path == "int64"
     kernels.append(emit_heading(reduced, "lc", "m0plus.toml", name="heading_int32"))
+    # the step that evaluates once a block (both chains in the block median-average)
+    chain = ("median_average_block",)
+    kernels.append(emit_compass(dataclasses.replace(designs.compass, mag_filters=chain, accel_filters=chain,
+                                                    period=designs.median_average_block.window),
+                                "lc", "block.toml"))
     texts = {f"{kernel.name}:{path}": text for kernel in kernels for path, text in kernel.files.items()}
     texts["fixed"] = emit_fixed_header(prefix, spec_name, "0.0.0", "0" * 64, rom_tables=True)
     # what other [target] tables choose: the bit-by-bit square root, the correction without the fits

@@ -22,7 +22,7 @@ from compassgen.design.compass import chain_period, evaluated_steps
 from compassgen.design.spec import parse_spec
 from compassgen.kernels import FAMILIES, VARIANTS
 from compassgen.pipeline import design_library, load_library, spec_library
-from tests.design.test_compass import OUTPUTS, noisy_turn
+from tests.design.test_compass import OUTPUTS, check, noisy_turn
 from tests.design.test_compass_status import device
 from tests.helpers import ctools
 
@@ -37,13 +37,10 @@ def block(tmp_path_factory):
 
 
 def run(block, mag, acc, params=None):
+    """test_compass.check on the block library, plus the status word and the detector's fields."""
     designs, library, _ = block
-    compass = library["compass"]
-    compass.reset()
-    got = compass.process(mag, acc, params)
+    got = check(designs, library, mag, acc, params)
     want = FAMILIES["compass"].oracle(designs, mag, acc, params or identity_params())
-    for output in OUTPUTS:
-        assert np.array_equal(got[output].astype(np.int64), np.asarray(want[output], dtype=np.int64)), output
     assert np.array_equal(got["step_status"].astype(np.int64), np.asarray(want["step_status"], dtype=np.int64))
     for key in Disturbance.FIELDS:
         assert np.array_equal(got[f"disturbance_{key}"].astype(np.int64),
