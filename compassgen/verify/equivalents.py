@@ -229,6 +229,31 @@ def _limit_at_zero_jump(original: Library, mutant: Library) -> bool:
     return np.array_equal(outputs[0], outputs[1])
 
 
+SETRESET_BOUND = 1 << 29          # the estimate's clamp (design/setreset.py ESTIMATE_LIMIT)
+
+
+def _setreset_beyond_the_bound(original: Library, mutant: Library) -> bool:
+    """<prefix>_setreset_offset and _correct (every int16 sample, both polarities) of states
+    whose estimates are at the bound and beyond it (+-(2^29 + 1) and farther, to the int32
+    edges): the clamp's only inputs that a changed bound or clamped value treats otherwise."""
+    beyond = [SETRESET_BOUND + d for d in (0, 1, 2, 3, 1 << 20)] + [2**30, 2**31 - 1]
+    estimates = beyond + [-e for e in beyond] + [-(2**31)]
+    samples = np.repeat(INT16[:, None], 3, axis=1)
+    for group in range(0, len(estimates), 3):
+        offsets = (estimates[group:group + 3] * 3)[:3]
+        outputs = []
+        for library in (original, mutant):
+            sr = library["setreset"]
+            sr.reset()
+            for i, v in enumerate(offsets):
+                sr.state.offset[i] = v
+            sr.state.pairs = 1
+            outputs.append([sr.offset()] + [sr.correct(samples, polarity) for polarity in (0, 1)])
+        if not all(np.array_equal(a, b) for a, b in zip(*outputs)):
+            return False
+    return True
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -267,6 +292,25 @@ LISTED: tuple[Equivalent, ...] = (
         "gives the value itself",
         "the differing set is one value each; through <prefix>_cal_correct with results exactly 32767 and "
         "-32768, and saturated ones", _correct_at_the_int16_edges),
+    Equivalent(
+        "setreset", "{p}_setreset_clamp",
+        ("if (value > [536870912 -> 536870913]) {", "} else if (value < -[536870912 -> 536870913]) {",
+         "value = [536870912 -> 536870913];", "value = [536870912 -> 536870911];",
+         "value = -[536870912 -> 536870913];", "value = -[536870912 -> 536870911];"),
+        "the clamped estimate E (+-2^29, or an unclamped +-(2^29 + 1)) differs from the original's by 1 in Q14: "
+        "the correction rounds raw 2^14 -+ E to counts, and raw 2^14 -+ 2^29 is a multiple of 2^14, so +-1 never "
+        "crosses a rounding boundary (round_shift(k 2^14 +- 1, 14) = k); the offset rounds +-2^29 +- 1 to the "
+        "same +-32768, saturated alike",
+        "exhaustive over the differing set: estimates at the bound, one, two, three and 2^20 beyond it and at the "
+        "int32 edges (the mutant's clamp gives one value for all beyond it), offset() and the correction of "
+        "every int16 sample with both polarities", _setreset_beyond_the_bound),
+    Equivalent(
+        "setreset", "{p}_setreset_init", ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {"),
+        "the extra iteration writes offset[3], one past the array: the struct's next member, pairs, which the "
+        "same init zeroes before it returns: undefined behaviour (an index one past an array) that UBSan "
+        "reports, but the same bytes",
+        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
+        "state, so no prior content can matter)", partial(init_memory_effect, "setreset")),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
