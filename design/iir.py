@@ -183,13 +183,16 @@ def design_iir(spec: IirSpec, sample_rate_hz: float) -> IirDesign:
     return _assemble(spec, sample_rate_hz, order, order_choice, cutoff, sos, float_figures, chosen, candidates)
 
 
-def iir_oracle(design: IirDesign, x, return_states: bool = False):
-    """Bit-exact integer model of the generated C, from a zero initial state.
+def iir_oracle(design: IirDesign, x, return_states: bool = False, history=None):
+    """Bit-exact integer model of the generated C, from a zero initial state (or from
+    `history`: per node, its design.history values, newest first; any content, as a
+    corrupted state may hold).
 
     With return_states, also returns the value of every state before it is stored
     (shape: samples x sections), which the overflow proof bounds."""
     sections = design.sections
-    hist = [[0] * n for n in design.history]       # hist[node][j] = node value j+1 samples ago
+    hist = ([[0] * n for n in design.history] if history is None    # hist[node][j] = node value j+1 samples ago
+            else [[int(v) for v in node] for node in history])
     out = np.empty(len(x), dtype=np.int16)
     raw = np.empty((len(x), len(sections)), dtype=np.int64)
     last = len(sections) - 1

@@ -254,6 +254,22 @@ def _setreset_beyond_the_bound(original: Library, mutant: Library) -> bool:
     return True
 
 
+def _iir_output_accumulator_even(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: every product summed into the accumulator that
+    iir_output rounds (from its `acc = ` to `y = iir_output(acc, ...)`) has an even
+    coefficient, so the accumulator is even; and 40 000 random samples give the same outputs."""
+    import re
+
+    text = _source(mutant, "iir")
+    block = re.search(r"\n    acc = ((?:(?!\n    acc = ).)*?)\n    y = iir_output\(acc, \d+u\);", text, re.S)
+    if block is None:
+        return False
+    products = re.findall(r"\(\(int64_t\)\(?(-?\d+)\)? \* \(int64_t\)\w+(?:\[\d+\])?\)", block.group(1))
+    terms = block.group(1).count(" * ")
+    return bool(products) and len(products) == terms and all(int(c) % 2 == 0 for c in products) \
+        and _random_runs("iir", original, mutant)
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -311,6 +327,15 @@ LISTED: tuple[Equivalent, ...] = (
         "reports, but the same bytes",
         "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
         "state, so no prior content can matter)", partial(init_memory_effect, "setreset")),
+    Equivalent(
+        "iir", "iir_output",
+        ("const uint64_t biased = ((uint64_t)acc + [0x8000000000000000ULL -> 0x8000000000000001ULL]) + "
+         "((uint64_t)1u << half_bit);",),
+        "the extra 1 changes the quotient (acc + 2^63 + 2^(s-1) + 1) >> s only where acc + 2^(s-1) + 1 is a multiple "
+        "of 2^s, an odd accumulator; the last section's accumulator is a sum of products with even coefficients "
+        "(its numerator and feedback integers): always even",
+        "symbolic (the mutant's text: every coefficient of the accumulator iir_output rounds is even) and "
+        "40 000 random samples (full scale and five levels), outputs compared", _iir_output_accumulator_even),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
