@@ -270,6 +270,87 @@ def _iir_output_accumulator_even(original: Library, mutant: Library) -> bool:
         and _random_runs("iir", original, mutant)
 
 
+def _correct_paths_at_the_offset_limit(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_correct with offsets at the path limit 2^23 and one either side (the
+    only offsets a changed limit or comparison sends down the other path), on each axis and
+    on all, with full-scale and random matrices, every shift, edge and random samples."""
+    prefix = original.manifest["prefix"]
+    rng = np.random.default_rng(23)
+    edges = [2**23 - 1, 2**23, 2**23 + 1]
+    edges += [-e for e in edges]
+    offsets = [tuple(e if k == axis else int(rng.integers(-2**23, 2**23 + 1)) for k in range(3))
+               for e in edges for axis in range(3)] + [(e, -e, e) for e in edges]
+    matrices = [tuple([32767] * 9), tuple([-32768] * 9)] + [tuple(int(v) for v in rng.integers(-32768, 32768, 9))
+                                                            for _ in range(4)]
+    raws = [(-32768, -32768, -32768), (32767, 32767, 32767), (-32768, 32767, 0), (1, -1, 0)]
+    raws += [tuple(int(v) for v in rng.integers(-32768, 32768, 3)) for _ in range(8)]
+    outputs = []
+    for library in (original, mutant):
+        ffi, lib = library.ffi, library.lib
+        params = ffi.new(f"{prefix}_cal_params_t *")
+        out = ffi.new("int16_t[3]")
+        rows = []
+        for offset, matrix, shift in itertools.product(offsets, matrices, range(16)):
+            params.shift = shift
+            params.offset = list(offset)
+            params.matrix = list(matrix)
+            for raw in raws:
+                getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", raw), out)
+                rows.append(tuple(out))
+        outputs.append(rows)
+    return outputs[0] == outputs[1]
+
+
+def _compass_run_from_any_memory(original: Library, mutant: Library) -> bool:
+    """The compass step from init on memory filled with 0x00, 0xA5, 0xFF and random bytes:
+    a level device at rest through settling, a trusted stretch, a field 25 % too strong for
+    2200 samples (disturbed, held, the hold running out) and back, another heading, a tilt,
+    a calibration refused for its checksum meanwhile: every output field equal."""
+    from ..design.calibration.kernel import identity_params
+
+    rng = np.random.default_rng(31)
+    n = 3600
+    mag = np.tile([3547.0, -2048.0, 7094.0], (n, 1))          # heading 30 deg, inclination 60 deg
+    mag[600:2800] *= 1.25                                     # longer than the hold (2000 samples here)
+    mag[3000:] = [-2048.0, -3547.0, 7094.0]                   # another heading, trusted again
+    acc = np.tile([0.0, 0.0, -8192.0], (n, 1))
+    acc[3300:3400] = [0.0, 5000.0, -6000.0]                   # tilted
+    mag, acc = np.round(mag).astype(np.int16), np.round(acc).astype(np.int16)
+    fills = [bytes([f]) for f in (0x00, 0xA5, 0xFF)] + [None]
+    outputs = []
+    for library in (original, mutant):
+        compass = library["compass"]
+        runs = []
+        for fill in fills:
+            buffer = library.ffi.buffer(compass.state)
+            noise = rng.integers(0, 256, len(buffer), np.uint8).tobytes()
+            buffer[:] = fill * len(buffer) if fill is not None else noise
+            compass.reset()
+            first = compass.process(mag[:2900], acc[:2900])
+            refused = compass.process(mag[2900:3200], acc[2900:3200], cal=identity_params(), checksum=0x12345678)
+            runs.append([first, refused, compass.process(mag[3200:], acc[3200:])])
+        rng = np.random.default_rng(31)          # the same random bytes for the mutant
+        outputs.append(runs)
+    same = all(np.array_equal(a[k], b[k]) for ra, rb in zip(*outputs) for a, b in zip(ra, rb) for k in a)
+    return same and _identity_correction_is_the_identity(original)
+
+
+def _identity_correction_is_the_identity(library: Library) -> bool:
+    """<prefix>_cal_correct with <prefix>_cal_params_identity: every int16 value, each axis."""
+    prefix = library.manifest["prefix"]
+    ffi, lib = library.ffi, library.lib
+    params = ffi.new(f"{prefix}_cal_params_t *")
+    getattr(lib, f"{prefix}_cal_params_identity")(params)
+    out = ffi.new("int16_t[3]")
+    correct = getattr(lib, f"{prefix}_cal_correct")
+    for v in range(-32768, 32768):
+        raw = (v, -1 - v, v // 2)
+        correct(params, ffi.new("int16_t[3]", raw), out)
+        if tuple(out) != raw:
+            return False
+    return True
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -336,6 +417,41 @@ LISTED: tuple[Equivalent, ...] = (
         "(its numerator and feedback integers): always even",
         "symbolic (the mutant's text: every coefficient of the accumulator iir_output rounds is even) and "
         "40 000 random samples (full scale and five levels), outputs compared", _iir_output_accumulator_even),
+    Equivalent(
+        "cal", "{p}_cal_correct",
+        ("const int32_t limit = [8388608 -> 8388609];", "const int32_t limit = [8388608 -> 8388607];",
+         "if ((params->offset[0] [<= -> <] limit) && (params->offset[0] >= -limit) && (params->offset[1] <= limit)",
+         "if ((params->offset[0] <= limit) && (params->offset[0] [>= -> >] -limit) && (params->offset[1] <= limit)",
+         "if ((params->offset[0] <= limit) && (params->offset[0] >= -limit) && (params->offset[1] [<= -> <] limit)",
+         "&& (params->offset[1] [>= -> >] -limit) && (params->offset[2] <= limit) && (params->offset[2] >= -limit)) {",
+         "&& (params->offset[1] >= -limit) && (params->offset[2] [<= -> <] limit) && (params->offset[2] >= -limit)) {",
+         "&& (params->offset[1] >= -limit) && (params->offset[2] <= limit) && (params->offset[2] [>= -> >] -limit)) {"),
+        "the guard only chooses between two paths that compute the same exact integers (32-bit differences "
+        "and 32 x 32 products, or 64-bit ones): a change by one at the limit sends offsets of +-2^23 or "
+        "+-(2^23 + 1) down the other path, where |256 raw - offset| <= 2^24 + 1 still fits int32",
+        "the differing set (offsets at the limit and one either side, on each axis and on all): 24 offset "
+        "triples x 6 matrices (full scale and random) x 16 shifts x 12 samples (edges and random), outputs "
+        "compared",
+        _correct_paths_at_the_offset_limit),
+    Equivalent(
+        "compass", "{p}_compass_init",
+        ("for (axis = 0u; axis [< -> <=] 3u; axis++) {", "for (axis = 0u; axis < [3u -> 4u]; axis++) {",
+         "[state->cal_checksum = 0u; -> ;]", "state->cal_checksum = [0u -> 1u];",
+         "[state->hold_count = 0u; -> ;]", "state->hold_count = [0u -> 1u];",
+         "[state->held_magnetic = 0u; -> ;]", "state->held_magnetic = [0u -> 1u];",
+         "[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];",
+         "[state->alignment_active = 0u; -> ;]", "state->alignment_active = [0u -> 1u];"),
+        "values no step reads before writing them, or whose use changes nothing: the extra filter init writes "
+        "past each array into the members after it (accel_median_average[0]; samples, cal_checksum, "
+        "cal_checked, the disturbance state), which init sets afterwards (undefined behaviour, an index one "
+        "past an array, that UBSan reports); cal_checksum is rewritten by the first step (cal_checked = 0 "
+        "forces the check); hold_count and held_magnetic are read only while held_valid != 0, which only a "
+        "trusted step sets, and that step writes both; an active flag left set applies the structs init made "
+        "identities, and the identity correction returns every int16 input unchanged",
+        "the identity correction of every int16 value on each axis, and a run from init on memory of four "
+        "fills (0x00, 0xA5, 0xFF, random) through settling, a trusted stretch, a disturbance longer than the "
+        "hold, another heading, a refused calibration and a tilt: every output field compared",
+        _compass_run_from_any_memory),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(

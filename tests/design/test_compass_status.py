@@ -20,6 +20,9 @@ from tests.helpers import ctools
 from compassgen.design.calibration.kernel import identity_params
 from compassgen.kernels import compass_oracle
 
+# the compass kernel's behavioural tests (its mutation subset, docs/mutation.md)
+pytestmark = pytest.mark.kernel("compass")
+
 FIELDS = ("mag_filtered", "accel_filtered", "mag_corrected", "magnetic", "true_heading", "pitch", "roll", "status")
 
 

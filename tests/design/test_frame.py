@@ -202,7 +202,7 @@ def held(v, repeat):
     return np.repeat(v, repeat, axis=0)
 
 
-@pytest.mark.parametrize("which", ["thesis", "remapped"])
+@pytest.mark.parametrize("which", [pytest.param("thesis", marks=pytest.mark.kernel("compass")), "remapped"])
 def test_alignment_turns_the_sensors_into_the_body_frame(which, designs, library, remapped):
     """A board mounted 3 deg off (pitch +3, roll +0.3, the thesis's level zero offsets):
     without the alignment the heading is off by about tan(inclination) x tilt error;
@@ -234,6 +234,7 @@ def test_alignment_turns_the_sensors_into_the_body_frame(which, designs, library
 
 @given(st.lists(st.floats(-0.1, 0.1), min_size=3, max_size=3), st.lists(st.floats(-0.03, 0.03), min_size=6, max_size=6),
        ANGLES, st.integers(0, 2**32 - 1))
+@pytest.mark.kernel("compass")
 def test_step_with_front_end_equals_composed_oracles(designs, library, gain_errors, cross, angles, seed):
     rng = np.random.default_rng(seed)
     mag = rng.integers(-20000, 20000, (30, 3))
@@ -255,6 +256,7 @@ def test_step_with_front_end_equals_composed_oracles(designs, library, gain_erro
         assert np.array_equal(np.asarray(got[key], np.int64), np.asarray(want[key], np.int64)), key
 
 
+@pytest.mark.kernel("compass")
 def test_a_refused_struct_keeps_the_installed_one(designs, library):
     compass = library["compass"]
     compass.reset()
