@@ -351,6 +351,80 @@ def _identity_correction_is_the_identity(library: Library) -> bool:
     return True
 
 
+def _identity_forms_are_the_identity(library: Library) -> bool:
+    """<prefix>_cal_correct with every struct <prefix>_frame_is_identity accepts (shift s in
+    1..15, diagonal 2^(15 - s), no offset): every int16 value on each axis unchanged."""
+    prefix = library.manifest["prefix"]
+    ffi, lib = library.ffi, library.lib
+    params = ffi.new(f"{prefix}_cal_params_t *")
+    out = ffi.new("int16_t[3]")
+    correct = getattr(lib, f"{prefix}_cal_correct")
+    for shift in range(1, 16):
+        getattr(lib, f"{prefix}_cal_params_identity")(params)
+        params.shift = shift
+        params.matrix = [(1 << (15 - shift)) if i in (0, 4, 8) else 0 for i in range(9)]
+        if getattr(lib, f"{prefix}_frame_is_identity")(params) != 1:
+            return False
+        for v in range(-32768, 32768):
+            raw = (v, -1 - v, v // 2)
+            correct(params, ffi.new("int16_t[3]", raw), out)
+            if tuple(out) != raw:
+                return False
+    return True
+
+
+def _compass_identity_installed(original: Library, mutant: Library) -> bool:
+    """An identity accelerometer calibration and alignment installed (every identity form
+    the checks accept) after non-identity ones and from init, random samples through the
+    step after each: every output field equal; and the identity forms are the identity."""
+    from ..design.calibration.alignment import alignment_from_angles, quantize_alignment
+    from ..design.calibration.kernel import METHOD_CODES, CalParams, identity_params
+
+    gain = original.manifest["kernels"]["frame"]["accelerometer_limits"]["nominal_gain"]
+    accel = CalParams(shift=6, method=METHOD_CODES["accel_six_position"], offset=(256, -512, 1024),
+                      matrix=tuple(int(round(g * gain * 512)) if i in (0, 4, 8) else 0
+                                   for i, g in enumerate([1.02, 0, 0, 0, 0.99, 0, 0, 0, 1.01])))
+    rotation = quantize_alignment(alignment_from_angles(0.3, 3.0))
+    identities = [identity_params()] + [CalParams(shift=s, method=0, offset=(0, 0, 0),
+                                                  matrix=tuple((1 << (15 - s)) if i in (0, 4, 8) else 0
+                                                               for i in range(9))) for s in range(2, 16)]
+    rng = np.random.default_rng(37)
+    mag = rng.integers(-20000, 20000, (60, 3)).astype(np.int16)
+    acc = rng.integers(-20000, 20000, (60, 3)).astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        compass = library["compass"]
+        compass.reset()
+        runs, accepted = [compass.process(mag, acc)], 0
+        for setter, other in ((compass.set_accel_cal, accel), (compass.set_alignment, rotation)):
+            for identity in identities:
+                runs.append(setter(other))
+                runs.append(compass.process(mag, acc))
+                status = setter(identity)
+                accepted += status == 0
+                runs += [status, compass.process(mag, acc)]
+        outputs.append((runs, accepted))
+    (runs_a, accepted_a), (runs_b, accepted_b) = outputs
+    same = accepted_a == accepted_b >= 2 and all(
+        (a == b) if isinstance(a, int) else all(np.array_equal(a[k], b[k]) for k in a) for a, b in zip(runs_a, runs_b))
+    return same and _identity_forms_are_the_identity(original)
+
+
+def _compass_without_vertical_gravity(original: Library, mutant: Library) -> bool:
+    """The step on accelerometer readings with no vertical component (d_z = 0, the only
+    value where dz < 0 and dz <= 0 differ), edge and random horizontal ones, each held."""
+    rng = np.random.default_rng(41)
+    horizontal = [(1, 0), (0, 1), (-1, 0), (0, -1), (32767, 0), (-32768, -32768), (5000, -7000)]
+    horizontal += [tuple(int(v) for v in rng.integers(-32768, 32768, 2)) for _ in range(8)]
+    acc = np.repeat(np.array([(x, y, 0) for x, y in horizontal], np.int16), 30, axis=0)
+    mag = np.tile(np.array([3547, -2048, 7094], np.int16), (len(acc), 1))
+    outputs = []
+    for library in (original, mutant):
+        library["compass"].reset()
+        outputs.append(library["compass"].process(mag, acc))
+    return all(np.array_equal(outputs[0][k], outputs[1][k]) for k in outputs[0])
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -452,6 +526,37 @@ LISTED: tuple[Equivalent, ...] = (
         "fills (0x00, 0xA5, 0xFF, random) through settling, a trusted stretch, a disturbance longer than the "
         "hold, another heading, a refused calibration and a tilt: every output field compared",
         _compass_run_from_any_memory),
+    flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
+    flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
+    Equivalent(
+        "compass", "{p}_compass_set_accel_cal",
+        ("[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];"),
+        "an identity struct installed with the flag left (or set) active is applied, and the correction by any "
+        "identity form returns its input unchanged (the flag only skips that work)",
+        "every identity form the check accepts installed after a non-identity calibration and from init, 60 "
+        "random samples through the step after each (outputs compared), and each identity form on every int16 "
+        "value of each axis", _compass_identity_installed),
+    Equivalent(
+        "compass", "{p}_compass_set_alignment",
+        ("[state->alignment_active = 0u; -> ;]", "state->alignment_active = [0u -> 1u];"),
+        "an identity alignment installed with the flag left (or set) active is applied in each sensor's axes, "
+        "and the correction by an identity form returns its input unchanged (the flag only skips that work)",
+        "as for the accelerometer calibration: identity alignments after a 3 deg rotation and from init, "
+        "random samples through the step, outputs compared; each identity form on every int16 value",
+        _compass_identity_installed),
+    Equivalent(
+        "compass", "compass_tilted", ("tilted = [1u -> 2u];",),
+        "the only use of compass_tilted's result compares it with 0u",
+        "symbolic (the mutant's text: one call, `compass_tilted(...) != 0u`)",
+        lambda original, mutant: _source(mutant, "compass").count("compass_tilted(") == 2
+        and _text_holds(mutant, "compass", "if (compass_tilted(out->accel_corrected) != 0u) {")),
+    Equivalent(
+        "compass", "compass_tilted",
+        ("tilted = ((dz [< -> <=] 0) || (lhs < rhs)) ? 1u : 0u;", "tilted = ((dz < [0 -> 1]) || (lhs < rhs)) ? 1u : 0u;"),
+        "the two tests differ only at d_z = 0, where lhs = 0 < rhs = 49152 |d|^2 (|d| > 0 on this branch): "
+        "tilted either way",
+        "the differing set d_z = 0: edge and random horizontal readings through the step, outputs compared",
+        _compass_without_vertical_gravity),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
