@@ -425,6 +425,26 @@ def _compass_without_vertical_gravity(original: Library, mutant: Library) -> boo
     return all(np.array_equal(outputs[0][k], outputs[1][k]) for k in outputs[0])
 
 
+def _tilt_limit_never_met(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: lhs = mz^2 2^16 and rhs = 49152 |d|^2 with mz = |d_z|;
+    exhaustive: lhs = rhs means 4 d_z^2 = 3 |d|^2, i.e. d_z^2 = 3 (d_x^2 + d_y^2); for every
+    |d_z| <= 32768 no pair |d_x|, |d_y| <= 32768 solves it but (0, 0, 0), which the d2 == 0
+    branch takes first."""
+    text = _source(mutant, "compass")
+    if not all(t in text for t in ("const uint64_t lhs = ((uint64_t)mz * (uint64_t)mz) * 65536u;",
+                                   "const uint64_t rhs = (uint64_t)49152u * (uint64_t)d2;",
+                                   "tilted = ((dz < 0) || (lhs <= rhs)) ? 1u : 0u;")):
+        return False
+    ax = np.arange(0, 32769, dtype=np.int64)
+    for az in range(3, 32769, 3):                    # 3 | d_z^2 needs 3 | d_z
+        rest = az * az // 3 - ax * ax
+        rest = rest[rest >= 0]
+        roots = np.floor(np.sqrt(rest.astype(np.float64))).astype(np.int64)
+        if np.any((roots * roots == rest) & (roots <= 32768)):
+            return False
+    return True
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -545,18 +565,25 @@ LISTED: tuple[Equivalent, ...] = (
         "random samples through the step, outputs compared; each identity form on every int16 value",
         _compass_identity_installed),
     Equivalent(
-        "compass", "compass_tilted", ("tilted = [1u -> 2u];",),
+        "compass", "compass_tilted", ("tilted = [1u -> 2u];", "tilted = ((dz < 0) || (lhs < rhs)) ? [1u -> 2u] : 0u;"),
         "the only use of compass_tilted's result compares it with 0u",
         "symbolic (the mutant's text: one call, `compass_tilted(...) != 0u`)",
         lambda original, mutant: _source(mutant, "compass").count("compass_tilted(") == 2
         and _text_holds(mutant, "compass", "if (compass_tilted(out->accel_corrected) != 0u) {")),
     Equivalent(
         "compass", "compass_tilted",
-        ("tilted = ((dz [< -> <=] 0) || (lhs < rhs)) ? 1u : 0u;", "tilted = ((dz < [0 -> 1]) || (lhs < rhs)) ? 1u : 0u;"),
+        ("tilted = ((dz [< -> <=] 0) || (lhs < rhs)) ? 1u : 0u;",
+         "tilted = ((dz < [0 -> 1]) || (lhs < rhs)) ? 1u : 0u;"),
         "the two tests differ only at d_z = 0, where lhs = 0 < rhs = 49152 |d|^2 (|d| > 0 on this branch): "
         "tilted either way",
         "the differing set d_z = 0: edge and random horizontal readings through the step, outputs compared",
         _compass_without_vertical_gravity),
+    Equivalent(
+        "compass", "compass_tilted", ("tilted = ((dz < 0) || (lhs [< -> <=] rhs)) ? 1u : 0u;",),
+        "lhs = rhs would need d_z^2 = 3 (d_x^2 + d_y^2), which no integers but zero solve (3 | d_z, then 3 | "
+        "d_x and d_y: infinite descent), and |d| = 0 is decided before: the comparison never meets equality",
+        "symbolic (the mutant's lhs and rhs) and exhaustive: every |d_z| <= 32768 against every |d_x|, a "
+        "perfect-square test for d_y", _tilt_limit_never_met),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
