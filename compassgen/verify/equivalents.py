@@ -584,6 +584,16 @@ LISTED: tuple[Equivalent, ...] = (
         "d_x and d_y: infinite descent), and |d| = 0 is decided before: the comparison never meets equality",
         "symbolic (the mutant's lhs and rhs) and exhaustive: every |d_z| <= 32768 against every |d_x|, a "
         "perfect-square test for d_y", _tilt_limit_never_met),
+    Equivalent(
+        "compass", "compass_sample",
+        ("state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : [2u -> 3u];",),
+        "cal_checked is compared only with 0u (not checked yet) and 1u (valid): 2 and 3 both mean refused",
+        "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
+        lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
+            _text_holds(mutant, "compass", t) for t in (
+                "state->cal_checked = 0u;", "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
+                "state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : 3u;",
+                "if (state->cal_checked == 1u) {"))),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(

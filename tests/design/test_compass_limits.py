@@ -1,5 +1,7 @@
-"""The compass step's tilt check (libcompass/src/lc_compass.c compass_tilted) at its limit,
-bit for bit against the whole step's model (compassgen.kernels.compass_oracle).
+"""The compass step (libcompass/src/lc_compass.c) where random inputs do not reach: the
+tilt check at its limit, the calibration check done only when the checksum field changes,
+and the held true heading with an odd declination; bit for bit against the whole step's
+model (compassgen.kernels.compass_oracle) or the calibration's (correct_model).
 
 The check compares d_z^2 2^16 with round(cos^2(max tilt) 2^16) |d|^2 in integers; random
 and hand-picked attitudes never come within 2^-16 of the limit, so a constant of either
@@ -9,10 +11,12 @@ the vertical by 30 deg (the thesis spec's max_tilt_deg, cos^2 = 3/4) to within
 |k| / (4 y^2): just inside (k = 1) and just beyond (k = -2), on each horizontal axis."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from compassgen.design.calibration.kernel import identity_params
+from compassgen.design.calibration.kernel import correct_model, identity_params
 from compassgen.kernels import compass_oracle
 
 pytestmark = pytest.mark.kernel("compass")
@@ -57,3 +61,76 @@ def test_tilt_at_its_limit_equals_the_model(library, designs, k):
                 assert np.array_equal(np.asarray(got[key], np.int64), np.asarray(want[key], np.int64)), (y, z, key)
             tilted.append(bool(got["step_status"][-1] & c.status_bits["TILT"]))
     assert tilted == [k < 0] * len(tilted)
+
+
+def test_the_calibration_is_checked_only_when_its_checksum_field_changes(library):
+    """The header: the struct is checked on first use and again whenever its checksum field
+    changes (the CRC is not recomputed every step). A sealed struct, then the same checksum
+    over an edited matrix: still applied as it now is (no re-check, no CAL_INVALID); then
+    a wrong checksum: refused; then the edit sealed: applied."""
+    c = library.compass
+    invalid = c.status_bits["CAL_INVALID"]
+    sealed = dataclasses.replace(identity_params(), offset=(100 * 256, -50 * 256, 0), shift=2,
+                                 matrix=(8192, 0, 0, 0, 8192, 0, 0, 0, 8192))
+    edited = dataclasses.replace(sealed, matrix=(9000, 100, 0, 0, 8000, 0, 0, 0, 8192))
+    rng = np.random.default_rng(43)
+    mag = rng.integers(-12000, 12000, (30, 3)).astype(np.int16)
+    acc = np.tile(np.array([0, 0, -8192], np.int16), (30, 1))
+    c.reset()
+    first = c.process(mag, acc, sealed)
+    assert not np.any(first["step_status"] & invalid)
+    assert np.array_equal(first["mag_corrected"], correct_model(sealed, first["mag_filtered"]))
+    checksum = c.cal_struct(sealed).checksum
+    kept = c.process(mag, acc, edited, checksum=checksum)
+    assert not np.any(kept["step_status"] & invalid)
+    assert np.array_equal(kept["mag_corrected"], correct_model(edited, kept["mag_filtered"]))
+    refused = c.process(mag, acc, edited, checksum=checksum ^ 1)
+    assert np.all(refused["step_status"] & invalid) and np.array_equal(refused["mag_corrected"],
+                                                                       refused["mag_filtered"])
+    resealed = c.process(mag, acc, edited)
+    assert not np.any(resealed["step_status"] & invalid)
+    assert np.array_equal(resealed["mag_corrected"], correct_model(edited, resealed["mag_filtered"]))
+
+
+@pytest.mark.parametrize("declination", [1001, -3001, 32767, -32768])
+def test_held_true_heading_with_an_odd_declination(library, designs, declination):
+    """During a hold the step writes the held magnetic heading and adds the declination in
+    use to it: with odd and extreme declinations set, every output equals the model's."""
+    n = 1000
+    mag = np.tile(np.array([3547, -2048, 7094], np.int16), (n, 1))
+    mag[300:700] = np.round(mag[300:700] * 1.25).astype(np.int16)
+    acc = np.tile(np.array([0, 0, -8192], np.int16), (n, 1))
+    heading = library.heading
+    spec_declination = heading.declination
+    try:
+        heading.declination = declination
+        c = library.compass
+        c.reset()
+        got = c.process(mag, acc)
+        want = compass_oracle(designs, mag, acc, identity_params(), declination_lsb=declination)
+    finally:
+        heading.declination = spec_declination
+    for key in FIELDS + ("true_heading",):
+        assert np.array_equal(np.asarray(got[key], np.int64), np.asarray(want[key], np.int64)), key
+    assert np.any(got["step_status"] & c.status_bits["HELD"])
+
+
+def test_a_second_disturbance_gets_the_whole_hold_again(library, designs):
+    """A short disturbance, a trusted stretch, then one longer than the hold: the trusted
+    steps restart the hold count, so the second hold lasts hold_samples (the model's), not
+    what the first left of it."""
+    hold = designs.disturbance.hold_samples
+    first, gap, second = 300, 500, hold + 300
+    n = 300 + first + gap + second + 200
+    mag = np.tile(np.array([3547, -2048, 7094], np.int16), (n, 1))
+    for start, length in ((300, first), (300 + first + gap, second)):
+        mag[start:start + length] = np.round(mag[start:start + length] * 1.25).astype(np.int16)
+    acc = np.tile(np.array([0, 0, -8192], np.int16), (n, 1))
+    c = library.compass
+    c.reset()
+    got = c.process(mag, acc)
+    want = compass_oracle(designs, mag, acc, identity_params())
+    for key in FIELDS + ("true_heading",):
+        assert np.array_equal(np.asarray(got[key], np.int64), np.asarray(want[key], np.int64)), key
+    held = (got["step_status"] & c.status_bits["HELD"]) != 0
+    assert held[300 + first + gap:].sum() == hold
