@@ -546,6 +546,7 @@ LISTED: tuple[Equivalent, ...] = (
         "fills (0x00, 0xA5, 0xFF, random) through settling, a trusted stretch, a disturbance longer than the "
         "hold, another heading, a refused calibration and a tilt: every output field compared",
         _compass_run_from_any_memory),
+    flag_equivalent("compass", "compass_sample", "state->held_valid"),
     flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
     flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
     Equivalent(
@@ -591,7 +592,8 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
         lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
             _text_holds(mutant, "compass", t) for t in (
-                "state->cal_checked = 0u;", "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
+                "state->cal_checked = 0u;",
+                "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
                 "state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : 3u;",
                 "if (state->cal_checked == 1u) {"))),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
