@@ -445,6 +445,21 @@ def _tilt_limit_never_met(original: Library, mutant: Library) -> bool:
     return True
 
 
+def _cal_identity_memory_effect(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_params_identity on a struct and 64 bytes after it filled with 0x00, 0xA5
+    or 0xFF: the same bytes in both libraries (it reads nothing of the struct but what it
+    has written)."""
+    def effect(library: Library, fill: int) -> bytes:
+        prefix, ffi = library.manifest["prefix"], library.ffi
+        size = ffi.sizeof(f"{prefix}_cal_params_t") + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, bytes([fill]) * size, size)
+        getattr(library.lib, f"{prefix}_cal_params_identity")(ffi.cast(f"{prefix}_cal_params_t *", memory))
+        return bytes(ffi.buffer(memory))
+
+    return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -596,6 +611,16 @@ LISTED: tuple[Equivalent, ...] = (
                 "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
                 "state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : 3u;",
                 "if (state->cal_checked == 1u) {"))),
+    Equivalent(
+        "cal", "{p}_cal_params_identity",
+        ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {",
+         "for (i = 0u; i [< -> <=] 9u; i++) {", "for (i = 0u; i < [9u -> 10u]; i++) {",
+         "for (i = 0u; i < [9u -> 8u]; i++) {"),
+        "a clearing loop one longer writes the member after its array (offset[3]: matrix[0..1]; matrix[9]: "
+        "reserved), which the function sets afterwards (undefined behaviour, an index one past an array, that "
+        "UBSan reports); one shorter leaves matrix[8], which it then sets to the diagonal's 16384: the same bytes",
+        "the function's memory effect: the struct and 64 bytes after it, from three fill patterns",
+        _cal_identity_memory_effect),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
