@@ -602,14 +602,14 @@ LISTED: tuple[Equivalent, ...] = (
         "perfect-square test for d_y", _tilt_limit_never_met),
     Equivalent(
         "compass", "compass_sample",
-        ("state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : [2u -> 3u];",),
+        ("state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : [2u -> 3u];",),
         "cal_checked is compared only with 0u (not checked yet) and 1u (valid): 2 and 3 both mean refused",
         "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
         lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
-            _text_holds(mutant, "compass", t) for t in (
+            _text_holds(mutant, "compass", t.replace("{p}", mutant.manifest["prefix"])) for t in (
                 "state->cal_checked = 0u;",
                 "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
-                "state->cal_checked = (lc_cal_params_check(cal) == LC_CAL_OK) ? 1u : 3u;",
+                "state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : 3u;",
                 "if (state->cal_checked == 1u) {"))),
     Equivalent(
         "cal", "{p}_cal_params_identity",
