@@ -332,23 +332,7 @@ def _compass_run_from_any_memory(original: Library, mutant: Library) -> bool:
         rng = np.random.default_rng(31)          # the same random bytes for the mutant
         outputs.append(runs)
     same = all(np.array_equal(a[k], b[k]) for ra, rb in zip(*outputs) for a, b in zip(ra, rb) for k in a)
-    return same and _identity_correction_is_the_identity(original)
-
-
-def _identity_correction_is_the_identity(library: Library) -> bool:
-    """<prefix>_cal_correct with <prefix>_cal_params_identity: every int16 value, each axis."""
-    prefix = library.manifest["prefix"]
-    ffi, lib = library.ffi, library.lib
-    params = ffi.new(f"{prefix}_cal_params_t *")
-    getattr(lib, f"{prefix}_cal_params_identity")(params)
-    out = ffi.new("int16_t[3]")
-    correct = getattr(lib, f"{prefix}_cal_correct")
-    for v in range(-32768, 32768):
-        raw = (v, -1 - v, v // 2)
-        correct(params, ffi.new("int16_t[3]", raw), out)
-        if tuple(out) != raw:
-            return False
-    return True
+    return same and _identity_forms_are_the_identity(original)
 
 
 def _identity_forms_are_the_identity(library: Library) -> bool:
@@ -561,9 +545,6 @@ LISTED: tuple[Equivalent, ...] = (
         "fills (0x00, 0xA5, 0xFF, random) through settling, a trusted stretch, a disturbance longer than the "
         "hold, another heading, a refused calibration and a tilt: every output field compared",
         _compass_run_from_any_memory),
-    flag_equivalent("compass", "compass_sample", "state->held_valid"),
-    flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
-    flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
     Equivalent(
         "compass", "{p}_compass_set_accel_cal",
         ("[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];"),
@@ -580,6 +561,9 @@ LISTED: tuple[Equivalent, ...] = (
         "as for the accelerometer calibration: identity alignments after a 3 deg rotation and from init, "
         "random samples through the step, outputs compared; each identity form on every int16 value",
         _compass_identity_installed),
+    flag_equivalent("compass", "compass_sample", "state->held_valid"),
+    flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
+    flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
     Equivalent(
         "compass", "compass_tilted", ("tilted = [1u -> 2u];", "tilted = ((dz < 0) || (lhs < rhs)) ? [1u -> 2u] : 0u;"),
         "the only use of compass_tilted's result compares it with 0u",

@@ -32,11 +32,6 @@ def sr(library):
     return library["setreset"]
 
 
-@pytest.fixture(scope="module")
-def design(designs):
-    return designs["setreset"]
-
-
 def _set_state(sr, offsets, pairs):
     """The C state and its model, both holding (offsets, pairs)."""
     sr.reset()
@@ -67,9 +62,10 @@ def test_correction_and_offset_of_a_state_at_the_estimate_bound(sr):
                 (offsets, polarity)
 
 
-def test_update_of_a_state_at_the_estimate_bound(sr, design):
+def test_update_of_a_state_at_the_estimate_bound(sr, designs):
     """At +-2^29 the estimate is valid and continues; one beyond it restarts from the pair:
     three pairs on, fields, estimates and counter equal the model's."""
+    design = designs["setreset"]
     pairs_in = [([32767, -32768, 5], [32767, -32768, -5]), ([0, 1, -1], [100, -100, 3]),
                 ([-32768, 32767, 0], [-32768, 32767, 0])]
     for offsets, pairs in _states():
@@ -79,9 +75,10 @@ def test_update_of_a_state_at_the_estimate_bound(sr, design):
             assert list(sr.state.offset) == state.offset_q and sr.state.pairs == state.pairs, (offsets, pairs)
 
 
-def test_pair_counter_saturates(sr, design):
+def test_pair_counter_saturates(sr, designs):
     """A counter one short of its end and at it: it stays at 0xFFFFFFFF, so no later pair is
     taken for a first one (which would restart the estimate)."""
+    design = designs["setreset"]
     for start in (PAIRS_MAX - 1, PAIRS_MAX):
         state = _set_state(sr, [1000 << 14, -(2000 << 14), 0], start)
         for s, r in [([4000, -4000, 10], [2000, -6000, 30])] * 3:
@@ -94,10 +91,10 @@ def _tail_intact(ffi, array, n: int) -> bool:
     return tail == b"\xa5" * len(tail)
 
 
-def test_writes_only_its_outputs_and_state(sr, library, design):
+def test_writes_only_its_outputs_and_state(sr, library, designs):
     """split, init, update, offset and correct: nothing past the three outputs of each array
     (inputs followed by other values) or past the state struct; the outputs are the model's."""
-    ffi, lib, c = library.ffi, library.lib, sr.manifest["c"]
+    ffi, lib, c, design = library.ffi, library.lib, sr.manifest["c"], designs["setreset"]
 
     def function(key):
         return getattr(lib, c[key].split("(")[0].split()[-1])
