@@ -444,6 +444,10 @@ def _cal_identity_memory_effect(original: Library, mutant: Library) -> bool:
     return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
 
 
+# The function of the compass step that checks the calibration and holds the heading:
+# compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
+COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -561,7 +565,18 @@ LISTED: tuple[Equivalent, ...] = (
         "as for the accelerometer calibration: identity alignments after a 3 deg rotation and from init, "
         "random samples through the step, outputs compared; each identity form on every int16 value",
         _compass_identity_installed),
-    flag_equivalent("compass", "compass_sample", "state->held_valid"),
+    *(flag_equivalent("compass", function, "state->held_valid") for function in COMPASS_STEP_FUNCTIONS),
+    *(Equivalent(
+        "compass", function,
+        ("state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : [2u -> 3u];",),
+        "cal_checked is compared only with 0u (not checked yet) and 1u (valid): 2 and 3 both mean refused",
+        "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
+        lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
+            _text_holds(mutant, "compass", t.replace("{p}", mutant.manifest["prefix"])) for t in (
+                "state->cal_checked = 0u;",
+                "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
+                "state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : 3u;",
+                "if (state->cal_checked == 1u) {"))) for function in COMPASS_STEP_FUNCTIONS),
     flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
     flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
     Equivalent(
@@ -584,17 +599,6 @@ LISTED: tuple[Equivalent, ...] = (
         "d_x and d_y: infinite descent), and |d| = 0 is decided before: the comparison never meets equality",
         "symbolic (the mutant's lhs and rhs) and exhaustive: every |d_z| <= 32768 against every |d_x|, a "
         "perfect-square test for d_y", _tilt_limit_never_met),
-    Equivalent(
-        "compass", "compass_sample",
-        ("state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : [2u -> 3u];",),
-        "cal_checked is compared only with 0u (not checked yet) and 1u (valid): 2 and 3 both mean refused",
-        "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
-        lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
-            _text_holds(mutant, "compass", t.replace("{p}", mutant.manifest["prefix"])) for t in (
-                "state->cal_checked = 0u;",
-                "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
-                "state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : 3u;",
-                "if (state->cal_checked == 1u) {"))),
     Equivalent(
         "cal", "{p}_cal_params_identity",
         ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {",
