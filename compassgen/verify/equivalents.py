@@ -565,6 +565,15 @@ LISTED: tuple[Equivalent, ...] = (
         "as for the accelerometer calibration: identity alignments after a 3 deg rotation and from init, "
         "random samples through the step, outputs compared; each identity form on every int16 value",
         _compass_identity_installed),
+    Equivalent(
+        "compass", "compass_stages",
+        ("for (axis = 0u; axis [< -> <=] 3u; axis++) {", "for (axis = 0u; axis < [3u -> 4u]; axis++) {"),
+        "the copy of the filtered accelerometer sample runs once more: it writes accel_corrected[3], one past the "
+        "array, into the output's next member (the heading), which the heading stage then writes: undefined "
+        "behaviour (an index one past an array) that UBSan reports, but the same outputs",
+        "a run from init on memory of four fills through settling, a trusted stretch, a disturbance longer than "
+        "the hold, another heading, a refused calibration and a tilt: every output field compared",
+        _compass_run_from_any_memory),
     *(flag_equivalent("compass", function, "state->held_valid") for function in COMPASS_STEP_FUNCTIONS),
     *(Equivalent(
         "compass", function,
