@@ -229,6 +229,225 @@ def _limit_at_zero_jump(original: Library, mutant: Library) -> bool:
     return np.array_equal(outputs[0], outputs[1])
 
 
+SETRESET_BOUND = 1 << 29          # the estimate's clamp (design/setreset.py ESTIMATE_LIMIT)
+
+
+def _setreset_beyond_the_bound(original: Library, mutant: Library) -> bool:
+    """<prefix>_setreset_offset and _correct (every int16 sample, both polarities) of states
+    whose estimates are at the bound and beyond it (+-(2^29 + 1) and farther, to the int32
+    edges): the clamp's only inputs that a changed bound or clamped value treats otherwise."""
+    beyond = [SETRESET_BOUND + d for d in (0, 1, 2, 3, 1 << 20)] + [2**30, 2**31 - 1]
+    estimates = beyond + [-e for e in beyond] + [-(2**31)]
+    samples = np.repeat(INT16[:, None], 3, axis=1)
+    for group in range(0, len(estimates), 3):
+        offsets = (estimates[group:group + 3] * 3)[:3]
+        outputs = []
+        for library in (original, mutant):
+            sr = library["setreset"]
+            sr.reset()
+            for i, v in enumerate(offsets):
+                sr.state.offset[i] = v
+            sr.state.pairs = 1
+            outputs.append([sr.offset()] + [sr.correct(samples, polarity) for polarity in (0, 1)])
+        if not all(np.array_equal(a, b) for a, b in zip(*outputs)):
+            return False
+    return True
+
+
+def _iir_output_accumulator_even(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: every product summed into the accumulator that
+    iir_output rounds (from its `acc = ` to `y = iir_output(acc, ...)`) has an even
+    coefficient, so the accumulator is even; and 40 000 random samples give the same outputs."""
+    import re
+
+    text = _source(mutant, "iir")
+    block = re.search(r"\n    acc = ((?:(?!\n    acc = ).)*?)\n    y = iir_output\(acc, \d+u\);", text, re.S)
+    if block is None:
+        return False
+    products = re.findall(r"\(\(int64_t\)\(?(-?\d+)\)? \* \(int64_t\)\w+(?:\[\d+\])?\)", block.group(1))
+    terms = block.group(1).count(" * ")
+    return bool(products) and len(products) == terms and all(int(c) % 2 == 0 for c in products) \
+        and _random_runs("iir", original, mutant)
+
+
+def _correct_paths_at_the_offset_limit(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_correct with offsets at the path limit 2^23 and one either side (the
+    only offsets a changed limit or comparison sends down the other path), on each axis and
+    on all, with full-scale and random matrices, every shift, edge and random samples."""
+    prefix = original.manifest["prefix"]
+    rng = np.random.default_rng(23)
+    edges = [2**23 - 1, 2**23, 2**23 + 1]
+    edges += [-e for e in edges]
+    offsets = [tuple(e if k == axis else int(rng.integers(-2**23, 2**23 + 1)) for k in range(3))
+               for e in edges for axis in range(3)] + [(e, -e, e) for e in edges]
+    matrices = [tuple([32767] * 9), tuple([-32768] * 9)] + [tuple(int(v) for v in rng.integers(-32768, 32768, 9))
+                                                            for _ in range(4)]
+    raws = [(-32768, -32768, -32768), (32767, 32767, 32767), (-32768, 32767, 0), (1, -1, 0)]
+    raws += [tuple(int(v) for v in rng.integers(-32768, 32768, 3)) for _ in range(8)]
+    outputs = []
+    for library in (original, mutant):
+        ffi, lib = library.ffi, library.lib
+        params = ffi.new(f"{prefix}_cal_params_t *")
+        out = ffi.new("int16_t[3]")
+        rows = []
+        for offset, matrix, shift in itertools.product(offsets, matrices, range(16)):
+            params.shift = shift
+            params.offset = list(offset)
+            params.matrix = list(matrix)
+            for raw in raws:
+                getattr(lib, f"{prefix}_cal_correct")(params, ffi.new("int16_t[3]", raw), out)
+                rows.append(tuple(out))
+        outputs.append(rows)
+    return outputs[0] == outputs[1]
+
+
+def _compass_run_from_any_memory(original: Library, mutant: Library) -> bool:
+    """The compass step from init on memory filled with 0x00, 0xA5, 0xFF and random bytes:
+    a level device at rest through settling, a trusted stretch, a field 25 % too strong for
+    2200 samples (disturbed, held, the hold running out) and back, another heading, a tilt,
+    a calibration refused for its checksum meanwhile: every output field equal."""
+    from ..design.calibration.kernel import identity_params
+
+    rng = np.random.default_rng(31)
+    n = 3600
+    mag = np.tile([3547.0, -2048.0, 7094.0], (n, 1))          # heading 30 deg, inclination 60 deg
+    mag[600:2800] *= 1.25                                     # longer than the hold (2000 samples here)
+    mag[3000:] = [-2048.0, -3547.0, 7094.0]                   # another heading, trusted again
+    acc = np.tile([0.0, 0.0, -8192.0], (n, 1))
+    acc[3300:3400] = [0.0, 5000.0, -6000.0]                   # tilted
+    mag, acc = np.round(mag).astype(np.int16), np.round(acc).astype(np.int16)
+    fills = [bytes([f]) for f in (0x00, 0xA5, 0xFF)] + [None]
+    outputs = []
+    for library in (original, mutant):
+        compass = library["compass"]
+        runs = []
+        for fill in fills:
+            buffer = library.ffi.buffer(compass.state)
+            noise = rng.integers(0, 256, len(buffer), np.uint8).tobytes()
+            buffer[:] = fill * len(buffer) if fill is not None else noise
+            compass.reset()
+            first = compass.process(mag[:2900], acc[:2900])
+            refused = compass.process(mag[2900:3200], acc[2900:3200], cal=identity_params(), checksum=0x12345678)
+            runs.append([first, refused, compass.process(mag[3200:], acc[3200:])])
+        rng = np.random.default_rng(31)          # the same random bytes for the mutant
+        outputs.append(runs)
+    same = all(np.array_equal(a[k], b[k]) for ra, rb in zip(*outputs) for a, b in zip(ra, rb) for k in a)
+    return same and _identity_forms_are_the_identity(original)
+
+
+def _identity_forms_are_the_identity(library: Library) -> bool:
+    """<prefix>_cal_correct with every struct <prefix>_frame_is_identity accepts (shift s in
+    1..15, diagonal 2^(15 - s), no offset): every int16 value on each axis unchanged."""
+    prefix = library.manifest["prefix"]
+    ffi, lib = library.ffi, library.lib
+    params = ffi.new(f"{prefix}_cal_params_t *")
+    out = ffi.new("int16_t[3]")
+    correct = getattr(lib, f"{prefix}_cal_correct")
+    for shift in range(1, 16):
+        getattr(lib, f"{prefix}_cal_params_identity")(params)
+        params.shift = shift
+        params.matrix = [(1 << (15 - shift)) if i in (0, 4, 8) else 0 for i in range(9)]
+        if getattr(lib, f"{prefix}_frame_is_identity")(params) != 1:
+            return False
+        for v in range(-32768, 32768):
+            raw = (v, -1 - v, v // 2)
+            correct(params, ffi.new("int16_t[3]", raw), out)
+            if tuple(out) != raw:
+                return False
+    return True
+
+
+def _compass_identity_installed(original: Library, mutant: Library) -> bool:
+    """An identity accelerometer calibration and alignment installed (every identity form
+    the checks accept) after non-identity ones and from init, random samples through the
+    step after each: every output field equal; and the identity forms are the identity."""
+    from ..design.calibration.alignment import alignment_from_angles, quantize_alignment
+    from ..design.calibration.kernel import METHOD_CODES, CalParams, identity_params
+
+    gain = original.manifest["kernels"]["frame"]["accelerometer_limits"]["nominal_gain"]
+    accel = CalParams(shift=6, method=METHOD_CODES["accel_six_position"], offset=(256, -512, 1024),
+                      matrix=tuple(int(round(g * gain * 512)) if i in (0, 4, 8) else 0
+                                   for i, g in enumerate([1.02, 0, 0, 0, 0.99, 0, 0, 0, 1.01])))
+    rotation = quantize_alignment(alignment_from_angles(0.3, 3.0))
+    identities = [identity_params()] + [CalParams(shift=s, method=0, offset=(0, 0, 0),
+                                                  matrix=tuple((1 << (15 - s)) if i in (0, 4, 8) else 0
+                                                               for i in range(9))) for s in range(2, 16)]
+    rng = np.random.default_rng(37)
+    mag = rng.integers(-20000, 20000, (60, 3)).astype(np.int16)
+    acc = rng.integers(-20000, 20000, (60, 3)).astype(np.int16)
+    outputs = []
+    for library in (original, mutant):
+        compass = library["compass"]
+        compass.reset()
+        runs, accepted = [compass.process(mag, acc)], 0
+        for setter, other in ((compass.set_accel_cal, accel), (compass.set_alignment, rotation)):
+            for identity in identities:
+                runs.append(setter(other))
+                runs.append(compass.process(mag, acc))
+                status = setter(identity)
+                accepted += status == 0
+                runs += [status, compass.process(mag, acc)]
+        outputs.append((runs, accepted))
+    (runs_a, accepted_a), (runs_b, accepted_b) = outputs
+    same = accepted_a == accepted_b >= 2 and all(
+        (a == b) if isinstance(a, int) else all(np.array_equal(a[k], b[k]) for k in a) for a, b in zip(runs_a, runs_b))
+    return same and _identity_forms_are_the_identity(original)
+
+
+def _compass_without_vertical_gravity(original: Library, mutant: Library) -> bool:
+    """The step on accelerometer readings with no vertical component (d_z = 0, the only
+    value where dz < 0 and dz <= 0 differ), edge and random horizontal ones, each held."""
+    rng = np.random.default_rng(41)
+    horizontal = [(1, 0), (0, 1), (-1, 0), (0, -1), (32767, 0), (-32768, -32768), (5000, -7000)]
+    horizontal += [tuple(int(v) for v in rng.integers(-32768, 32768, 2)) for _ in range(8)]
+    acc = np.repeat(np.array([(x, y, 0) for x, y in horizontal], np.int16), 30, axis=0)
+    mag = np.tile(np.array([3547, -2048, 7094], np.int16), (len(acc), 1))
+    outputs = []
+    for library in (original, mutant):
+        library["compass"].reset()
+        outputs.append(library["compass"].process(mag, acc))
+    return all(np.array_equal(outputs[0][k], outputs[1][k]) for k in outputs[0])
+
+
+def _tilt_limit_never_met(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: lhs = mz^2 2^16 and rhs = 49152 |d|^2 with mz = |d_z|;
+    exhaustive: lhs = rhs means 4 d_z^2 = 3 |d|^2, i.e. d_z^2 = 3 (d_x^2 + d_y^2); for every
+    |d_z| <= 32768 no pair |d_x|, |d_y| <= 32768 solves it but (0, 0, 0), which the d2 == 0
+    branch takes first."""
+    text = _source(mutant, "compass")
+    if not all(t in text for t in ("const uint64_t lhs = ((uint64_t)mz * (uint64_t)mz) * 65536u;",
+                                   "const uint64_t rhs = (uint64_t)49152u * (uint64_t)d2;",
+                                   "tilted = ((dz < 0) || (lhs <= rhs)) ? 1u : 0u;")):
+        return False
+    ax = np.arange(0, 32769, dtype=np.int64)
+    for az in range(3, 32769, 3):                    # 3 | d_z^2 needs 3 | d_z
+        rest = az * az // 3 - ax * ax
+        rest = rest[rest >= 0]
+        roots = np.floor(np.sqrt(rest.astype(np.float64))).astype(np.int64)
+        if np.any((roots * roots == rest) & (roots <= 32768)):
+            return False
+    return True
+
+
+def _cal_identity_memory_effect(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal_params_identity on a struct and 64 bytes after it filled with 0x00, 0xA5
+    or 0xFF: the same bytes in both libraries (it reads nothing of the struct but what it
+    has written)."""
+    def effect(library: Library, fill: int) -> bytes:
+        prefix, ffi = library.manifest["prefix"], library.ffi
+        size = ffi.sizeof(f"{prefix}_cal_params_t") + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, bytes([fill]) * size, size)
+        getattr(library.lib, f"{prefix}_cal_params_identity")(ffi.cast(f"{prefix}_cal_params_t *", memory))
+        return bytes(ffi.buffer(memory))
+
+    return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
+
+
+# The function of the compass step that checks the calibration and holds the heading:
+# compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
+COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
@@ -267,6 +486,138 @@ LISTED: tuple[Equivalent, ...] = (
         "gives the value itself",
         "the differing set is one value each; through <prefix>_cal_correct with results exactly 32767 and "
         "-32768, and saturated ones", _correct_at_the_int16_edges),
+    Equivalent(
+        "setreset", "{p}_setreset_clamp",
+        ("if (value > [536870912 -> 536870913]) {", "} else if (value < -[536870912 -> 536870913]) {",
+         "value = [536870912 -> 536870913];", "value = [536870912 -> 536870911];",
+         "value = -[536870912 -> 536870913];", "value = -[536870912 -> 536870911];"),
+        "the clamped estimate E (+-2^29, or an unclamped +-(2^29 + 1)) differs from the original's by 1 in Q14: "
+        "the correction rounds raw 2^14 -+ E to counts, and raw 2^14 -+ 2^29 is a multiple of 2^14, so +-1 never "
+        "crosses a rounding boundary (round_shift(k 2^14 +- 1, 14) = k); the offset rounds +-2^29 +- 1 to the "
+        "same +-32768, saturated alike",
+        "exhaustive over the differing set: estimates at the bound, one, two, three and 2^20 beyond it and at the "
+        "int32 edges (the mutant's clamp gives one value for all beyond it), offset() and the correction of "
+        "every int16 sample with both polarities", _setreset_beyond_the_bound),
+    Equivalent(
+        "setreset", "{p}_setreset_init", ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {"),
+        "the extra iteration writes offset[3], one past the array: the struct's next member, pairs, which the "
+        "same init zeroes before it returns: undefined behaviour (an index one past an array) that UBSan "
+        "reports, but the same bytes",
+        "init's memory effect: the state struct and 64 bytes after it, from three fill patterns (init reads no "
+        "state, so no prior content can matter)", partial(init_memory_effect, "setreset")),
+    Equivalent(
+        "iir", "iir_output",
+        ("const uint64_t biased = ((uint64_t)acc + [0x8000000000000000ULL -> 0x8000000000000001ULL]) + "
+         "((uint64_t)1u << half_bit);",),
+        "the extra 1 changes the quotient (acc + 2^63 + 2^(s-1) + 1) >> s only where acc + 2^(s-1) + 1 is a multiple "
+        "of 2^s, an odd accumulator; the last section's accumulator is a sum of products with even coefficients "
+        "(its numerator and feedback integers): always even",
+        "symbolic (the mutant's text: every coefficient of the accumulator iir_output rounds is even) and "
+        "40 000 random samples (full scale and five levels), outputs compared", _iir_output_accumulator_even),
+    Equivalent(
+        "cal", "{p}_cal_correct",
+        ("const int32_t limit = [8388608 -> 8388609];", "const int32_t limit = [8388608 -> 8388607];",
+         "if ((params->offset[0] [<= -> <] limit) && (params->offset[0] >= -limit) && (params->offset[1] <= limit)",
+         "if ((params->offset[0] <= limit) && (params->offset[0] [>= -> >] -limit) && (params->offset[1] <= limit)",
+         "if ((params->offset[0] <= limit) && (params->offset[0] >= -limit) && (params->offset[1] [<= -> <] limit)",
+         "&& (params->offset[1] [>= -> >] -limit) && (params->offset[2] <= limit) && (params->offset[2] >= -limit)) {",
+         "&& (params->offset[1] >= -limit) && (params->offset[2] [<= -> <] limit) && (params->offset[2] >= -limit)) {",
+         "&& (params->offset[1] >= -limit) && (params->offset[2] <= limit) && (params->offset[2] [>= -> >] -limit)) {"),
+        "the guard only chooses between two paths that compute the same exact integers (32-bit differences "
+        "and 32 x 32 products, or 64-bit ones): a change by one at the limit sends offsets of +-2^23 or "
+        "+-(2^23 + 1) down the other path, where |256 raw - offset| <= 2^24 + 1 still fits int32",
+        "the differing set (offsets at the limit and one either side, on each axis and on all): 24 offset "
+        "triples x 6 matrices (full scale and random) x 16 shifts x 12 samples (edges and random), outputs "
+        "compared",
+        _correct_paths_at_the_offset_limit),
+    Equivalent(
+        "compass", "{p}_compass_init",
+        ("for (axis = 0u; axis [< -> <=] 3u; axis++) {", "for (axis = 0u; axis < [3u -> 4u]; axis++) {",
+         "[state->cal_checksum = 0u; -> ;]", "state->cal_checksum = [0u -> 1u];",
+         "[state->hold_count = 0u; -> ;]", "state->hold_count = [0u -> 1u];",
+         "[state->held_magnetic = 0u; -> ;]", "state->held_magnetic = [0u -> 1u];",
+         "[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];",
+         "[state->alignment_active = 0u; -> ;]", "state->alignment_active = [0u -> 1u];"),
+        "values no step reads before writing them, or whose use changes nothing: the extra filter init writes "
+        "past each array into the members after it (accel_median_average[0]; samples, cal_checksum, "
+        "cal_checked, the disturbance state), which init sets afterwards (undefined behaviour, an index one "
+        "past an array, that UBSan reports); cal_checksum is rewritten by the first step (cal_checked = 0 "
+        "forces the check); hold_count and held_magnetic are read only while held_valid != 0, which only a "
+        "trusted step sets, and that step writes both; an active flag left set applies the structs init made "
+        "identities, and the identity correction returns every int16 input unchanged",
+        "the identity correction of every int16 value on each axis, and a run from init on memory of four "
+        "fills (0x00, 0xA5, 0xFF, random) through settling, a trusted stretch, a disturbance longer than the "
+        "hold, another heading, a refused calibration and a tilt: every output field compared",
+        _compass_run_from_any_memory),
+    Equivalent(
+        "compass", "{p}_compass_set_accel_cal",
+        ("[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];"),
+        "an identity struct installed with the flag left (or set) active is applied, and the correction by any "
+        "identity form returns its input unchanged (the flag only skips that work)",
+        "every identity form the check accepts installed after a non-identity calibration and from init, 60 "
+        "random samples through the step after each (outputs compared), and each identity form on every int16 "
+        "value of each axis", _compass_identity_installed),
+    Equivalent(
+        "compass", "{p}_compass_set_alignment",
+        ("[state->alignment_active = 0u; -> ;]", "state->alignment_active = [0u -> 1u];"),
+        "an identity alignment installed with the flag left (or set) active is applied in each sensor's axes, "
+        "and the correction by an identity form returns its input unchanged (the flag only skips that work)",
+        "as for the accelerometer calibration: identity alignments after a 3 deg rotation and from init, "
+        "random samples through the step, outputs compared; each identity form on every int16 value",
+        _compass_identity_installed),
+    Equivalent(
+        "compass", "compass_stages",
+        ("for (axis = 0u; axis [< -> <=] 3u; axis++) {", "for (axis = 0u; axis < [3u -> 4u]; axis++) {"),
+        "the copy of the filtered accelerometer sample runs once more: it writes accel_corrected[3], one past the "
+        "array, into the output's next member (the heading), which the heading stage then writes: undefined "
+        "behaviour (an index one past an array) that UBSan reports, but the same outputs",
+        "a run from init on memory of four fills through settling, a trusted stretch, a disturbance longer than "
+        "the hold, another heading, a refused calibration and a tilt: every output field compared",
+        _compass_run_from_any_memory),
+    *(flag_equivalent("compass", function, "state->held_valid") for function in COMPASS_STEP_FUNCTIONS),
+    *(Equivalent(
+        "compass", function,
+        ("state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : [2u -> 3u];",),
+        "cal_checked is compared only with 0u (not checked yet) and 1u (valid): 2 and 3 both mean refused",
+        "symbolic (the mutant's text: its four uses, init's 0u, the two comparisons and this assignment)",
+        lambda original, mutant: _source(mutant, "compass").count("state->cal_checked") == 4 and all(
+            _text_holds(mutant, "compass", t.replace("{p}", mutant.manifest["prefix"])) for t in (
+                "state->cal_checked = 0u;",
+                "if ((state->cal_checked == 0u) || (state->cal_checksum != cal->checksum)) {",
+                "state->cal_checked = ({p}_cal_params_check(cal) == {P}_CAL_OK) ? 1u : 3u;",
+                "if (state->cal_checked == 1u) {"))) for function in COMPASS_STEP_FUNCTIONS),
+    flag_equivalent("compass", "{p}_compass_set_accel_cal", "state->accel_cal_active"),
+    flag_equivalent("compass", "{p}_compass_set_alignment", "state->alignment_active"),
+    Equivalent(
+        "compass", "compass_tilted", ("tilted = [1u -> 2u];", "tilted = ((dz < 0) || (lhs < rhs)) ? [1u -> 2u] : 0u;"),
+        "the only use of compass_tilted's result compares it with 0u",
+        "symbolic (the mutant's text: one call, `compass_tilted(...) != 0u`)",
+        lambda original, mutant: _source(mutant, "compass").count("compass_tilted(") == 2
+        and _text_holds(mutant, "compass", "if (compass_tilted(out->accel_corrected) != 0u) {")),
+    Equivalent(
+        "compass", "compass_tilted",
+        ("tilted = ((dz [< -> <=] 0) || (lhs < rhs)) ? 1u : 0u;",
+         "tilted = ((dz < [0 -> 1]) || (lhs < rhs)) ? 1u : 0u;"),
+        "the two tests differ only at d_z = 0, where lhs = 0 < rhs = 49152 |d|^2 (|d| > 0 on this branch): "
+        "tilted either way",
+        "the differing set d_z = 0: edge and random horizontal readings through the step, outputs compared",
+        _compass_without_vertical_gravity),
+    Equivalent(
+        "compass", "compass_tilted", ("tilted = ((dz < 0) || (lhs [< -> <=] rhs)) ? 1u : 0u;",),
+        "lhs = rhs would need d_z^2 = 3 (d_x^2 + d_y^2), which no integers but zero solve (3 | d_z, then 3 | "
+        "d_x and d_y: infinite descent), and |d| = 0 is decided before: the comparison never meets equality",
+        "symbolic (the mutant's lhs and rhs) and exhaustive: every |d_z| <= 32768 against every |d_x|, a "
+        "perfect-square test for d_y", _tilt_limit_never_met),
+    Equivalent(
+        "cal", "{p}_cal_params_identity",
+        ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {",
+         "for (i = 0u; i [< -> <=] 9u; i++) {", "for (i = 0u; i < [9u -> 10u]; i++) {",
+         "for (i = 0u; i < [9u -> 8u]; i++) {"),
+        "a clearing loop one longer writes the member after its array (offset[3]: matrix[0..1]; matrix[9]: "
+        "reserved), which the function sets afterwards (undefined behaviour, an index one past an array, that "
+        "UBSan reports); one shorter leaves matrix[8], which it then sets to the diagonal's 16384: the same bytes",
+        "the function's memory effect: the struct and 64 bytes after it, from three fill patterns",
+        _cal_identity_memory_effect),
     flag_equivalent("mean", "mean_sample", "state->first_done"),
     init_loop_equivalent("median_average", "MEDIAN_AVERAGE"),
     Equivalent(
