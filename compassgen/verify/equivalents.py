@@ -444,11 +444,99 @@ def _cal_identity_memory_effect(original: Library, mutant: Library) -> bool:
     return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
 
 
+HEADING_FIELDS = ("magnetic", "true_heading", "pitch", "roll", "status")
+
+
+def _vectors_of_15_bits(seed: int, n: int) -> np.ndarray:
+    """n int16 vectors whose largest |component| has exactly 15 bits (2^14 .. 2^15 - 1),
+    one component there (either sign), the others smaller, and the edges."""
+    rng = np.random.default_rng(seed)
+    v = rng.integers(-16383, 16384, (n, 3))
+    v[np.arange(n), rng.integers(0, 3, n)] = rng.integers(16384, 32768, n) * rng.choice([-1, 1], n)
+    edges = [[16384, 0, 0], [-16384, 1, -1], [32767, 32767, 32767], [-32767, 16384, -16384], [0, 0, 32767]]
+    return np.concatenate([v, edges])
+
+
+def _heading_at_15_bits(original: Library, mutant: Library) -> bool:
+    """lc_heading where the field's or the down vector's largest |component| has exactly 15
+    bits (the only vectors where `bits < 15u` and its mutants decide differently), the other
+    vector anywhere and at 15 bits too: every output field compared."""
+    n = 20_000
+    fifteen = (_vectors_of_15_bits(15, n), _vectors_of_15_bits(16, n))
+    anywhere = np.random.default_rng(17).integers(-32768, 32768, fifteen[0].shape)
+    for mag, acc in ((fifteen[0], anywhere), (anywhere, fifteen[1]), fifteen):
+        a, b = original.heading.process(mag, acc), mutant.heading.process(mag, acc)
+        if not all(np.array_equal(a[f], b[f]) for f in HEADING_FIELDS):
+            return False
+    return True
+
+
+def _right_half_angles_avoid_180(original: Library, mutant: Library) -> bool:
+    """lc_heading_signed receives atan2_32(y, x) with x >= 0 (pitch: x = sqrt(d_y^2 + d_z^2),
+    roll: x = sqrt(d_x^2 + d_z^2)): an angle in [-90, 90] deg, never 32767 or 32768 (180 deg),
+    the only values where the mutants decide differently. Checked on 200 000 pairs (y any
+    int32, x >= 0; the axes, the int32 edges, |y| >> x) and pitch and roll compared."""
+    rng = np.random.default_rng(180)
+    ys = np.concatenate([rng.integers(-(2**31), 2**31, 100_000), rng.integers(-70000, 70000, 100_000)])
+    xs = np.concatenate([rng.integers(0, 2**31, 100_000), rng.integers(0, 4, 100_000)])
+    edge = [-(2**31), -(2**31) + 1, -1, 0, 1, 2**31 - 1]
+    pairs = list(zip(ys.tolist(), xs.tolist())) + [(y, x) for y in edge for x in (0, 1, 2**31 - 1)]
+    for y, x in pairs:
+        a = original.atan2.atan2_32(int(y), int(x))
+        if 16384 < a < 49152 or a != mutant.atan2.atan2_32(int(y), int(x)):
+            return False
+    vectors = np.random.default_rng(181).integers(-32768, 32768, (20_000, 3))
+    a, b = original.heading.process(vectors, vectors[::-1]), mutant.heading.process(vectors, vectors[::-1])
+    return all(np.array_equal(a[f], b[f]) for f in ("pitch", "roll"))
+
+
+def _heading_at_the_reduction_and_on_the_axes(original: Library, mutant: Library) -> bool:
+    """lc_heading on the pairs of verify/heading_edges.py (the final pair at every bit length
+    15..22, and with east or north exactly 0, every sign) and 20 000 random pairs: every
+    output field compared."""
+    from .heading_edges import axis_pairs, reduction_pairs
+
+    rng = np.random.default_rng(64)
+    cases = [reduction_pairs(), axis_pairs(),
+             (rng.integers(-32768, 32768, (20_000, 3)), rng.integers(-32768, 32768, (20_000, 3)))]
+    for mag, acc in cases:
+        a, b = original.heading.process(mag, acc), mutant.heading.process(mag, acc)
+        if not all(np.array_equal(a[f], b[f]) for f in HEADING_FIELDS):
+            return False
+    return True
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
 
 LISTED: tuple[Equivalent, ...] = (
+    Equivalent(
+        "heading", "{p}_heading_atan2_64", ("[my = my & 0xFFFFu; -> ;]", "[mx = mx & 0xFFFFu; -> ;]"),
+        "after the reduction both magnitudes are below 2^16 (the larger has at most 16 bits): the mask is the "
+        "identity; it states the bound for static analysers only",
+        "the final pair at every bit length from 15 to 22 and on the axes, every sign, and 20 000 random pairs: "
+        "every heading output field compared", _heading_at_the_reduction_and_on_the_axes),
+    Equivalent(
+        "heading", "{p}_heading_atan2_64",
+        ("if (y [< -> <=] 0) {", "if (y < [0 -> 1]) {", "if (x [< -> <=] 0) {", "if (x < [0 -> 1]) {"),
+        "they decide differently only for a component exactly 0, whose negation is itself: -0 = 0",
+        "the differing set: pairs with east or north exactly 0, every sign (and the reduction pairs, 20 000 random "
+        "ones): every heading output field compared", _heading_at_the_reduction_and_on_the_axes),
+    Equivalent(
+        "heading", "{p}_heading_normalise", ("if (bits [< -> <=] 15u) {", "if (bits < [15u -> 16u]) {"),
+        "bits = 15 (the largest |component| in [2^14, 2^15 - 1]) is the only value where the test decides "
+        "differently; there the block multiplies by 2^0 = 1 and saturates values already within int16: nothing "
+        "changes",
+        "the differing set, sampled: 20 000 field and down vectors of exactly 15 bits each (and the edges), with "
+        "the other vector anywhere and at 15 bits: every heading output field compared", _heading_at_15_bits),
+    Equivalent(
+        "heading", "{p}_heading_signed",
+        ("if (value [> -> >=] 32767) {", "if (value > [32767 -> 32768]) {", "if (value > [32767 -> 32766]) {"),
+        "the angle comes from atan2_32 with x >= 0: within [-90, 90] deg, so never 32767 or 32768, the only "
+        "values where the test decides differently",
+        "atan2_32's range for x >= 0 on 200 000 pairs (random, axes, int32 edges) outside (16384, 49152), and "
+        "pitch and roll of 20 000 random vector pairs compared", _right_half_angles_avoid_180),
     Equivalent(
         "limit", "limit_sample", ("if (jump [< -> <=] 0) {", "if (jump < [0 -> 1]) {"),
         "jump = 0 (the only value where the test decides differently) gives magnitude 0 on either branch: "

@@ -15,9 +15,11 @@ import pytest
 from compassgen.design.atan2 import atan2_32_oracle
 from compassgen.design.calibration.kernel import (STATUS, EllipseState, ellipse_accumulate, ellipse_finish_model,
                                                   identity_params, minmax_finish_model)
+from compassgen.design import fixedpoint as fx
 from compassgen.design.heading import heading_oracle
 from compassgen.design.smoothing import smoothing_oracle
 from compassgen.kernels import compass_oracle
+from compassgen.verify.heading_edges import axis_pairs, reduction_pairs
 from compassgen.verify.mutant_library import emitted_files
 from compassgen.verify.mutate import tokenize
 
@@ -133,6 +135,23 @@ def test_heading_with_both_vectors_at_thresholds(designs, library):
     mag = boundary_vectors(limits, 30, 29)
     acc = np.roll(boundary_vectors(limits, 30, 31), 7, axis=0)
     assert_heading_is_the_model(designs, library, mag, acc)
+
+
+@pytest.mark.kernel("heading")
+def test_heading_at_its_reduction_threshold_and_on_the_axes(designs, library):
+    """The final (east, north) pair at every bit length from 15 to 22 (the manifest's
+    "reduce" threshold is 16), and pairs with east or north exactly 0, every sign: every
+    output field equals the model's."""
+    assert designs.heading.mag_map.axes == designs.heading.accel_map.axes == ("+x", "+y", "+z")
+    limit = values(library, "heading", "reduce")[0]
+    mag, acc = reduction_pairs()
+    d, m = -acc.astype(np.int64), mag.astype(np.int64)
+    e = np.cross(d, m)
+    east = e[:, 0] * fx.sqrt_round(np.sum(d * d, axis=1))
+    north = e[:, 1] * d[:, 2] - e[:, 2] * d[:, 1]
+    assert set(around(limit)) <= set(fx.bit_length(np.maximum(np.abs(east), np.abs(north))).tolist())
+    assert_heading_is_the_model(designs, library, mag, acc)
+    assert_heading_is_the_model(designs, library, *axis_pairs())
 
 
 @pytest.mark.kernel("atan2")

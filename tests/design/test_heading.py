@@ -323,6 +323,45 @@ def test_true_heading_adds_the_declination(designs, library):
     assert library.heading([20000, 0, 15000], [0, 0, -16000])["true_heading"] == 65536 - 182
 
 
+def test_set_declination_is_what_the_true_heading_adds(designs, library):
+    """<prefix>_heading_set_declination with every edge of the int16 binary angle (odd,
+    negative, -32768, 32767): <prefix>_heading_declination() returns it and every output
+    field equals the model's with that declination."""
+    mag, acc = readings(YAWS, 10.0, 20.0)
+    heading = library.heading
+    spec_value = heading.declination
+    try:
+        for value in (-32768, -32767, -183, -1, 0, 1, 181, 12345, 32767):
+            heading.declination = value
+            assert heading.declination == value
+            out = heading.process(mag, acc)
+            model = hd.heading_oracle(designs.heading, mag, acc, value)
+            for field in library.heading.FIELDS:
+                assert np.array_equal(out[field], model[field]), (value, field)
+    finally:
+        heading.declination = spec_value
+
+
+def test_every_status_writes_every_field_whatever_the_output_held(designs, library):
+    """One <prefix>_heading call per status into an output struct full of 0xA5 bytes: every
+    field is the model's (0 where the heading is undefined), nothing is left over."""
+    ffi, lib, entry = library.ffi, library.lib, library.manifest["kernels"]["heading"]
+    call = getattr(lib, entry["c"]["heading"].split("(")[0].split()[-1])
+    cases = {"OK": ([20000, 3000, 15000], [100, -200, -16000]),
+             "NO_GRAVITY": ([20000, 0, 15000], [0, 0, 0]),
+             "NO_FIELD": ([0, 0, 0], [100, -200, -16000]),
+             "FIELD_VERTICAL": ([0, 0, 5000], [0, 0, -16384]),
+             "AXIS_VERTICAL": ([0, 0, 1000], [-16384, 0, 0])}
+    for status, (mag, acc) in cases.items():
+        out = ffi.new(f"{entry['c']['result_type']} *")
+        ffi.memmove(out, b"\xa5" * ffi.sizeof(out[0]), ffi.sizeof(out[0]))
+        returned = call(ffi.new("int16_t[3]", mag), ffi.new("int16_t[3]", acc), out)
+        model = hd.heading_oracle(designs.heading, np.array([mag]), np.array([acc]))
+        assert returned == library.heading.status[status] == int(model["status"][0]), status
+        for field in library.heading.FIELDS:
+            assert getattr(out, field) == int(model[field][0]), (status, field)
+
+
 def test_process_equals_single_calls(library):
     mag, acc = readings(YAWS, 30.0, -70.0)
     block = library.heading.process(mag, acc)
