@@ -11,6 +11,12 @@ from . import cfmt
 from .render import render
 
 
+# Preprocessor conditions of the inline-assembly paths (GCC and Clang on Arm cores that
+# have the instruction; every other core and compiler takes the portable C beside it).
+SSAT_GUARD = "defined(__GNUC__) && defined(__ARM_FEATURE_SAT)"
+CLZ_GUARD = "defined(__GNUC__) && defined(__ARM_FEATURE_CLZ)"
+
+
 def rom_qualifier(prefix: str) -> str:
     """The fixed-point header's macro for constant tables (program memory on AVR)."""
     return f"{prefix.upper()}_ROM"
@@ -30,5 +36,6 @@ def emit_fixed_header(prefix: str, spec_name: str, version: str, spec_sha256: st
         raise ValueError(f"unknown square root {sqrt!r}: one of {', '.join(SQRT_METHODS)}")
     rom = render("rom.h.in", prefix) if rom_tables else []
     body = (render("version.h.in", prefix, version=version, spec_sha256=spec_sha256) + "\n"
-            + render("fixed.h.in", prefix, rom=rom, sqrt=render(f"sqrt_{sqrt}.h.in", prefix)))
+            + render("fixed.h.in", prefix, rom=rom, sqrt=render(f"sqrt_{sqrt}.h.in", prefix),
+                     ssat_guard=SSAT_GUARD, clz_guard=CLZ_GUARD))
     return cfmt.header("fixed", prefix, spec_name, render("fixed_doc.txt.in"), ["<stdint.h>"], body)

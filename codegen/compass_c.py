@@ -49,11 +49,12 @@ def emit_compass(design, prefix: str, spec_name: str) -> EmittedKernel:
     bits = design.status_bits
     hold = design.disturbance and design.hold_samples > 0
     dist = disturbance_names(prefix) if design.disturbance else None
+    periodic = design.period > 1     # the stages after the filters run once a block
 
     members = [f"{FilterApi(prefix, f).state_type} {sensor}_{f}[3];" for sensor, chain in sensors for f in chain]
     has_filters = bool(members)
     extra_members = [f"{dist['state_type']} disturbance;"] if dist else []
-    if design.period > 1:
+    if periodic:
         extra_members += [f"{out_t} last;   /* the last evaluated step's output, repeated until the next */"]
     if hold:
         extra_members += ["uint32_t hold_count;      /* evaluations the held heading has been reported */",
@@ -77,15 +78,15 @@ def emit_compass(design, prefix: str, spec_name: str) -> EmittedKernel:
     tilt_doc = (f"TILT is set beyond {cfmt.number(design.max_tilt_deg)} deg (compass.max_tilt_deg; the heading itself "
                 f"is valid at any attitude). " if design.tilt_check else "")
     hold_doc = (f"While DISTURBED the heading fields hold the last trusted magnetic heading (plus the declination in "
-                f"use) for at most {design.hold_samples} {'evaluations' if design.period > 1 else 'steps'}, with HELD set; trusted is a step with status OK whose "
-                f"deviations are within their tolerances. " if hold else "")
+                f"use) for at most {design.hold_samples} {'evaluations' if periodic else 'steps'}, with HELD set; "
+                f"trusted is a step with status OK whose deviations are within their tolerances. " if hold else "")
     period_doc = (f"Evaluation: both chains end in a block filter of {design.period} samples, whose outputs are new only "
                   f"at a block's last sample (and at every sample of the first block). Only those steps run the "
                   f"stages after the filters (calibration, heading, tilt and disturbance checks); every other step "
                   f"returns the last evaluated step's output unchanged (kept in the state): the same inputs would "
                   f"give the same output. The disturbance check's durations and the hold count evaluations "
                   f"(one every {design.period} steps). A calibration struct changed between blocks takes effect at "
-                  f"the next block.\n\n" if design.period > 1 else "")
+                  f"the next block.\n\n" if periodic else "")
     doc = f"""\
 {base}: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis filters, per-sensor calibration, mounting rotation, tilt compensation, heading, declination{', magnetic disturbance detection' if dist else ''}, and a status word that says whether the heading can be trusted.
 
@@ -123,8 +124,6 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
         f'"{prefix}_cal.h"', f'"{prefix}_frame.h"', f'"{prefix}_heading.h"'] + ([f'"{dist["base"]}.h"'] if dist else [])
     header_name = f"{base}.h"
     header = cfmt.header("compass", prefix, spec_name, doc, includes, header_body)
-
-    periodic = design.period > 1
 
     def steps(sensor: str, chain) -> list[str]:
         lines = [f"v = {FilterApi(prefix, f).base}_step(&state->{sensor}_{f}[axis], v);" for f in chain]

@@ -13,6 +13,7 @@ from .common_c import fixed_header_name
 from .kernel import EmittedKernel, threshold
 from .render import render
 
+
 def heading_names(prefix: str) -> dict:
     base = f"{prefix}_heading"
     return {

@@ -8,7 +8,7 @@ The section statements are computed here; the rest of the C is templates."""
 from __future__ import annotations
 
 from . import cfmt, iir_dsp
-from .common_c import fixed_header_name
+from .common_c import SSAT_GUARD, fixed_header_name
 from .iir_dsp import IirDspPlan
 from .filter_c import declarations, manifest_head, step_and_process
 from .kernel import EmittedKernel, FilterApi, figures_entry, round_floats
@@ -22,7 +22,6 @@ Arm DSP-extension path (Cortex-M4/M7/M33 with DSP ...), in the block function on
 The block keeps each node's two newest values in one word (newest in the low half) for the whole call (read from hist[] at its start, written back at its end) and ages it by one PKHBT a sample. A section multiplies a word by the packed (coefficient, coefficient) constant with SMLAD, two products in one instruction, or uses SMLABB / SMLATB where one of the two coefficients is 0.
 
 Exactness: the accumulator receives the same products as the portable path's (the numerator's pattern or differenced form expanded into its integer coefficients), in another order. SMLAD and SMLABB add modulo 2^32 (defined; the Q flag they set is never read) and the design proves the exact sum fits in int32_t, so the accumulator equals the portable path's. SSAT #16 with ASR #c of acc + 2^(c-1) is sat16(round_shift(acc, c)) (the emitter checks that the accumulator bound leaves room for 2^(c-1)), so every output and state equals the portable path's bit for bit."""
-SSAT_GUARD = "defined(__GNUC__) && defined(__ARM_FEATURE_SAT)"
 SAT_DOC = """\
 Saturation and rounding of the cascade (both paths): on Arm cores with SSAT (ARMv7-M and later: Cortex-M3, M4, M7, M33 ...) under GCC or Clang, one SSAT each, whose optional arithmetic shift also does a round-to-nearest quantiser's shift; on every other core and compiler the portable {p}_sat16 and {p}_round_shift. Both compute the same values."""
 STRUCTURE_TEXT = {

@@ -41,6 +41,12 @@ class FilterApi:
         return (f"void {self.base}_process({self.state_type} *state, const int16_t *in, "
                 f"int16_t *out, uint32_t count)")
 
+    @property
+    def fresh(self) -> str:
+        """A block form's query (inline, in its header): did the last step give a new output?
+        The compass step runs its later stages only then (design/compass.py, the period)."""
+        return f"uint8_t {self.base}_fresh(const {self.state_type} *state)"
+
     def signatures(self) -> dict:
         """The manifest's "c" entry: names, and the declarations bindings need (cdef)."""
         return {

@@ -57,7 +57,7 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
     header_body = render("smoothing.h.in", window_define=window_define,
                          members=[f"{ctype} {name};" for ctype, name, _ in members], state_type=api.state_type,
                          declarations=declarations(api, "the initial (empty) state"),
-                         fresh=render("block_fresh.h.in", fresh=_fresh_signature(api)) if fresh else [])
+                         fresh=render("block_fresh.h.in", fresh=api.fresh) if fresh else [])
     header_name = f"{api.base}.h"
     header = cfmt.header(design.name, prefix, spec_name, doc, ["<stdint.h>"], header_body)
     sample_fn = f"{design.name}_sample"
@@ -81,12 +81,6 @@ State: {state_bytes} bytes ({api.state_type}). Call {api.base}_init() before fir
         "thresholds": _KIND_THRESHOLDS[design.kind](design),
     }
     return EmittedKernel(design.name, {f"include/{header_name}": header, f"src/{api.base}.c": source}, manifest)
-
-
-def _fresh_signature(api: FilterApi) -> str:
-    """A block form's query: did the last step give a new output (the compass step runs its
-    later stages only then: design/compass.py, the evaluation period)?"""
-    return f"uint8_t {api.base}_fresh(const {api.state_type} *state)"
 
 
 # --- per-kind C: templates/<kind>.c.in ------------------------------------------------------

@@ -3,9 +3,6 @@ tilt compensation and heading, and what the step's status word says. Numbers liv
 the kernels' own designs; this records the chain the spec asks for, how long it takes to
 settle, the tilt limit and the status bits.
 
-Status word (the step's return value, out->status; 0 = OK, every bit a reason not to
-trust the heading):
-
 Evaluation period: when both chains end in a block filter of the same length N (the
 thesis's block median-average, or the block mean), their outputs change only at a
 block's last sample (and at every sample of the first block); the stages after the
@@ -13,6 +10,9 @@ filters then run on those steps only and the step returns its last output unchan
 between (period N): they would compute the same values from the same inputs. The
 stateful ones (the disturbance check, its durations and hold) count evaluations, and are
 designed at the evaluation rate fs / N. Otherwise the period is 1: every step evaluates.
+
+Status word (the step's return value, out->status; 0 = OK, every bit a reason not to
+trust the heading):
 
     NOT_SETTLED   the chain has run fewer than settle_samples steps since init: the
                   filters' windows are not full (or the IIR's zero start has not decayed

@@ -321,6 +321,27 @@ def body_vectors(design: HeadingDesign, mag, acc) -> tuple[np.ndarray, np.ndarra
     return design.mag_map.apply(_as_vectors(mag)), -design.accel_map.apply(_as_vectors(acc))
 
 
+def _final_pair(design: HeadingDesign, d: np.ndarray, m: np.ndarray) -> tuple:
+    """(e, east, north) of the normalised down vector d and field m: e = d x m, exact in
+    int64 (on the int32 path reduced toward zero to < 2^15), east = e_x |d|, north =
+    (e x d)_x: the pair the final atan2 reduces to 16 bits."""
+    e = np.cross(d, m)
+    g = fx.sqrt_round(np.sum(d * d, axis=1))
+    r = e
+    if design.path == "int32":                           # e' = e / 2^s toward zero, < 2^15
+        reduce = np.maximum(fx.bit_length(np.max(np.abs(e), axis=1)) - REDUCED_BITS, 0)
+        r = fx.shift_toward_zero(e, reduce[:, None])
+    return e, r[:, 0] * g, r[:, 1] * d[:, 2] - r[:, 2] * d[:, 1]
+
+
+def final_pair(design: HeadingDesign, mag, acc) -> tuple[np.ndarray, np.ndarray]:
+    """(east, north) before the final reduction, as <prefix>_heading computes them for int16
+    (N, 3) inputs: boundary tests build inputs at the reduction's bit lengths with it."""
+    m, d = body_vectors(design, mag, acc)
+    _, east, north = _final_pair(design, _normalise(d), _normalise(m))
+    return east, north
+
+
 def heading_oracle(design: HeadingDesign, mag, acc, declination_lsb: int | None = None) -> dict:
     """Bit-exact model of <prefix>_heading for int16 (N, 3) inputs; declination_lsb: what
     <prefix>_heading_set_declination last set (None: the spec's)."""
@@ -338,14 +359,7 @@ def heading_oracle(design: HeadingDesign, mag, acc, declination_lsb: int | None 
     pitch = at.atan2_32_oracle(design.atan2, -d[:, 0], fx.sqrt_round(sq[:, 1] + sq[:, 2]))
     roll = at.atan2_32_oracle(design.atan2, d[:, 1], fx.sqrt_round(sq[:, 0] + sq[:, 2]))
 
-    e = np.cross(d, m)                                   # exact in int64
-    g = fx.sqrt_round(sq.sum(axis=1))
-    r = e
-    if design.path == "int32":                           # e' = e / 2^s toward zero, < 2^15
-        reduce = np.maximum(fx.bit_length(np.max(np.abs(e), axis=1)) - REDUCED_BITS, 0)
-        r = fx.shift_toward_zero(e, reduce[:, None])
-    east = r[:, 0] * g
-    north = r[:, 1] * d[:, 2] - r[:, 2] * d[:, 1]
+    e, east, north = _final_pair(design, d, m)
     big = np.maximum(np.abs(east), np.abs(north))
     shift = np.maximum(fx.bit_length(big) - at.CORE_MAG_BITS, 0)
     y16 = fx.shift_toward_zero(east, shift)

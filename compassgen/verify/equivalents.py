@@ -20,7 +20,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..bindings.api import Library
+from ..bindings.api import Heading, Library
 from .mutate import Mutant
 
 
@@ -444,9 +444,6 @@ def _cal_identity_memory_effect(original: Library, mutant: Library) -> bool:
     return all(effect(original, fill) == effect(mutant, fill) for fill in (0x00, 0xA5, 0xFF))
 
 
-HEADING_FIELDS = ("magnetic", "true_heading", "pitch", "roll", "status")
-
-
 def _vectors_of_15_bits(seed: int, n: int) -> np.ndarray:
     """n int16 vectors whose largest |component| has exactly 15 bits (2^14 .. 2^15 - 1),
     one component there (either sign), the others smaller, and the edges."""
@@ -466,7 +463,7 @@ def _heading_at_15_bits(original: Library, mutant: Library) -> bool:
     anywhere = np.random.default_rng(17).integers(-32768, 32768, fifteen[0].shape)
     for mag, acc in ((fifteen[0], anywhere), (anywhere, fifteen[1]), fifteen):
         a, b = original.heading.process(mag, acc), mutant.heading.process(mag, acc)
-        if not all(np.array_equal(a[f], b[f]) for f in HEADING_FIELDS):
+        if not all(np.array_equal(a[f], b[f]) for f in Heading.FIELDS):
             return False
     return True
 
@@ -501,7 +498,7 @@ def _heading_at_the_reduction_and_on_the_axes(original: Library, mutant: Library
              (rng.integers(-32768, 32768, (20_000, 3)), rng.integers(-32768, 32768, (20_000, 3)))]
     for mag, acc in cases:
         a, b = original.heading.process(mag, acc), mutant.heading.process(mag, acc)
-        if not all(np.array_equal(a[f], b[f]) for f in HEADING_FIELDS):
+        if not all(np.array_equal(a[f], b[f]) for f in Heading.FIELDS):
             return False
     return True
 

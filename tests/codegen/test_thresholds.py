@@ -16,7 +16,7 @@ from compassgen.design.atan2 import atan2_32_oracle
 from compassgen.design.calibration.kernel import (STATUS, EllipseState, ellipse_accumulate, ellipse_finish_model,
                                                   identity_params, minmax_finish_model)
 from compassgen.design import fixedpoint as fx
-from compassgen.design.heading import heading_oracle
+from compassgen.design.heading import final_pair, heading_oracle
 from compassgen.design.smoothing import smoothing_oracle
 from compassgen.kernels import compass_oracle
 from compassgen.verify.heading_edges import axis_pairs, reduction_pairs
@@ -145,10 +145,7 @@ def test_heading_at_its_reduction_threshold_and_on_the_axes(designs, library):
     assert designs.heading.mag_map.axes == designs.heading.accel_map.axes == ("+x", "+y", "+z")
     limit = values(library, "heading", "reduce")[0]
     mag, acc = reduction_pairs()
-    d, m = -acc.astype(np.int64), mag.astype(np.int64)
-    e = np.cross(d, m)
-    east = e[:, 0] * fx.sqrt_round(np.sum(d * d, axis=1))
-    north = e[:, 1] * d[:, 2] - e[:, 2] * d[:, 1]
+    east, north = final_pair(designs.heading, mag, acc)
     assert set(around(limit)) <= set(fx.bit_length(np.maximum(np.abs(east), np.abs(north))).tolist())
     assert_heading_is_the_model(designs, library, mag, acc)
     assert_heading_is_the_model(designs, library, *axis_pairs())

@@ -98,11 +98,12 @@ def test_the_period_is_one_unless_both_chains_end_in_the_same_block_length(block
     assert chain_period((("median_average_block",), ()), designs) == 1
     assert chain_period((("median_average_block", "fir"), ("median_average_block",)), designs) == 1
     assert chain_period((("mean",), ("mean",)), designs) == designs["mean"].window
+    # two block filters of different lengths: their outputs are not in phase
     mixed = {**spec, "compass": {**spec["compass"], "accel_filters": ["mean"]}}
     other = design_library(parse_spec(mixed, source="<mixed>"))
-    if other["mean"].window != N:
-        assert other["compass"].period == 1
-        assert other["disturbance"].sample_rate_hz == other.spec.sample_rate_hz
+    assert other["mean"].window != N
+    assert other["compass"].period == 1
+    assert other["disturbance"].sample_rate_hz == other.spec.sample_rate_hz
 
 
 def test_the_block_chains_compass_source_passes_the_c_gates(block, tmp_path):
