@@ -131,7 +131,7 @@ FAMILIES = (
     # the cycle budget's per-call kernels (kernels.PER_CALL): 64 calls, their mean
     *(Family(kind, K.OurCall, ("block64",), quick=False) for kind in K.PER_CALL),
     Family("compass", K.OurCompass, BLOCK_MODES, quick=False,
-           cycle_goal=CycleGoal("compass step", "M3", 1000), variant=Variant("compass_block", "block chain")),
+           cycle_goal=CycleGoal("compass step", "M3", 1000), variant=Variant("compass_sliding", "sliding chain")),
 )
 def variant_label(function: str, family: Family) -> str:
     """The function label of the family's variant-library rows, e.g. "lc_iir (q15)"."""

@@ -57,16 +57,16 @@ def error_goal(result: dict, family: F.Family, ours: str | None) -> dict:
 def cycle_goal(result: dict, family: F.Family) -> list[dict]:
     goal = family.cycle_goal
     label = f"{goal.label} ≤ {goal.limit} est. cycles on {goal.core}"
+    # the committed spec's kernel only: a variant is measured beside it, not held to its goal
     rows = [r for r in result["rows"] if r["kind"] == family.kind and r["mode"] == "block64"
-            and r["config"].startswith(goal.core)]
+            and r["config"].startswith(goal.core) and not r.get("variant")]
     if not rows:
         return [_entry(label, goal.core, goal.limit)]
     out = []
     for r in rows:
         per, per_lo = r["cycles"] / r["samples"], r["cycles_lo"] / r["samples"]
         met = per <= goal.limit
-        tagged = f"{label} ({r['variant']})" if r.get("variant") else label
-        out.append(_entry(tagged, r["config"], goal.limit, round(per / goal.limit, 3),
+        out.append(_entry(label, r["config"], goal.limit, round(per / goal.limit, 3),
                           round(per_lo / goal.limit, 3), met,
                           f"{per:.0f} est. cycles/sample, {r['instructions'] / r['samples']:.0f} instructions "
                           f"({'met' if met else 'missed'})"))

@@ -106,11 +106,11 @@ def _thesis_filters(**iir) -> dict:
     return data
 
 
-def _thesis_block_chain() -> dict:
-    """The thesis spec with both compass chains in the thesis's block median-average: the
-    step evaluates once a block (design/compass.py, the evaluation period)."""
+def _thesis_sliding_chain() -> dict:
+    """The thesis spec with both compass chains in the sliding median-average: a new heading
+    every sample, the step evaluating every sample."""
     thesis = spec_to_dict(load_spec())
-    chain = ["median_average_block"]
+    chain = ["median_average"]
     return {**thesis, "compass": {**thesis["compass"], "mag_filters": chain, "accel_filters": chain}}
 
 
@@ -118,10 +118,11 @@ def _thesis_block_chain() -> dict:
 # one, generated into the cache (compassgen.pipeline.spec_library): the thesis filters with
 # the IIR in the structure the thesis design does not choose, so that both IIR structures
 # are proven and fuzzed (tests/design/test_iir_structures.py checks the thesis takes the
-# other one); the thesis chain in its block form, measured beside the sliding one.
+# other one); the thesis chain in its sliding form (a heading every sample), proven and
+# measured beside the block form the thesis spec takes.
 VARIANTS: Mapping[str, dict] = {
     "filters_iir_q15": _thesis_filters(structure="q15", max_error_lsb=100.0),
-    "compass_block": _thesis_block_chain(),
+    "compass_sliding": _thesis_sliding_chain(),
 }
 
 
@@ -376,12 +377,12 @@ REGISTRY: tuple[KernelFamily, ...] = (
     KernelFamily(
         name="compass", spec_table="compass", design=_design_compass, emit=emit_compass,
         oracle=compass_oracle, binding=Compass, summary=compass_summary,
-        proof=(ProofAnalysis("compass", ("compass", "median_average", "cal", "frame", "heading", "atan2", "disturbance"),
-                             "lc_compass_main.c", precision=1),
-               # the step that evaluates once a block (the block chain), on its variant library
-               ProofAnalysis("compass_block", ("compass", "median_average_block", "cal", "frame", "heading", "atan2",
-                                               "disturbance"), "lc_compass_main.c", precision=1,
-                             variant="compass_block")),
+        proof=(ProofAnalysis("compass", ("compass", "median_average_block", "cal", "frame", "heading", "atan2",
+                                         "disturbance"), "lc_compass_main.c", precision=1),
+               # the step that evaluates every sample (the sliding chain), on its variant library
+               ProofAnalysis("compass_sliding", ("compass", "median_average", "cal", "frame", "heading", "atan2",
+                                                 "disturbance"), "lc_compass_main.c", precision=1,
+                             variant="compass_sliding")),
         fuzz=FuzzHarness("compass", "fuzz_compass.c", 121 + 12 * 128)),
 )
 

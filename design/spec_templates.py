@@ -46,7 +46,8 @@ THESIS = SpecTemplate(
         "setreset": {"pulse_interval": 5, "estimate_shift": 2, "max_drift_counts_per_s": 6.5536},
         "accelerometer": {"counts_per_g": 256.0, "corrected_counts_per_g": 8192, "max_gain_error": 0.15,
                           "max_cross_axis": 0.05, "max_alignment_deg": 10.0},
-                "compass": {"mag_filters": ["median_average"], "accel_filters": ["median_average"], "max_tilt_deg": 30.0},
+        "compass": {"mag_filters": ["median_average_block"], "accel_filters": ["median_average_block"],
+                    "max_tilt_deg": 30.0},
         "disturbance": {"field_tolerance": 0.035, "inclination_tolerance_deg": 2.0, "release_ratio": 0.6,
                         "smoothing_s": 0.08, "min_duration_s": 0.05, "release_s": 0.5, "accel_tolerance": 0.1,
                         "field_counts": 8192, "gravity_counts": 8192, "inclination_deg": "auto", "hold_s": 10.0},
@@ -73,8 +74,8 @@ THESIS = SpecTemplate(
         "smoothing": "The thesis gives no N or threshold; these are ours.",
         "smoothing.limit": "Reject a jump larger than 2000 counts; after 5 rejections in a row (25 ms at "
                            "200 Hz) accept the new level, so a genuine step is not held forever.",
-        "smoothing.median_average": "The thesis's final choice: drop max and min of the last 10, average "
-                                    "the other 8.",
+        "smoothing.median_average": "The thesis's final choice in its sliding form: drop max and min of the "
+                                    "last 10, average the other 8, a new output every sample.",
         "smoothing.median_average_block": "What the thesis describes: sort each block of 10, drop max and "
                                           "min, average the other 8 (one output per block).",
         "atan2.max_error_deg": "About one output LSB (360/65536 deg) over all 2^32 int16 pairs.",
@@ -97,8 +98,12 @@ THESIS = SpecTemplate(
                                         "(+-10 %); check it against your datasheet revision.",
         "accelerometer.max_alignment_deg": "The thesis measured level zero offsets of roll +0.3 deg and pitch "
                                            "+3 deg: a mounting rotation of about 3 deg.",
-        "compass": "The thesis's final software filter, the median-average, on both sensors so that their "
-                   "delays match (a longer accelerometer delay would tilt-compensate with stale gravity).",
+        "compass": "The thesis's final software filter, the median-average, in the block form the thesis "
+                   "describes, on both sensors so that their delays match (a longer accelerometer delay would "
+                   "tilt-compensate with stale gravity). A new heading once a block of 10 (20 Hz at 200 Hz), so the "
+                   "step evaluates once a block: a third of the cycles of the sliding median_average, which "
+                   "gives a heading every sample (docs/heading.md, \"The compass step's cost, and the block "
+                   "chain\").",
         "compass.max_tilt_deg": "The thesis claims its heading for tilts up to 30 deg; the status word says when "
                                 "the device is tilted further (the heading itself stays valid at any attitude).",
         "disturbance": "Not in the thesis: a compass used next to steel, motors and loudspeakers must say when "

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
+ * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis
@@ -18,8 +18,8 @@
  *
  * Filter chains (applied to each of the three axes, in order):
  *
- *   mag: median_average
- *   accel: median_average
+ *   mag: median_average_block
+ *   accel: median_average_block
  *
  * cal: the magnetometer calibration (lc_cal_params_t), e.g. loaded from flash, or
  * lc_cal_params_identity() when never calibrated (thesis: defaults when never
@@ -50,13 +50,21 @@
  *   LC_COMPASS_NO_HEADING (0x10): the heading is undefined (out->heading.status says why)
  *   LC_COMPASS_HELD (0x20): the heading fields hold the last trusted heading (during a disturbance)
  *
+ * Evaluation: both chains end in a block filter of 10 samples, whose outputs are new
+ * only at a block's last sample (and at every sample of the first block). Only those
+ * steps run the stages after the filters (calibration, heading, tilt and disturbance
+ * checks); every other step returns the last evaluated step's output unchanged (kept in
+ * the state): the same inputs would give the same output. The disturbance check's
+ * durations and the hold count evaluations (one every 10 steps). A calibration struct
+ * changed between blocks takes effect at the next block.
+ *
  * Settling: lc_compass_init() starts the filters from empty windows (from zero for FIR
- * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average) + 10
+ * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average_block) + 10
  * (disturbance minimum duration). TILT is set beyond 30 deg (compass.max_tilt_deg; the
  * heading itself is valid at any attitude). While DISTURBED the heading fields hold the
- * last trusted magnetic heading (plus the declination in use) for at most 2000 steps,
- * with HELD set; trusted is a step with status OK whose deviations are within their
- * tolerances.
+ * last trusted magnetic heading (plus the declination in use) for at most 200
+ * evaluations, with HELD set; trusted is a step with status OK whose deviations are
+ * within their tolerances.
  *
  * Error: the chain composes kernels whose bounds are stated in their headers and
  * manifest.json (filters in LSB of each axis, each correction 0.5 LSB against its
@@ -73,7 +81,7 @@
 #define LC_COMPASS_H
 
 #include <stdint.h>
-#include "lc_median_average.h"
+#include "lc_median_average_block.h"
 #include "lc_cal.h"
 #include "lc_frame.h"
 #include "lc_heading.h"
@@ -88,7 +96,7 @@
 #define LC_COMPASS_NO_HEADING 0x10u
 #define LC_COMPASS_HELD 0x20u
 
-/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average) + 10 (disturbance minimum duration). */
+/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average_block) + 10 (disturbance minimum duration). */
 #define LC_COMPASS_SETTLE_SAMPLES 19u
 
 typedef struct {
@@ -102,12 +110,13 @@ typedef struct {
 } lc_compass_output_t;
 
 typedef struct {
-    lc_median_average_state_t mag_median_average[3];
-    lc_median_average_state_t accel_median_average[3];
+    lc_median_average_block_state_t mag_median_average_block[3];
+    lc_median_average_block_state_t accel_median_average_block[3];
     uint32_t samples;        /* steps since init, saturating at LC_COMPASS_SETTLE_SAMPLES */
     uint32_t cal_checksum;   /* checksum field of the calibration struct last checked */
     uint8_t cal_checked;     /* 0: not yet, 1: valid, otherwise refused */
     lc_disturbance_state_t disturbance;
+    lc_compass_output_t last;   /* the last evaluated step's output, repeated until the next */
     uint32_t hold_count;      /* evaluations the held heading has been reported */
     uint16_t held_magnetic;   /* the last trusted magnetic heading */
     uint8_t held_valid;

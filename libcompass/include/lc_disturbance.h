@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
+ * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_disturbance: magnetic disturbance detection. Is the field the magnetometer sees
@@ -14,10 +14,10 @@
  * magnetometer +x, +y, +z, accelerometer +x, +y, +z). Against the reference (|B0|,
  * |a0|, I0): the deviations |B| - |B0| and, while the accelerometer measures gravity
  * (||a| - |a0|| <= 0.1 |a0|) and I0 is known, I - I0; each smoothed by a one-pole
- * average over 2^4 = 16 samples (0.080 s at 200 Hz). A sample is bad when a smoothed
+ * average over 2^1 = 2 samples (0.100 s at 20 Hz). A sample is bad when a smoothed
  * deviation exceeds its tolerance (|B|: 0.035 |B0|, inclination: 2 deg = 364 LSB), good
  * when both are within 0.6 of them (0.021 |B0|, 218 LSB; an unjudged inclination is not
- * good). DISTURBED after 10 bad samples in a row (0.050 s), until 100 good samples in a
+ * good). DISTURBED after 1 bad samples in a row (0.050 s), until 10 good samples in a
  * row (0.500 s).
  *
  * Reference at init: |B0| = 8192 counts (the calibrated field's radius), |a0| = 8192
@@ -38,7 +38,7 @@
  * Arithmetic: every intermediate proven in range (manifest.json "ranges"): squares of
  * int16 components <= 2^30 and their sums < 2^32 (uint32); dot and cross products exact
  * (int32 products, int64 sums), then truncated together to 15 bits for the angle;
- * averages clamped to +-2^16 2^4; threshold products < 2^32; learning sums of at most
+ * averages clamped to +-2^16 2^1; threshold products < 2^32; learning sums of at most
  * 65535 samples. |B| and |a| are exact to 1/2 count; the inclination is within 2.285
  * LSB = 0.0126 deg of the float64 angle whenever max(|m . d|, |m x d|) >= 2^14 (e.g.
  * both vectors >= 128 counts). A corrupted state still gives defined behaviour
@@ -60,10 +60,10 @@
 #define LC_DISTURBANCE_LEARNING 0x20u
 
 /* Design constants (from the spec and sampling.rate_hz). */
-#define LC_DISTURBANCE_SHIFT 4u   /* one-pole average over 2^shift samples */
-#define LC_DISTURBANCE_ENTER_SAMPLES 10u
-#define LC_DISTURBANCE_RELEASE_SAMPLES 100u
-#define LC_DISTURBANCE_HOLD_SAMPLES 2000u     /* the compass step's hold (0 = never) */
+#define LC_DISTURBANCE_SHIFT 1u   /* one-pole average over 2^shift samples */
+#define LC_DISTURBANCE_ENTER_SAMPLES 1u
+#define LC_DISTURBANCE_RELEASE_SAMPLES 10u
+#define LC_DISTURBANCE_HOLD_SAMPLES 200u     /* the compass step's hold (0 = never) */
 #define LC_DISTURBANCE_INCLINATION_UNKNOWN (-32768)      /* any reference outside +-16384 */
 
 typedef struct {

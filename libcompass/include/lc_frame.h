@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
+ * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_frame: from sensor axes to the body frame (docs/frames.md). The magnetometer

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
+ * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: see lc_compass.h.
@@ -11,14 +11,16 @@
 
 void lc_compass_init(lc_compass_state_t *state)
 {
+    static const lc_compass_output_t zero_output = {0};
     uint32_t axis;
     for (axis = 0u; axis < 3u; axis++) {
-        lc_median_average_init(&state->mag_median_average[axis]);
-        lc_median_average_init(&state->accel_median_average[axis]);
+        lc_median_average_block_init(&state->mag_median_average_block[axis]);
+        lc_median_average_block_init(&state->accel_median_average_block[axis]);
     }
     state->samples = 0u;
     state->cal_checksum = 0u;
     state->cal_checked = 0u;
+    state->last = zero_output;
     lc_disturbance_init(&state->disturbance);
     state->hold_count = 0u;
     state->held_magnetic = 0u;
@@ -151,21 +153,32 @@ static uint16_t compass_sample(lc_compass_state_t *state, const lc_cal_params_t 
 {
     uint32_t axis;
     uint16_t status = LC_COMPASS_OK;
+    uint8_t fresh = 0u;   /* any chain's output new this step */
     for (axis = 0u; axis < 3u; axis++) {
         int16_t v = mag[axis];
-        v = lc_median_average_step(&state->mag_median_average[axis], v);
+        v = lc_median_average_block_step(&state->mag_median_average_block[axis], v);
+        fresh |= lc_median_average_block_fresh(&state->mag_median_average_block[axis]);
         out->mag_filtered[axis] = v;
     }
     for (axis = 0u; axis < 3u; axis++) {
         int16_t v = accel[axis];
-        v = lc_median_average_step(&state->accel_median_average[axis], v);
+        v = lc_median_average_block_step(&state->accel_median_average_block[axis], v);
+        fresh |= lc_median_average_block_fresh(&state->accel_median_average_block[axis]);
         out->accel_filtered[axis] = v;
     }
     if (state->samples < LC_COMPASS_SETTLE_SAMPLES) {
         state->samples = state->samples + 1u;
         status |= LC_COMPASS_NOT_SETTLED;
     }
-    status = compass_stages(state, cal, out, status);
+    if (fresh != 0u) {
+        status = compass_stages(state, cal, out, status);
+        state->last = *out;
+    } else {
+        /* between block outputs: the filters' outputs are the last evaluated step's, and so
+           is every later stage's output (the same inputs): repeat it */
+        *out = state->last;
+        status = out->status;
+    }
     return status;
 }
 

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * 5fd7dbfb40af06424cf3b799d0a63c48b6f3a195cc9e7a4d156a6ee292a91e8b). Do not edit:
+ * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
  * change the spec and regenerate.
  *
  * lc_disturbance: see lc_disturbance.h.
@@ -22,15 +22,15 @@ static int32_t lc_disturbance_smooth(int32_t avg, int32_t deviation, uint8_t sta
 {
     int32_t s = avg;
     int32_t result;
-    if (s > 1048576) {
-        s = 1048576;
-    } else if (s < -1048576) {
-        s = -1048576;
+    if (s > 131072) {
+        s = 131072;
+    } else if (s < -131072) {
+        s = -131072;
     } else {
         /* in range */
     }
     if (started == 0u) {
-        result = deviation * 16;
+        result = deviation * 2;
     } else {
         result = (s + deviation) - lc_disturbance_value(s);
     }
@@ -117,7 +117,7 @@ static int16_t lc_disturbance_inclination(const int16_t mag[3], const int16_t ac
 
 void lc_disturbance_set_reference(lc_disturbance_state_t *state, uint16_t field, uint16_t gravity, int16_t inclination)
 {
-    const uint32_t k = 16u;
+    const uint32_t k = 2u;
     state->field_ref = field;
     state->gravity_ref = gravity;
     state->inclination_ref = inclination;
@@ -233,8 +233,8 @@ uint8_t lc_disturbance_update(lc_disturbance_state_t *state, const int16_t mag[3
         state->incl_avg = lc_disturbance_smooth(state->incl_avg, (int32_t)inclination - (int32_t)state->inclination_ref,
                                           state->incl_started);
         state->incl_started = 1u;
-        incl_bad = (lc_disturbance_abs(state->incl_avg) > 5824u) ? 1u : 0u;
-        incl_good = (lc_disturbance_abs(state->incl_avg) <= 3488u) ? 1u : 0u;
+        incl_bad = (lc_disturbance_abs(state->incl_avg) > 728u) ? 1u : 0u;
+        incl_good = (lc_disturbance_abs(state->incl_avg) <= 436u) ? 1u : 0u;
     }
     if (field_bad != 0u) {
         flags |= LC_DISTURBANCE_FIELD;

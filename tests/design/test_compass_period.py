@@ -1,10 +1,10 @@
-"""The compass step with both chains in a block filter (the thesis's block median-average):
-it runs calibration, heading, tilt and disturbance checks on a block's last step (and on
-every step of the first block) only, and repeats its last output in between
-(design/compass.py, the evaluation period). Tested on the variant library
-compassgen.kernels.VARIANTS["compass_block"] (the thesis spec with that chain): the C
-against the composed oracles bit for bit, the held steps, the design's rates, and the C
-quality gates on the variant's own compass source."""
+"""The compass step with both chains in a block filter (the thesis's block median-average,
+the thesis spec's chain): it runs calibration, heading, tilt and disturbance checks on a
+block's last step (and on every step of the first block) only, and repeats its last output
+in between (design/compass.py, the evaluation period). Tested on the committed library: the
+C against the composed oracles bit for bit, the held steps, the design's rates; and the C
+quality gates on the sliding variant's own compass source
+(compassgen.kernels.VARIANTS["compass_sliding"], the step that evaluates every sample)."""
 from __future__ import annotations
 
 import dataclasses
@@ -19,26 +19,27 @@ from hypothesis import strategies as st
 from compassgen.bindings.api import Disturbance
 from compassgen.design.calibration.kernel import identity_params
 from compassgen.design.compass import chain_period, evaluated_steps
-from compassgen.design.spec import parse_spec
+from compassgen.design.spec import load_spec, parse_spec, spec_to_dict
 from compassgen.kernels import FAMILIES, VARIANTS
-from compassgen.pipeline import design_library, load_library, spec_library
+from compassgen.pipeline import design_library, spec_library
 from tests.design.test_compass import OUTPUTS, check, noisy_turn
 from tests.design.test_compass_status import device
 from tests.helpers import ctools
 
-N = VARIANTS["compass_block"]["smoothing"]["median_average_block"]["window"]
 
 
 @pytest.fixture(scope="module")
-def block(tmp_path_factory):
-    """(designs, library, directory) of the thesis spec with the block chain."""
-    designs, directory = spec_library("compass_block", VARIANTS["compass_block"])
-    return designs, load_library(directory, build_dir=tmp_path_factory.mktemp("cffi")), directory
+def block(designs, library):
+    """(designs, library) of the thesis spec, whose chains are the block median-average."""
+    assert designs.spec.compass.mag_filters == designs.spec.compass.accel_filters == ("median_average_block",)
+    return designs, library
+
+N = spec_to_dict(load_spec())["smoothing"]["median_average_block"]["window"]
 
 
 def run(block, mag, acc, params=None):
     """test_compass.check on the block library, plus the status word and the detector's fields."""
-    designs, library, _ = block
+    designs, library = block
     got = check(designs, library, mag, acc, params)
     want = FAMILIES["compass"].oracle(designs, mag, acc, params or identity_params())
     assert np.array_equal(got["step_status"].astype(np.int64), np.asarray(want["step_status"], dtype=np.int64))
@@ -49,7 +50,7 @@ def run(block, mag, acc, params=None):
 
 
 def test_the_design_evaluates_once_a_block_and_times_the_detector_by_evaluations(block):
-    designs, _, _ = block
+    designs, _ = block
     assert designs["compass"].period == N
     assert designs["disturbance"].sample_rate_hz == designs.spec.sample_rate_hz / N
     # the settling length counts steps: the detector's minimum duration in evaluations, times N
@@ -77,7 +78,7 @@ def test_c_equals_the_composed_oracles_with_a_calibration_and_extreme_inputs(blo
 def test_between_evaluations_every_output_repeats_the_last_one(block):
     """From the C alone: a step that does not evaluate returns exactly the step before's
     output, and an evaluating step of a changing input changes the heading."""
-    _, library, _ = block
+    _, library = block
     mag, acc = noisy_turn(n=12 * N, seed=5)
     compass = library["compass"]
     compass.reset()
@@ -91,8 +92,8 @@ def test_between_evaluations_every_output_repeats_the_last_one(block):
 
 
 def test_the_period_is_one_unless_both_chains_end_in_the_same_block_length(block):
-    designs, _, _ = block
-    spec = dict(VARIANTS["compass_block"])
+    designs, _ = block
+    spec = spec_to_dict(designs.spec)
     assert chain_period((("median_average_block",), ("median_average_block",)), designs) == N
     assert chain_period((("median_average_block",), ("median_average",)), designs) == 1
     assert chain_period((("median_average_block",), ()), designs) == 1
@@ -106,14 +107,15 @@ def test_the_period_is_one_unless_both_chains_end_in_the_same_block_length(block
     assert other["disturbance"].sample_rate_hz == other.spec.sample_rate_hz
 
 
-def test_the_block_chains_compass_source_passes_the_c_gates(block, tmp_path):
+def test_the_sliding_chains_compass_source_passes_the_c_gates(tmp_path):
     """-Werror with gcc, clang and arm-none-eabi-gcc, and cppcheck's MISRA addon, on the
-    variant's own compass source (the committed library's is checked by test_c_quality)."""
-    _, _, directory = block
+    sliding variant's own compass source, the step that evaluates every sample (the
+    committed library's is checked by test_c_quality)."""
+    _, directory = spec_library("compass_sliding", VARIANTS["compass_sliding"])
     directory = Path(directory)
     for compiler in ctools.COMPILERS:
         cc = ctools.require_tool(compiler.tool, compiler.candidates)
-        for name in ("lc_compass.c", "lc_median_average_block.c"):
+        for name in ("lc_compass.c", "lc_median_average.c"):
             argv = [cc, *compiler.flags, *ctools.WARN_FLAGS, f"-I{directory / 'include'}", "-c",
                     str(directory / "src" / name), "-o", str(tmp_path / "c.o")]
             proc = subprocess.run(argv, capture_output=True, text=True)
@@ -123,7 +125,7 @@ def test_the_block_chains_compass_source_passes_the_c_gates(block, tmp_path):
     result = ctools.run_cppcheck(cppcheck, addon, Path(directory) / "include", [Path(directory) / "src"],
                                  cwd=tmp_path)
     mine = [f for f in result.findings if Path(f.file).name in ("lc_compass.c", "lc_compass.h",
-                                                                  "lc_median_average_block.h")]
+                                                                  "lc_median_average.h")]
     assert not mine, result.report(mine)
 
 
@@ -133,7 +135,7 @@ int16 = st.integers(-32768, 32767)
 @given(st.lists(st.tuples(int16, int16, int16, int16, int16, int16), min_size=1, max_size=6 * N),
        st.booleans(), st.integers(0, 2**32 - 1))
 def test_c_equals_the_whole_step_model_on_any_input(block, rows, sealed, checksum):
-    designs, library, _ = block
+    designs, library = block
     data = np.array(rows)
     mag, acc = data[:, :3], data[:, 3:]
     params = dataclasses.replace(identity_params(), offset=(100 * 256, -50 * 256, 0))
@@ -149,7 +151,7 @@ def test_c_equals_the_whole_step_model_on_any_input(block, rows, sealed, checksu
 def test_c_equals_the_model_through_a_disturbance_and_a_hold(block):
     """A turn at the reference field with a 20 % stronger field for 400 steps: the
     detector (counting evaluations) flags it, the heading is held, both as the model."""
-    designs, library, _ = block
+    designs, library = block
     n = 3000
     yaw = np.linspace(0, 720, n)
     mag = np.concatenate([device(1, y)[0] for y in yaw])
