@@ -136,6 +136,13 @@ def evaluated_steps(n: int, period: int) -> np.ndarray:
     return (i < period) | ((i + 1) % period == 0)
 
 
+def next_evaluation(step: int, period: int) -> int:
+    """The first step at or after `step` that evaluates (evaluated_steps)."""
+    if step < period:
+        return step
+    return -(-(step + 1) // period) * period - 1
+
+
 def design_compass(spec, designed=None) -> CompassDesign:
     """The chains of spec.compass; with the designed kernels (a mapping by family name) also
     the settling length, the tilt check and the disturbance hold."""
@@ -152,6 +159,11 @@ def design_compass(spec, designed=None) -> CompassDesign:
     disturbance = designed.get("disturbance")
     if disturbance is not None:
         terms.append(("disturbance minimum duration", disturbance.enter_samples * period))
+    # the status is decided only on evaluating steps: settled from the first one at or after the sum
+    total = sum(n for _, n in terms)
+    wait = next_evaluation(total, period) - total
+    if wait:
+        terms.append(("the next evaluation", wait))
     tilt = spec.compass.max_tilt_deg
     cos = math.cos(math.radians(tilt))
     heading = designed["heading"]
