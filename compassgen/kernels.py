@@ -393,6 +393,7 @@ FAMILIES: Mapping[str, KernelFamily] = {f.name: f for f in REGISTRY}
 # source, so fuzz_filters.c's kernel table stays the families that list FILTERS_FUZZ.
 VARIANT_FUZZ: tuple[FuzzHarness, ...] = (
     FuzzHarness("filters_iir_q15", "fuzz_filters.c", FILTERS_FUZZ.max_len, variant="filters_iir_q15"),
+    FuzzHarness("compass_sliding", "fuzz_compass.c", 121 + 12 * 128, variant="compass_sliding"),
 )
 
 

@@ -8,16 +8,47 @@
 
    Checks: each setter returns lc_frame_check's status for its kind; the returned status
    word equals out->status and uses only documented bits; each stage equals the kernels
-   run separately (per-axis lc_median_average; lc_cal_correct of the filtered
+   run separately (per-axis lc_median_average, or lc_median_average_block when the chains
+   take it: FB_COMPASS_PERIOD > 1; lc_cal_correct of the filtered
    magnetometer when lc_cal_params_check accepts the struct, the filtered field unchanged
    and CAL_INVALID otherwise; when installed, lc_cal_correct of the filtered
    accelerometer and the alignment's lc_frame_alignment_sensor copies; lc_heading of the
    corrected vectors, NO_HEADING exactly when it is undefined; lc_disturbance_update of
    the same, DISTURBED exactly when it reports one; the heading fields replaced by the
-   last trusted heading exactly when HELD); NOT_SETTLED exactly in the first
+   last trusted heading exactly when HELD); with the block chain the stages run only on
+   the steps where the filters' outputs are new (lc_median_average_block_fresh) and every
+   other step repeats the last output exactly; NOT_SETTLED exactly in the first
    LC_COMPASS_SETTLE_SAMPLES steps; lc_compass_process equals the step loop. */
 #include "fuzz_common.h"
+#include "fuzz_bounds.h"
 #include "lc_compass.h"
+
+/* The chains' filter (fuzz_bounds.h says which the compass uses). */
+#if FB_COMPASS_PERIOD > 1
+typedef lc_median_average_block_state_t chain_state_t;
+#define CHAIN_INIT lc_median_average_block_init
+#define CHAIN_STEP lc_median_average_block_step
+#define CHAIN_FRESH(s) lc_median_average_block_fresh(s)
+#else
+typedef lc_median_average_state_t chain_state_t;
+#define CHAIN_INIT lc_median_average_init
+#define CHAIN_STEP lc_median_average_step
+#define CHAIN_FRESH(s) ((void)(s), 1u)
+#endif
+
+/* Every field of two outputs equal (the structs may have padding). */
+static int same_output(const lc_compass_output_t *a, const lc_compass_output_t *b)
+{
+    return memcmp(a->mag_filtered, b->mag_filtered, sizeof a->mag_filtered) == 0 &&
+           memcmp(a->mag_corrected, b->mag_corrected, sizeof a->mag_corrected) == 0 &&
+           memcmp(a->accel_filtered, b->accel_filtered, sizeof a->accel_filtered) == 0 &&
+           memcmp(a->accel_corrected, b->accel_corrected, sizeof a->accel_corrected) == 0 &&
+           a->heading.magnetic == b->heading.magnetic && a->heading.true_heading == b->heading.true_heading &&
+           a->heading.pitch == b->heading.pitch && a->heading.roll == b->heading.roll &&
+           a->heading.status == b->heading.status && a->disturbance.flags == b->disturbance.flags &&
+           a->disturbance.field == b->disturbance.field && a->disturbance.inclination == b->disturbance.inclination &&
+           a->status == b->status;
+}
 
 #define MAX_SAMPLES 128u
 
@@ -45,7 +76,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     lc_cal_params_t cal, accel_cal, alignment, mag_al, acc_al;
     lc_compass_state_t state, state2;
-    lc_median_average_state_t mf[3], af[3];
+    chain_state_t mf[3], af[3];
     lc_disturbance_state_t dist;
     uint16_t trusted = 0u;
     int have_trusted = 0;
@@ -89,8 +120,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     cal_ok = lc_cal_params_check(&cal) == LC_CAL_OK;
     lc_disturbance_init(&dist);
     for (j = 0; j < 3; j++) {
-        lc_median_average_init(&mf[j]);
-        lc_median_average_init(&af[j]);
+        CHAIN_INIT(&mf[j]);
+        CHAIN_INIT(&af[j]);
     }
     for (i = 0; i < n; i++) {
         lc_compass_output_t o;
@@ -104,8 +135,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_CHECK(((st & LC_COMPASS_NOT_SETTLED) != 0u) == (i < LC_COMPASS_SETTLE_SAMPLES), "settling at %zu", i);
         FUZZ_CHECK(((st & LC_COMPASS_CAL_INVALID) != 0u) == !cal_ok, "CAL_INVALID at %zu", i);
         for (j = 0; j < 3; j++) {
-            mfilt[j] = lc_median_average_step(&mf[j], mag[3 * i + j]);
-            afilt[j] = lc_median_average_step(&af[j], acc[3 * i + j]);
+            mfilt[j] = CHAIN_STEP(&mf[j], mag[3 * i + j]);
+            afilt[j] = CHAIN_STEP(&af[j], acc[3 * i + j]);
+        }
+        if (!CHAIN_FRESH(&mf[0])) {   /* no new filter output: the last output, repeated */
+            FUZZ_CHECK(i > 0 && same_output(&o, &outs[i - 1]), "step %zu does not repeat the last output", i);
+            outs[i] = o;
+            continue;
         }
         FUZZ_CHECK(memcmp(mfilt, o.mag_filtered, sizeof mfilt) == 0, "mag filter stage differs at %zu", i);
         FUZZ_CHECK(memcmp(afilt, o.accel_filtered, sizeof afilt) == 0, "accel filter stage differs at %zu", i);

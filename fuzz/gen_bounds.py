@@ -38,6 +38,7 @@ def render(manifest: dict) -> str:
         f"#define FB_MOVING_AVERAGE_N {sm['moving_average']['window']}",
         f"#define FB_MEDIAN_AVERAGE_BLOCK_N {sm['median_average_block']['window']}",
         *frame_bounds(k.get("frame")),
+        *compass_bounds(k.get("compass")),
         "#endif",
         "",
     ]
@@ -53,6 +54,17 @@ def frame_bounds(frame: dict | None) -> list[str]:
             f"#define FB_FRAME_MAX_GAIN_ERROR {acc['max_gain_error']!r}",
             f"#define FB_FRAME_MAX_CROSS_AXIS {acc['max_cross_axis']!r}",
             f"#define FB_FRAME_MAX_ALIGNMENT_DEG {rot['max_alignment_deg']!r}"]
+
+
+def compass_bounds(compass: dict | None) -> list[str]:
+    """Which median-average the compass chains use (fuzz_compass.c models one of the two on
+    both chains): FB_COMPASS_PERIOD 1 for the sliding one, N for the block one."""
+    if compass is None:
+        return []
+    chains = {tuple(chain) for chain in compass["chains"].values()}
+    if chains not in ({("median_average",)}, {("median_average_block",)}):
+        raise SystemExit(f"fuzz_compass.c models a median-average on both chains, not {sorted(chains)}")
+    return [f"#define FB_COMPASS_PERIOD {compass['period']}"]
 
 
 def main(argv=None) -> int:

@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from compassgen.design.calibration.kernel import correct_model, identity_params
+from compassgen.design.compass import evaluated_steps
 from compassgen.kernels import compass_oracle
 
 pytestmark = pytest.mark.kernel("compass")
@@ -67,7 +68,8 @@ def test_the_calibration_is_checked_only_when_its_checksum_field_changes(library
     """The header: the struct is checked on first use and again whenever its checksum field
     changes (the CRC is not recomputed every step). A sealed struct, then the same checksum
     over an edited matrix: still applied as it now is (no re-check, no CAL_INVALID); then
-    a wrong checksum: refused; then the edit sealed: applied."""
+    a wrong checksum: refused; then the edit sealed: applied. Judged on the evaluating steps
+    (the others repeat the last evaluated output)."""
     c = library.compass
     invalid = c.status_bits["CAL_INVALID"]
     sealed = dataclasses.replace(identity_params(), offset=(100 * 256, -50 * 256, 0), shift=2,
@@ -76,18 +78,23 @@ def test_the_calibration_is_checked_only_when_its_checksum_field_changes(library
     rng = np.random.default_rng(43)
     mag = rng.integers(-12000, 12000, (30, 3)).astype(np.int16)
     acc = np.tile(np.array([0, 0, -8192], np.int16), (30, 1))
+    evaluating = evaluated_steps(4 * 30, c.period).reshape(4, 30)
+
+    def run(k, params, checksum=None):
+        out = c.process(mag, acc, params, checksum=checksum)
+        return {key: np.asarray(value)[evaluating[k]] for key, value in out.items()}
     c.reset()
-    first = c.process(mag, acc, sealed)
+    first = run(0, sealed)
     assert not np.any(first["step_status"] & invalid)
     assert np.array_equal(first["mag_corrected"], correct_model(sealed, first["mag_filtered"]))
     checksum = c.cal_struct(sealed).checksum
-    kept = c.process(mag, acc, edited, checksum=checksum)
+    kept = run(1, edited, checksum=checksum)
     assert not np.any(kept["step_status"] & invalid)
     assert np.array_equal(kept["mag_corrected"], correct_model(edited, kept["mag_filtered"]))
-    refused = c.process(mag, acc, edited, checksum=checksum ^ 1)
+    refused = run(2, edited, checksum=checksum ^ 1)
     assert np.all(refused["step_status"] & invalid) and np.array_equal(refused["mag_corrected"],
                                                                        refused["mag_filtered"])
-    resealed = c.process(mag, acc, edited)
+    resealed = run(3, edited)
     assert not np.any(resealed["step_status"] & invalid)
     assert np.array_equal(resealed["mag_corrected"], correct_model(edited, resealed["mag_filtered"]))
 
@@ -118,8 +125,9 @@ def test_held_true_heading_with_an_odd_declination(library, designs, declination
 def test_a_second_disturbance_gets_the_whole_hold_again(library, designs):
     """A short disturbance, a trusted stretch, then one longer than the hold: the trusted
     steps restart the hold count, so the second hold lasts hold_samples (the model's), not
-    what the first left of it."""
-    hold = designs.disturbance.hold_samples
+    what the first left of it. The hold counts evaluations, one a block: in steps, times the
+    period."""
+    hold = designs.disturbance.hold_samples * designs.compass.period
     first, gap, second = 300, 500, hold + 300
     n = 300 + first + gap + second + 200
     mag = np.tile(np.array([3547, -2048, 7094], np.int16), (n, 1))

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from compassgen.bindings.api import Disturbance
 from compassgen.design.calibration.kernel import identity_params
-from compassgen.design.compass import chain_period, evaluated_steps
+from compassgen.design.compass import chain_period, evaluated_steps, next_evaluation
 from compassgen.design.spec import load_spec, parse_spec, spec_to_dict
 from compassgen.kernels import FAMILIES, VARIANTS
 from compassgen.pipeline import design_library, spec_library
@@ -160,3 +160,27 @@ def test_c_equals_the_model_through_a_disturbance_and_a_hold(block):
     got = run(block, mag, acc)
     held = (np.asarray(got["step_status"]) & library["compass"].status_bits["HELD"]) != 0
     assert held.any() and not held[:1000].any()
+
+
+@pytest.mark.parametrize("period", [1, 3, 10])
+def test_next_evaluation_is_the_first_evaluating_step_at_or_after(period):
+    steps = evaluated_steps(80, period)
+    for step in range(60):
+        n = next_evaluation(step, period)
+        assert steps[n] and not steps[step:n].any(), (step, n)
+
+
+def test_the_settling_length_ends_at_an_evaluation(block):
+    """NOT_SETTLED is decided on evaluating steps only: the documented settling length is
+    rounded up to one (a median before the block median-average settles mid-block)."""
+    designs, _ = block
+    spec = spec_to_dict(designs.spec)
+    chain = ["median", "median_average_block"]
+    longer = design_library(parse_spec({**spec, "compass": {**spec["compass"], "mag_filters": chain,
+                                                                         "accel_filters": chain}}, source="<median first>"))
+    period = longer["compass"].period
+    terms = dict(longer["compass"].settle_terms)
+    raw = sum(n for what, n in longer["compass"].settle_terms if what != "the next evaluation")
+    assert period == N and raw % N != N - 1
+    assert longer["compass"].settle_samples == next_evaluation(raw, N) == raw + terms["the next evaluation"]
+    assert evaluated_steps(raw + N, N)[longer["compass"].settle_samples]

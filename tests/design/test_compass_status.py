@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 
 from tests.helpers import ctools
 from compassgen.design.calibration.kernel import identity_params
+from compassgen.design.compass import evaluated_steps
 from compassgen.kernels import compass_oracle
 
 # the compass kernel's behavioural tests (its mutation subset, docs/mutation.md)
@@ -114,7 +115,11 @@ def test_not_settled_for_the_settling_length_then_clear(compass, designs):
     mag, acc = device(100)
     out = compass.process(mag, acc)
     settle = compass.settle_samples
-    assert settle == designs.compass.settle_samples == 9 + designs.disturbance.enter_samples
+    # the block filter's first block, the detector's minimum duration (in evaluations, one a
+    # block), settled at an evaluating step
+    period = designs.compass.period
+    assert settle == designs.compass.settle_samples == 9 + designs.disturbance.enter_samples * period
+    assert evaluated_steps(settle + 1, period)[settle]
     assert np.all(has(out, compass, "NOT_SETTLED")[:settle])
     assert not np.any(has(out, compass, "NOT_SETTLED")[settle:])
     assert np.all(out["step_status"][settle:] == 0)
@@ -131,8 +136,11 @@ def test_an_invalid_calibration_is_refused_then_a_valid_one_applied(compass):
     assert np.all(has(bad, compass, "CAL_INVALID"))
     assert np.array_equal(bad["mag_corrected"], bad["mag_filtered"])       # not applied
     good = compass.process(mag, acc, params)                                  # re-sealed: checked again
-    assert not np.any(has(good, compass, "CAL_INVALID"))
-    assert np.all(good["mag_corrected"][:, 0] == good["mag_filtered"][:, 0] - 400)
+    # from the next evaluating step on (the steps before it repeat the last evaluated output)
+    first = int(np.argmax(evaluated_steps(120, compass.period)[60:]))
+    assert np.all(has(good, compass, "CAL_INVALID")[:first])
+    assert not np.any(has(good, compass, "CAL_INVALID")[first:])
+    assert np.all(good["mag_corrected"][first:, 0] == good["mag_filtered"][first:, 0] - 400)
 
 
 def test_disturbed_by_a_magnet_then_clear(compass, designs):
@@ -141,7 +149,8 @@ def test_disturbed_by_a_magnet_then_clear(compass, designs):
     out = compass.process(mag, acc)
     disturbed = has(out, compass, "DISTURBED")
     assert not disturbed[:200].any() and disturbed[260:600].all()
-    assert not disturbed[600 + designs.disturbance.release_samples + 100:].any()
+    # the release time counts evaluations, one a block
+    assert not disturbed[600 + designs.disturbance.release_samples * designs.compass.period + 100:].any()
 
 
 def test_tilt_beyond_the_limit_then_clear(compass, designs):
@@ -183,7 +192,9 @@ def test_held_during_a_disturbance_then_clear(compass, designs):
 
 
 def test_hold_stops_after_hold_s(library, designs):
-    hold = designs.disturbance.hold_samples
+    # the hold counts evaluations, one a block: hold_s in steps
+    hold = designs.disturbance.hold_samples * designs.compass.period
+    assert hold == round(designs.disturbance.spec.hold_s * designs.spec.sample_rate_hz)
     mag, acc = device(300 + hold + 200)
     mag[300:] = np.round(mag[300:] * 1.25).astype(np.int16)
     c = library.compass
@@ -200,7 +211,7 @@ def test_reference_set_and_learned_through_the_step(compass):
     compass.set_reference(8192, 8192, round(60.0 * 65536 / 360))
     assert np.any(has(compass.process(mag, acc), compass, "DISTURBED"))
     compass.reset()
-    compass.learn_reference(50)
+    compass.learn_reference(50 // compass.period)                   # 50 steps, counted in evaluations
     out = compass.process(mag, acc)
     assert not np.any(has(out, compass, "DISTURBED"))
     assert not np.any(out["disturbance_flags"][60:] & 0x10)                 # inclination now judged

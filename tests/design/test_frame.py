@@ -212,7 +212,7 @@ def test_alignment_turns_the_sensors_into_the_body_frame(which, designs, library
     maps = (des.heading.mag_map.axes, des.heading.accel_map.axes)
     R = alignment_from_angles(0.3, 3.0)
     mag, acc, yaw = mounted_readings(R, *maps)
-    window = des.compass.mag_filters and des["median_average"].window or 1
+    window = des.compass.mag_filters and des[des.compass.mag_filters[-1]].window or 1
     compass = lib["compass"]
     errors = {}
     for installed in (False, True):
@@ -280,7 +280,9 @@ def test_a_refused_struct_keeps_the_installed_one(designs, library):
 
 def test_corrupted_front_end_state_is_defined(library):
     """Any bytes in the installed structs and flags: the step still gives a documented
-    status (defined behaviour; the sanitizer suite runs this too)."""
+    status (defined behaviour; the sanitizer suite runs this too). With the block chain the
+    stored output is corrupted too: the steps before the first evaluation repeat it as it
+    is (a copy, defined), every evaluated one is the kernels' again."""
     compass = library["compass"]
     compass.reset()
     rng = np.random.default_rng(3)
@@ -288,7 +290,11 @@ def test_corrupted_front_end_state_is_defined(library):
     buf = compass._ffi.buffer(state)
     buf[:] = rng.integers(0, 256, len(buf), dtype=np.uint8).tobytes()
     out = compass.process(rng.integers(-32768, 32767, (40, 3)), rng.integers(-32768, 32767, (40, 3)))
-    assert np.all(out["status"] <= 4)
+    status = np.asarray(out["status"])
+    first = int(np.argmax(status <= 4))
+    assert first < compass.period                               # evaluated again within one block
+    assert np.all(status[:first] == status[0])                  # before it: the stored output, repeated
+    assert np.all(status[first:] <= 4)
 
 
 def test_sizes_and_manifest(library):

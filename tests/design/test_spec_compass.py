@@ -16,7 +16,8 @@ def spec_with(compass, heading=True, smoothing=None):
 
 def test_default_spec_chains():
     spec = load_spec()
-    assert spec.compass.mag_filters == ("median_average",) == spec.compass.accel_filters
+    # the thesis describes the block form of its median-average (docs/thesis.md, section 4.2.5)
+    assert spec.compass.mag_filters == ("median_average_block",) == spec.compass.accel_filters
     assert parse_spec(spec_to_dict(spec)) == spec
 
 
