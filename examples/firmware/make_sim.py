@@ -38,7 +38,7 @@ MAG_NOISE, ACC_NOISE = 4.0, 20.0
 GRAVITY = 8192.0
 TUMBLE_S, USE_S = 20, 16
 MAGNET = (2600, 2900)          # use samples with the magnet near
-LEARN_SAMPLES = 200            # the reference the firmware learns after init (1 s)
+LEARN_SAMPLES = 200            # the reference the firmware learns after init (1 s; use.c counts its evaluations)
 SEED = 17
 
 

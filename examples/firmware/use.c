@@ -7,7 +7,9 @@
  * refuses one that fails (status word bit LC_COMPASS_CAL_INVALID).
  *
  * After init the disturbance check learns its reference (|B|, |a|, inclination) over the
- * first SIM_LEARN_SAMPLES samples; then every sample is printed:
+ * first SIM_LEARN_SAMPLES samples: lc_compass_learn_reference counts evaluations (every
+ * step of the first block, then one every LC_COMPASS_PERIOD steps), LEARN_EVALUATIONS of
+ * them in those samples. Then every sample is printed:
  *   cal <check status> <method>
  *   use <i> <magnetic> <true_heading> <pitch> <roll> <heading status> <step status word>
  *   end <count> */
@@ -18,6 +20,9 @@
 #include "lineout.h"
 #include "sim_data.h"
 #include "sim_sensor.h"
+
+/* Evaluations among the first SIM_LEARN_SAMPLES steps (at least one block of them). */
+#define LEARN_EVALUATIONS (LC_COMPASS_PERIOD - 1u + SIM_LEARN_SAMPLES / LC_COMPASS_PERIOD)
 
 static const lc_cal_params_t cal = LC_CAL_DEVICE_PARAMS;
 static lc_compass_state_t compass;
@@ -44,7 +49,7 @@ int main(void)
     put(cal.method);
     lo_end();
     lc_compass_init(&compass);
-    lc_compass_learn_reference(&compass, (uint16_t)SIM_LEARN_SAMPLES);
+    lc_compass_learn_reference(&compass, (uint16_t)LEARN_EVALUATIONS);
     for (i = 0u; i < count; i++) {
         int16_t mag[3];
         int16_t accel[3];

@@ -4,8 +4,10 @@ set/reset bridges whose offset drifts with temperature, at inclinations from 0 t
 calibrated as a user would (tests/helpers/frontend_sim.py has the models):
 
 1. magnetometer: a slow tumble through every orientation (the device held still for a
-   moment in each of 400), the filtered field of the compass step at the end of each
-   hold fitted by `mag_fit` (a parameter, MAG_FITS: the design-time ellipsoid fit, or the
+   moment in each of 400: at least TUMBLE_MOMENT samples, rounded up to whole evaluation
+   periods of the compass step, so that each hold ends with an evaluating step whose
+   filter block lies inside the pose), the filtered field of the compass step at the end
+   of each hold fitted by `mag_fit` (a parameter, MAG_FITS: the design-time ellipsoid fit, or the
    on-device 10-parameter ellipsoid fit lc_cal3d.c run through the C) into the
    magnetometer struct;
 2. accelerometer: 13 s of static readings (2600 samples): 26 orientations spread evenly
@@ -14,8 +16,10 @@ calibrated as a user would (tests/helpers/frontend_sim.py has the models):
    rotation.
 
 Then 40 attitudes per device with a random heading and a tilt of up to 60 deg, each held
-for 1 s (200 samples at 200 Hz); the compass's reading is the circular mean of the step's
-magnetic heading over the last 180 samples of the hold (the mean of repeated readings,
+for 1 s (200 samples at 200 Hz, whole evaluation periods); the compass's reading is the
+circular mean of the step's magnetic heading over the last 180 samples of the hold (with
+the block chain: the 18 evaluations of the pose's last 18 blocks, each held for its
+period; the mean of repeated readings,
 as the thesis reported its readings; single samples are measured and printed too). Sensor noise like the thesis's: 0.33 % of
 the field a magnetometer reading (the thesis's 1.5 counts on its 460-count field) and
 1 LSB of the ADXL345's 256 LSB/g. The issue's limit, for the fully calibrated compass:
@@ -38,9 +42,11 @@ from compassgen.design.calibration.alignment import alignment_from_level, quanti
 from compassgen.design.calibration.kernel import STATUS, CalParams, identity_params, quantize
 from compassgen.design.calibration.kernel3d import ELLIPSOID10
 from compassgen.design.calibration.quality import fibonacci_directions
+from compassgen.design.compass import evaluated_steps
 
 INCLINATIONS = (0.0, 20.0, 40.0, 55.0, 70.0, 78.0, 85.0)
 POSES, HOLD, AVERAGE = 40, 200, 180
+TUMBLE_MOMENT = 12                     # samples still per tumble orientation: the filter window of 10 and 2 more
 MAG_RADIUS = 8192                      # |corrected field| in counts (the total field: no axis saturates)
 STATIC_SAMPLES = 2600                  # 13 s of static accelerometer readings, however many positions
 
@@ -107,10 +113,13 @@ def calibrate(device: Device, library, rng, mag_fit, accel_method: str, use_setr
     n = pulse_interval(library)
     compass = library["compass"]
     tumble = random_orientations(rng, 400)
-    mag, acc = device.readings(hold(tumble, 12), rng, sr, n)
+    still = -(-TUMBLE_MOMENT // compass.period) * compass.period
+    mag, acc = device.readings(hold(tumble, still), rng, sr, n)
     compass.reset()
     out = compass.process(mag, acc)
-    mag_cal = mag_fit(library, out["mag_filtered"][11::12].astype(float), MAG_RADIUS)
+    ends = np.arange(still - 1, len(mag), still)
+    assert evaluated_steps(len(mag), compass.period)[ends].all()   # each hold's last block: that pose only
+    mag_cal = mag_fit(library, out["mag_filtered"][ends].astype(float), MAG_RADIUS)
 
     positions = six_faces() if accel_method == "six-position" else orientations_up_along(fibonacci_directions(26), rng)
     each = STATIC_SAMPLES // len(positions)
@@ -144,12 +153,16 @@ def measure(device: Device, plain: Device, library, rng, structs, raw_structs):
         "all but set/reset": (mag_raw, *raw_structs),
     }
     compass = library["compass"]
+    # whole periods per pose, and the averaged outputs come from blocks inside the pose
+    assert HOLD % compass.period == 0 and HOLD - AVERAGE >= compass.period
+    first_pose = int(evaluated_steps(HOLD, compass.period).sum())      # evaluations in the first hold
     errors = {}
     for name, (mag, cal, accel, align) in setups.items():
         compass.reset()
         # the disturbance check's reference: learned over the first pose (the thesis spec
-        # learns it on the device), so that a calibrated field is not held as disturbed
-        compass.learn_reference(HOLD)
+        # learns it on the device; learn_reference counts evaluations), so that a calibrated
+        # field is not held as disturbed
+        compass.learn_reference(first_pose)
         if accel is not None:
             assert compass.set_accel_cal(accel) == 0
         if align is not None:

@@ -9,7 +9,9 @@
 
 and checks: the CSV is the sensor's samples exactly; the calibration's verdict is good;
 every line use.elf prints equals the host cffi build with the same parameters; the
-heading follows the simulated truth; the magnet is reported (DISTURBED, HELD).
+heading follows the simulated truth (the step's output changes only at evaluating steps,
+once a block with the block chain: each output is that block's heading, held until the
+next); the magnet is reported (DISTURBED, HELD).
 Missing tools: skip locally, fail under CI=true (tests/helpers/ctools.py)."""
 from __future__ import annotations
 
@@ -23,6 +25,7 @@ import pytest
 from tests.helpers import ctools
 from compassgen.cli import main as compassgen
 from compassgen.design.calibration.kernel import CalParams
+from compassgen.design.compass import evaluated_steps
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -32,7 +35,7 @@ else:  # pragma: no cover - exercised only on Python 3.10
 FIRMWARE = ctools.REPO / "examples" / "firmware"
 QEMU = ["-M", "mps2-an385", "-nographic", "-monitor", "none", "-serial", "none", "-chardev", "stdio,id=sh0",
         "-semihosting-config", "enable=on,target=native,chardev=sh0"]
-FILTER_DELAY = 4.5          # samples: the median-average of 10 on a steady turn
+FILTER_DELAY = 4.5          # samples before its evaluating step: the median-average of 10 on a steady turn
 STEP_MARGIN = 40            # samples either side of the attitude step between the half turns
 
 
@@ -99,7 +102,7 @@ def host_lines(library, p: CalParams) -> list[str]:
     sim = make_sim.build()["use"]
     c = library.compass
     c.reset()
-    c.learn_reference(make_sim.LEARN_SAMPLES)
+    c.learn_reference(int(evaluated_steps(make_sim.LEARN_SAMPLES, c.period).sum()))   # use.c's count
     out = c.process(sim["mag"], sim["acc"], p)
     lines = [f"cal 0 {p.method}"]
     for i in range(len(sim["mag"])):
@@ -119,13 +122,16 @@ def test_the_heading_follows_the_truth_and_the_magnet_is_reported(sequence, libr
     magnetic, status = rows[:, 1] * 360.0 / 65536, rows[:, 6]
     n = len(rows)
     i = np.arange(n)
-    lagged = np.mod(10.0 + 22.5 * (i - FILTER_DELAY) / make_sim.RATE_HZ, 360.0)
+    c = library.compass
+    # the evaluating step whose output step i repeats: the heading of that step's block
+    source = np.maximum.accumulate(np.where(evaluated_steps(n, c.period), i, 0))
+    assert np.array_equal(rows[:, 1:], rows[source, 1:])
+    lagged = np.mod(10.0 + 22.5 * (source - FILTER_DELAY) / make_sim.RATE_HZ, 360.0)
     err = np.mod(magnetic - lagged + 180.0, 360.0) - 180.0
     half = n // 2
     steady = (status == 0) & (np.abs(i - half) > STEP_MARGIN)
     assert steady.sum() > 0.8 * n - (make_sim.MAGNET[1] - make_sim.MAGNET[0]) - 400
     assert np.sqrt(np.mean(err[steady] ** 2)) < 0.2 and np.max(np.abs(err[steady])) < 0.5
-    c = library.compass
     start, end = make_sim.MAGNET
     disturbed = (status & c.status_bits["DISTURBED"]) != 0
     held = (status & c.status_bits["HELD"]) != 0
