@@ -187,7 +187,7 @@ class Compass:
         self.status_bits = {k: getattr(self._lib, item["macro"]) for k, item in entry["c"]["status"].items()}
         self.settle_samples = int(getattr(self._lib, f"{base.upper()}_SETTLE_SAMPLES"))
         # steps between evaluations after the first block: learn_reference and the hold count those
-        self.period = int(entry.get("period", 1))
+        self.period = int(getattr(self._lib, f"{base.upper()}_PERIOD"))
         self.output_type = f"{base}_output_t"
         self._state = self._ffi.new(f"{base}_state_t *")
         self.reset()

@@ -112,12 +112,12 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
 
     status_defines = [f"#define {status_macro(prefix, k)} 0x{v:02X}u" for k, v in bits.items()]
     output_members = [f"{dist['out_type']} disturbance;"] if dist else []
-    learn_unit = (f"evaluations (every step of the first block, then one every {design.period} steps)"
+    learn_unit = (f"evaluations (every step of the first block, then one every {prefix.upper()}_COMPASS_PERIOD steps)"
                   if periodic else "steps")
     reference_decl = (render("compass_reference.h.in", prefix, learn_unit=learn_unit, **reference_sigs)
                       if dist else [])
     header_body = render("compass.h.in", prefix, status_defines=status_defines, settle_doc=settle,
-                         settle_samples=design.settle_samples, members=members or ["/* no filters in either chain */"],
+                         settle_samples=design.settle_samples, period=design.period, members=members or ["/* no filters in either chain */"],
                          hold_members=extra_members, state_type=state_t, heading_type=heading_t, cal_type=cal_t,
                          output_members=output_members, output_type=out_t,
                          init_doc=", the disturbance detector (the spec's reference)" if dist else "",
@@ -190,6 +190,7 @@ State: {state_t}, one filter state per axis and filter, the settling count, the 
                        for k, v in bits.items()},
             "cdef": ([f"#define {status_macro(prefix, k)} ..." for k in bits]
                      + [f"#define {prefix.upper()}_COMPASS_SETTLE_SAMPLES ...",
+                        f"#define {prefix.upper()}_COMPASS_PERIOD ...",
                         f"typedef struct {{ ...; }} {state_t};",
                         f"typedef struct {{ {out_fields} ...; }} {out_t};",
                         f"{init_sig};", f"{set_accel_sig};", f"{set_alignment_sig};", f"{step_sig};",

@@ -99,6 +99,11 @@
 /* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average_block) + 10 (disturbance minimum duration). */
 #define LC_COMPASS_SETTLE_SAMPLES 19u
 
+/* Steps between evaluations after the first block (1: every step evaluates); the learning
+   and the hold count evaluations. */
+/* cppcheck-suppress misra-c2012-2.5 ; public API macro for users, not used inside the library */
+#define LC_COMPASS_PERIOD 10u
+
 typedef struct {
     int16_t mag_filtered[3];
     int16_t mag_corrected[3];
@@ -149,7 +154,7 @@ void lc_compass_process(lc_compass_state_t *state, const lc_cal_params_t *cal, c
 /* The disturbance check's reference (see lc_disturbance_set_reference). */
 void lc_compass_set_reference(lc_compass_state_t *state, uint16_t field, uint16_t gravity, int16_t inclination);
 
-/* Learn the disturbance check's reference over its next `samples` evaluations (every step of the first block, then one every 10 steps) (see lc_disturbance_learn). */
+/* Learn the disturbance check's reference over its next `samples` evaluations (every step of the first block, then one every LC_COMPASS_PERIOD steps) (see lc_disturbance_learn). */
 void lc_compass_learn_reference(lc_compass_state_t *state, uint16_t samples);
 
 #endif /* LC_COMPASS_H */
