@@ -84,7 +84,8 @@ def emit_compass(design, prefix: str, spec_name: str) -> EmittedKernel:
                   f"at a block's last sample (and at every sample of the first block). Only those steps run the "
                   f"stages after the filters (calibration, heading, tilt and disturbance checks); every other step "
                   f"returns the last evaluated step's output unchanged (kept in the state): the same inputs would "
-                  f"give the same output. The disturbance check's durations and the hold count evaluations "
+                  f"give the same output (after a corrupted state, the stored bytes as they are, for at most "
+                  f"{design.period - 1} steps). The disturbance check's durations and the hold count evaluations "
                   f"(one every {design.period} steps). A calibration struct changed between blocks takes effect at "
                   f"the next block.\n\n" if periodic else "")
     doc = f"""\

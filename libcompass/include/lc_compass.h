@@ -54,9 +54,10 @@
  * only at a block's last sample (and at every sample of the first block). Only those
  * steps run the stages after the filters (calibration, heading, tilt and disturbance
  * checks); every other step returns the last evaluated step's output unchanged (kept in
- * the state): the same inputs would give the same output. The disturbance check's
- * durations and the hold count evaluations (one every 10 steps). A calibration struct
- * changed between blocks takes effect at the next block.
+ * the state): the same inputs would give the same output (after a corrupted state, the
+ * stored bytes as they are, for at most 9 steps). The disturbance check's durations and
+ * the hold count evaluations (one every 10 steps). A calibration struct changed between
+ * blocks takes effect at the next block.
  *
  * Settling: lc_compass_init() starts the filters from empty windows (from zero for FIR
  * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average_block) + 10

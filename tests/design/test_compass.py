@@ -15,16 +15,22 @@ from tests.helpers import ctools
 OUTPUTS = ("mag_filtered", "accel_filtered", "mag_corrected", "magnetic", "true_heading", "pitch", "roll", "status")
 
 
-def check(designs, library, mag, acc, params=None):
+def check_with_model(designs, library, mag, acc, params=None):
     """The C chain against the registry's compass oracle (compassgen.kernels.compass_oracle:
-    each filter's oracle in the chain's order, the calibration model, the heading oracle)."""
+    each filter's oracle in the chain's order, the calibration model, the heading oracle);
+    (C outputs, oracle outputs)."""
     compass = library["compass"]
     compass.reset()
     got = compass.process(mag, acc, params)
     want = FAMILIES["compass"].oracle(designs, mag, acc, params or identity_params())
     for output in OUTPUTS:
         assert np.array_equal(got[output].astype(np.int64), np.asarray(want[output], dtype=np.int64)), output
-    return got
+    return got, want
+
+
+def check(designs, library, mag, acc, params=None):
+    """check_with_model's C outputs."""
+    return check_with_model(designs, library, mag, acc, params)[0]
 
 
 def noisy_turn(n=400, seed=3):

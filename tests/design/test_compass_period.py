@@ -22,7 +22,7 @@ from compassgen.design.compass import chain_period, evaluated_steps, next_evalua
 from compassgen.design.spec import load_spec, parse_spec, spec_to_dict
 from compassgen.kernels import FAMILIES, VARIANTS
 from compassgen.pipeline import design_library, spec_library
-from tests.design.test_compass import OUTPUTS, check, noisy_turn
+from tests.design.test_compass import OUTPUTS, check_with_model, noisy_turn
 from tests.design.test_compass_status import device
 from tests.helpers import ctools
 
@@ -40,8 +40,7 @@ N = spec_to_dict(load_spec())["smoothing"]["median_average_block"]["window"]
 def run(block, mag, acc, params=None):
     """test_compass.check on the block library, plus the status word and the detector's fields."""
     designs, library = block
-    got = check(designs, library, mag, acc, params)
-    want = FAMILIES["compass"].oracle(designs, mag, acc, params or identity_params())
+    got, want = check_with_model(designs, library, mag, acc, params)
     assert np.array_equal(got["step_status"].astype(np.int64), np.asarray(want["step_status"], dtype=np.int64))
     for key in Disturbance.FIELDS:
         assert np.array_equal(got[f"disturbance_{key}"].astype(np.int64),
