@@ -1,12 +1,21 @@
 """The disturbance detector measured through the compiled compass step: detection rate and
 delay on simulated disturbances, false alarms on the real recordings in data/.
 
-Simulations (`simulate`): a device at 200 Hz (the spec's rate), calibrated field of radius
+Time: the step runs at RATE_HZ = 200 Hz (the spec's sampling.rate_hz); delays and times here
+are in its steps and in seconds. The detector inside the step runs on the step's evaluations
+only (design/compass.py: every step of the first block, then once every Compass.period
+steps, i.e. at fs / N = 20 Hz with the thesis's block median-average, N = 10): its
+durations, smoothing and learning count evaluations, and DISTURBED is repeated unchanged on
+the steps in between. Seconds are converted to evaluations with the library's period
+(`learn_evaluations`), evaluations to steps by multiplying by it.
+
+Simulations (`simulate`): a device stepped at 200 Hz, calibrated field of radius
 8192 counts and gravity 8192 counts, inclination uniform in [-75, 75] deg, roll and pitch
 uniform in +-30 deg, a random heading turning at a constant rate of up to 20 deg/s,
 Gaussian noise of 25 counts (0.3 % of the field) on the magnetometer and 40 counts
 (0.5 % g) on the accelerometer. The firmware learns the reference over the first 0.75 s
-(<prefix>_compass_learn_reference), the disturbance starts at 1 s:
+(<prefix>_compass_learn_reference with the evaluations of the first 150 steps), the
+disturbance starts at 1 s:
 
     dipole   a magnet approaching from 4x its closest distance within 0.2 .. 3 s, then
              staying: field added = k |B| (3 (p.r) r - p) / |..| / (r / r_min)^3, the
@@ -25,14 +34,15 @@ example (hand-held, 100 Hz), both with an accelerometer, mapped to the body fram
 and upsampled to 200 Hz by linear interpolation, calibrated with the hard-iron sphere fit
 of the whole recording at radius 8192 (design.calibration.fit_sphere: the robust fit for
 their partial coverage), the reference |a| and inclination learned as the means over the
-recording (what <prefix>_compass_learn_reference computes), |B| from the calibration.
+recording's evaluations (what <prefix>_compass_learn_reference computes), |B| from the
+calibration.
 "Clean" parts: samples where the 1-s running median of the float |B| and inclination stay
 within 5 % and 3 deg of the reference (beyond that the field moved as much as the issue's
 disturbance criterion, from a real disturbance or a calibration that does not hold
 there). A false alarm is a DISTURBED onset with only clean samples within 1 s of it.
 Because a detector that never releases has no onsets, the share of clean time reported
 DISTURBED is measured too, on the clean samples at least the release time (plus the
-smoothing and 1 s) after anything unclean.
+smoothing, in steps, and 1 s) after anything unclean.
 """
 from __future__ import annotations
 
@@ -42,6 +52,7 @@ import numpy as np
 
 from ..design.calibration import fit_sphere
 from ..design.calibration.kernel import quantize
+from ..design.compass import evaluated_steps
 from ..design.disturbance import measurements
 from ..design.fixedpoint import LSB_DEG
 from ..paths import find_data
@@ -52,7 +63,7 @@ RATE_HZ = 200.0
 RADIUS = 8192.0
 GRAVITY = 8192.0
 MAG_NOISE, ACC_NOISE = 25.0, 40.0
-LEARN_SAMPLES = 150
+LEARN_S = 0.75                # the reference is learned over the first 0.75 s
 START_S = 1.0
 WINDOW_S = 0.25
 FIELD_CRITERION, INCLINATION_CRITERION_DEG = 0.05, 3.0
@@ -134,15 +145,22 @@ def run_step(library, mag, acc, cal=None, reference=None, learn: int = 0) -> dic
     return out
 
 
+def learn_evaluations(compass, seconds: float) -> int:
+    """The n of <prefix>_compass_learn_reference(n) that learns over the first `seconds` of
+    steps from init: the evaluations among those steps (compass: bindings' Compass)."""
+    return int(evaluated_steps(int(round(seconds * RATE_HZ)), compass.period).sum())
+
+
 def simulate(library, trials: int = 1000, seed: int = 17, kinds=KINDS) -> dict:
     """Detection rate and delay per kind (see the module doc)."""
     results = {}
     for k, kind in enumerate(kinds):
         rng = np.random.default_rng(seed + k)
+        learn = learn_evaluations(library.compass, LEARN_S)
         delays, false_alarms, early, total = [], 0, 0, 0
         for _ in range(trials):
             s = scenario(rng, kind)
-            disturbed = run_step(library, s.mag, s.acc, learn=LEARN_SAMPLES)["disturbed"]
+            disturbed = run_step(library, s.mag, s.acc, learn=learn)["disturbed"]
             total += 1
             false_alarms += bool(disturbed[:s.start].any())
             after = np.nonzero(disturbed[s.start:])[0]
@@ -214,9 +232,10 @@ def recording_false_alarms(library, designs, recording: dict) -> dict:
     corrected = (mag - np.asarray(cal.offset)) @ np.asarray(cal.matrix).T
     mag16, acc16 = _int16(mag), _int16(acc)
     # the reference the firmware would learn over the calibration data: the C's means
-    # of the measurements of the calibrated field (the step's filtered vectors)
+    # of the measurements of the calibrated field (the step's filtered vectors) at its evaluations
     first = run_step(library, mag16, acc16, cal=params)
-    meas = measurements(designs.disturbance, first["mag_corrected"], first["accel_filtered"])
+    evaluated = evaluated_steps(len(mag16), designs.compass.period)
+    meas = measurements(designs.disturbance, first["mag_corrected"][evaluated], first["accel_filtered"][evaluated])
     valid = meas["valid"]
     n = int(valid.sum())
     gravity = int((int(meas["gravity"][valid].sum()) + n // 2) // n)
@@ -235,8 +254,10 @@ def recording_false_alarms(library, designs, recording: dict) -> dict:
     false = [int(i) for i in onsets if clean[max(0, i - margin): i + margin + 1].all()]
     clean_hours = float(clean.sum()) / RATE_HZ / 3600.0
     # clean samples far enough from anything unclean (and from the start) that the detector
-    # has had its release time: the share of them still reported DISTURBED
-    release = designs.disturbance.release_samples + (1 << designs.disturbance.shift) + margin
+    # has had its release time: the share of them still reported DISTURBED (the detector's
+    # durations count evaluations)
+    d = designs.disturbance
+    release = (d.release_samples + (1 << d.shift)) * designs.compass.period + margin
     recent = np.convolve(~clean, np.ones(release), mode="full")[: len(clean)] > 0
     recent[:release] = True
     settled_clean = clean & ~recent

@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from tests.helpers import ctools
 from compassgen.design.disturbance import (FLAGS, INCLINATION_UNKNOWN, design_disturbance, disturbance_oracle,
                                            measurements, measurements_float64)
+from compassgen.design.compass import evaluated_steps, next_evaluation
 from compassgen.design.fixedpoint import LSB_DEG
 from compassgen.design.spec import SpecError, parse_spec
 from compassgen.design.spec_templates import THESIS
@@ -159,8 +160,15 @@ def test_no_disturbance_below_the_tolerance_and_release_after_the_release_time(d
     assert not disturbed[:400].any()
     assert disturbed[450:800].all(), "hysteresis: 3 % is above the 2.1 % release threshold"
     end = int(np.nonzero(disturbed)[0][-1]) + 1
-    # released release_samples after the smoothed deviation fell within 2.1 % (after 800)
-    assert 800 + design.release_samples <= end <= 800 + design.release_samples + 4 * (1 << design.shift)
+    # From sample 800 the deviation is 0: the smoothed 3 % decays by (1 - 2^-k) per sample,
+    # 3 % (1 - 2^-k)^(j + 1) after sample 800 + j, and is GOOD (within 0.6 x 3.5 % = 2.1 %)
+    # from the first such j on; that sample counts as the first of release_samples GOOD
+    # ones and the release_samples-th clears the state, so the first clear sample is
+    # 800 + j + release_samples - 1 (with k = 1, at 20 Hz, j = 0: the first sample halves 3 %)
+    k = design.shift
+    within = design.spec.release_ratio * design.spec.field_tolerance / 0.03
+    j = math.ceil(math.log(within) / math.log(1 - 2.0 ** -k)) - 1 if k else 0
+    assert end == 800 + j + design.release_samples - 1
     assert not disturbed[end:].any()
 
 
@@ -209,10 +217,22 @@ def test_wmm_location_gives_the_reference_inclination():
 
 def test_durations_and_smoothing_follow_the_rate():
     without_filters = {k: v for k, v in THESIS.values.items() if k not in ("fir", "iir")}
-    spec = parse_spec({**without_filters, "sampling": {"rate_hz": 50.0}})
-    d = design_library(spec).disturbance
+    at_50hz = {**without_filters, "sampling": {"rate_hz": 50.0}}
+    # a sliding chain evaluates every step: the detector is designed at the sampling rate
+    sliding = {"mag_filters": ["median_average"], "accel_filters": ["median_average"]}
+    d = design_library(parse_spec({**at_50hz, "compass": {**THESIS.values["compass"], **sliding}})).disturbance
+    assert d.sample_rate_hz == 50.0
     # 0.05 s = 2.5 samples (rounded half up: 3), 0.5 s = 25, 0.08 s = 4 samples = 2^2
     assert (d.enter_samples, d.release_samples, d.shift) == (3, 25, 2)
+    # the thesis's block chain (both sensors end in median_average_block, N = 10) evaluates
+    # once per block: the detector is designed at fs / N = 5 Hz
+    block = THESIS.values["compass"]
+    assert block["mag_filters"][-1] == block["accel_filters"][-1] == "median_average_block"
+    n = THESIS.values["smoothing"]["median_average_block"]["window"]
+    d = design_library(parse_spec(at_50hz)).disturbance
+    assert d.sample_rate_hz == 50.0 / n == 5.0
+    # 0.05 s = 0.25 evaluations (at least one: 1), 0.5 s = 2.5 (3), 0.08 s = 0.4 < 1: no smoothing
+    assert (d.enter_samples, d.release_samples, d.shift) == (1, 3, 0)
     with pytest.raises(SpecError) as info:
         parse_spec({**THESIS.values, "disturbance": {"smoothing_s": 2.0}, "sampling": {"rate_hz": 1000.0}})
     assert info.value.field == "disturbance.smoothing_s"
@@ -226,6 +246,20 @@ def test_durations_and_smoothing_follow_the_rate():
 @pytest.fixture(scope="module")
 def simulated(library):
     return vd.simulate(library, trials=300, seed=101)
+
+
+def test_the_simulations_learn_the_reference_before_the_disturbance_starts(library):
+    """learn_reference counts evaluations (every step of the first block, then one per
+    Compass.period steps): the simulations' n covers the first LEARN_S of steps, and the
+    reference is in use from the next evaluation on, before the disturbance starts."""
+    compass = library.compass
+    s = vd.scenario(np.random.default_rng(3), "plate")
+    out = vd.run_step(library, s.mag, s.acc, learn=vd.learn_evaluations(compass, vd.LEARN_S))
+    learning = (out["disturbance_flags"] & library.disturbance.flags["LEARNING"]) != 0
+    steps = np.nonzero(evaluated_steps(len(learning), compass.period))[0]
+    learned = steps[~learning[steps]]
+    assert steps[learning[steps]][-1] == round(vd.LEARN_S * vd.RATE_HZ) - 1    # the last of the 0.75 s
+    assert learned[0] == next_evaluation(round(vd.LEARN_S * vd.RATE_HZ), compass.period) < s.start
 
 
 @pytest.mark.parametrize("kind", vd.KINDS)
