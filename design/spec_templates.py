@@ -49,7 +49,7 @@ THESIS = SpecTemplate(
         "compass": {"mag_filters": ["median_average_block"], "accel_filters": ["median_average_block"],
                     "max_tilt_deg": 30.0},
         "disturbance": {"field_tolerance": 0.035, "inclination_tolerance_deg": 2.0, "release_ratio": 0.6,
-                        "smoothing_s": 0.08, "min_duration_s": 0.05, "release_s": 0.5, "accel_tolerance": 0.1,
+                        "smoothing_s": 0.08, "min_duration_s": 0.1, "release_s": 0.5, "accel_tolerance": 0.1,
                         "field_counts": 8192, "gravity_counts": 8192, "inclination_deg": "auto", "hold_s": 10.0},
         "wmm_table": {"date": datetime.date(2027, 1, 1), "spacing_deg": 5.0, "min_latitude_deg": -60.0,
                       "max_latitude_deg": 75.0, "altitude_km": 0.0, "model": "auto", "max_drift_deg": 0.5,
@@ -109,6 +109,10 @@ THESIS = SpecTemplate(
         "disturbance": "Not in the thesis: a compass used next to steel, motors and loudspeakers must say when "
                        "its field is disturbed. Defaults chosen on simulated disturbances and the real recordings "
                        "in data/ (docs/heading.md, \"Disturbance detection\").",
+        "disturbance.min_duration_s": "Two evaluations of the block chain (20 Hz): one bad block is not a "
+                                      "disturbance. With 0.05 s (one evaluation) the hand-held RepoIMU "
+                                      "recording's smoothed inclination passes 2 deg for single evaluations "
+                                      "(two false alarms).",
         "disturbance.field_counts": "compassgen calibrate's default radius: the calibrated |B| is 8192 counts.",
         "disturbance.gravity_counts": "The example firmware's accelerometer scale (8192 counts per g); the "
                                       "thesis's ADXL345 at full resolution gives 256 (compassgen init --accel "

@@ -1,4 +1,4 @@
-# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit: change the spec and regenerate.
+# Generated from compass.toml by compassgen 0.1.0 (spec SHA-256 f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa). Do not edit: change the spec and regenerate.
 #
 # A CMake toolchain file for Arm Cortex-M with the GNU Arm Embedded toolchain
 # (Debian: gcc-arm-none-eabi libnewlib-arm-none-eabi), for a firmware that uses this

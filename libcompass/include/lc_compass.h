@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
+ * f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa). Do not edit:
  * change the spec and regenerate.
  *
  * lc_compass: one step of the compass firmware loop (thesis, "Firmware flow"): per-axis
@@ -59,7 +59,7 @@
  * changed between blocks takes effect at the next block.
  *
  * Settling: lc_compass_init() starts the filters from empty windows (from zero for FIR
- * and IIR); the first 19 steps carry NOT_SETTLED: 9 (accel median_average_block) + 10
+ * and IIR); the first 29 steps carry NOT_SETTLED: 9 (accel median_average_block) + 20
  * (disturbance minimum duration). TILT is set beyond 30 deg (compass.max_tilt_deg; the
  * heading itself is valid at any attitude). While DISTURBED the heading fields hold the
  * last trusted magnetic heading (plus the declination in use) for at most 200
@@ -96,8 +96,8 @@
 #define LC_COMPASS_NO_HEADING 0x10u
 #define LC_COMPASS_HELD 0x20u
 
-/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average_block) + 10 (disturbance minimum duration). */
-#define LC_COMPASS_SETTLE_SAMPLES 19u
+/* Steps after lc_compass_init() that carry LC_COMPASS_NOT_SETTLED: 9 (accel median_average_block) + 20 (disturbance minimum duration). */
+#define LC_COMPASS_SETTLE_SAMPLES 29u
 
 /* Steps between evaluations of the stages after the filters, after the first block (1: every step). */
 #define LC_COMPASS_PERIOD 10u

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
+ * f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa). Do not edit:
  * change the spec and regenerate.
  *
  * lc_disturbance: magnetic disturbance detection. Is the field the magnetometer sees
@@ -17,7 +17,7 @@
  * average over 2^1 = 2 samples (0.100 s at 20 Hz). A sample is bad when a smoothed
  * deviation exceeds its tolerance (|B|: 0.035 |B0|, inclination: 2 deg = 364 LSB), good
  * when both are within 0.6 of them (0.021 |B0|, 218 LSB; an unjudged inclination is not
- * good). DISTURBED after 1 bad samples in a row (0.050 s), until 10 good samples in a
+ * good). DISTURBED after 2 bad samples in a row (0.100 s), until 10 good samples in a
  * row (0.500 s).
  *
  * Reference at init: |B0| = 8192 counts (the calibrated field's radius), |a0| = 8192
@@ -61,7 +61,7 @@
 
 /* Design constants (from the spec and sampling.rate_hz). */
 #define LC_DISTURBANCE_SHIFT 1u   /* one-pole average over 2^shift samples */
-#define LC_DISTURBANCE_ENTER_SAMPLES 1u
+#define LC_DISTURBANCE_ENTER_SAMPLES 2u
 #define LC_DISTURBANCE_RELEASE_SAMPLES 10u
 #define LC_DISTURBANCE_HOLD_SAMPLES 200u     /* the compass step's hold (0 = never) */
 #define LC_DISTURBANCE_INCLINATION_UNKNOWN (-32768)      /* any reference outside +-16384 */

@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
+ * f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa). Do not edit:
  * change the spec and regenerate.
  *
  * lc_fir: 20-tap linear-phase low-pass FIR, Kaiser window (beta = 5.93239796), cutoff

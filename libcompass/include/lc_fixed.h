@@ -1,6 +1,6 @@
 /*
  * Generated from compass.toml by compassgen 0.1.0 (spec SHA-256
- * a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e). Do not edit:
+ * f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa). Do not edit:
  * change the spec and regenerate.
  *
  * Fixed-point primitives shared by every libcompass kernel.
@@ -25,7 +25,7 @@
  * same): firmware can log or check them, e.g. against the spec in its repository. */
 #define LC_GENERATOR_VERSION "0.1.0"
 /* SHA-256 of the canonical spec (manifest.json "spec", JSON with sorted keys, no spaces). */
-#define LC_SPEC_SHA256 "a8386c02712a465e70bd4206c09dea8034289c98592291ee3f2cddb62da1449e"
+#define LC_SPEC_SHA256 "f0e56615c3cea763271ed7ade892cd1771c0ed13aedc077a4d3131e3bb7b42fa"
 
 /* The same as strings, e.g. for a firmware's version report. */
 static inline const char *lc_generator_version(void)

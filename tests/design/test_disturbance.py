@@ -217,7 +217,9 @@ def test_wmm_location_gives_the_reference_inclination():
 
 def test_durations_and_smoothing_follow_the_rate():
     without_filters = {k: v for k, v in THESIS.values.items() if k not in ("fir", "iir")}
-    at_50hz = {**without_filters, "sampling": {"rate_hz": 50.0}}
+    durations = {"min_duration_s": 0.05, "release_s": 0.5, "smoothing_s": 0.08}
+    at_50hz = {**without_filters, "sampling": {"rate_hz": 50.0},
+               "disturbance": {**THESIS.values["disturbance"], **durations}}
     # a sliding chain evaluates every step: the detector is designed at the sampling rate
     sliding = {"mag_filters": ["median_average"], "accel_filters": ["median_average"]}
     d = design_library(parse_spec({**at_50hz, "compass": {**THESIS.values["compass"], **sliding}})).disturbance
