@@ -63,9 +63,12 @@ INT16 = np.arange(-32768, 32768, dtype=np.int64)
 
 
 def _atan2_on_the_x_axis(original: Library, mutant: Library) -> bool:
-    """lc_atan2(0, x) and lc_atan2_32(0, x) for every int16 x and the int32 edges."""
+    """lc_atan2(0, x) (the scalar and the process form) and lc_atan2_32(0, x) for every
+    int16 x and the int32 edges."""
     zeros = np.zeros_like(INT16)
     if not np.array_equal(original.atan2.process(zeros, INT16), mutant.atan2.process(zeros, INT16)):
+        return False
+    if any(original.atan2(0, x) != mutant.atan2(0, x) for x in INT16.tolist()):
         return False
     xs = [-(2**31), -(2**31) + 1, -65537, -65536, -65535, 65535, 65536, 65537, 2**31 - 1, *range(-300, 301)]
     return all(original.atan2.atan2_32(0, x) == mutant.atan2.atan2_32(0, x) for x in xs)
@@ -185,15 +188,24 @@ def flag_equivalent(stem: str, function: str, field: str) -> Equivalent:
                       "comparison with 0u", flag_only(stem, field))
 
 
-def _atan2_32_at_16_bits(original: Library, mutant: Library) -> bool:
-    """lc_atan2_32 where the larger magnitude has exactly 16 bits: 2^16 pairs, both signs."""
-    rng = np.random.default_rng(16)
-    big = rng.integers(32768, 65536, 4096)
-    other = rng.integers(0, 65536, 4096)
-    pairs = [(b, o) for b, o in zip(big, other)] + [(32768, 0), (65535, 65535), (32768, 32768), (65535, 1)]
-    pairs += [(o, b) for b, o in pairs]
-    return all(original.atan2.atan2_32(sy * int(y), sx * int(x)) == mutant.atan2.atan2_32(sy * int(y), sx * int(x))
-               for y, x in pairs for sy in (1, -1) for sx in (1, -1))
+def _atan2_32_at_the_largest_unreduced(original: Library, mutant: Library) -> bool:
+    """lc_atan2_32 where the larger magnitude is exactly 0xFFFF (the only pairs where `big >
+    0xFFFFu` and its mutants `>=`, `> 0xFFFEu` decide differently): the other magnitude
+    every value 0..0xFFFF, in either component, all four signs."""
+    for other in range(0x10000):
+        for y, x in ((0xFFFF, other), (other, 0xFFFF)):
+            for sy, sx in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+                if original.atan2.atan2_32(sy * y, sx * x) != mutant.atan2.atan2_32(sy * y, sx * x):
+                    return False
+    return True
+
+
+def _atan2_32_block_shifts_by_bit_length(original: Library, mutant: Library) -> bool:
+    """The mutant's reduction block (its own text) shifts ay and ax by bit_length(big) - 16
+    and does nothing else: at big = 0xFFFF that is a shift by 16 - 16 = 0 (symbolic)."""
+    block = ("        const uint32_t shift = {p}_bit_length32(big) - 16u;\n        ay = ay >> shift;\n"
+             "        ax = ax >> shift;\n    }\n").replace("{p}", mutant.manifest["prefix"])
+    return any(_text_holds(mutant, "atan2", f"    if (big {cond}) {{\n" + block) for cond in (">= 0xFFFFu", "> 0xFFFEu"))
 
 
 def _correct_at_the_int16_edges(original: Library, mutant: Library) -> bool:
@@ -541,25 +553,27 @@ LISTED: tuple[Equivalent, ...] = (
         "exhaustive over the differing set: x equal to the last output, for every int16 level", _limit_at_zero_jump),
     flag_equivalent("limit", "limit_sample", "state->started"),
     flag_equivalent("median_average_block", "median_average_block_sample", "state->first_done"),
-    Equivalent(
-        "atan2", "{p}_atan2_impl",
-        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
+    *(Equivalent(
+        "atan2", function,
+        ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);",
+         "y[i] [< -> <=] 0, x[i] < 0);", "y[i] < [0 -> 1], x[i] < 0);"),
         "y = 0 counted as negative: the angle on the x axis (0 or 32768) is its own reflection, 65536 - a = a "
         "modulo 2^16",
-        "exhaustive over the differing set: y = 0 with every int16 x", _atan2_on_the_x_axis),
+        "exhaustive over the differing set: y = 0 with every int16 x (scalar and process forms)", _atan2_on_the_x_axis)
+      for function in ("{p}_atan2", "{p}_atan2_process")),
     Equivalent(
         "atan2", "{p}_atan2_32",
         ("return {p}_atan2_quadrant(ay, ax, y [< -> <=] 0, x < 0);", "return {p}_atan2_quadrant(ay, ax, y < [0 -> 1], x < 0);"),
         "y = 0 counted as negative: the angle on the x axis is its own reflection (as in atan2)",
         "the differing set y = 0: every int16 x, and x at the 16-bit reduction and int32 edges", _atan2_on_the_x_axis),
     Equivalent(
-        "atan2", "{p}_atan2_32", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
-        "at bits = 16 (the only input where the mutated test decides differently) the block shifts by "
-        "bits - 16 = 0: a shift by zero",
-        "symbolic (the block's text: a shift by bits - 16u and nothing else), and 2^15 pairs whose larger "
-        "magnitude has 16 bits, every sign",
-        lambda original, mutant: shift_by_zero("atan2", ("ay", "ax"))(original, mutant)
-        and _atan2_32_at_16_bits(original, mutant)),
+        "atan2", "{p}_atan2_32", ("if (big [> -> >=] 0xFFFFu) {", "if (big > [0xFFFFu -> 0xFFFEu]) {"),
+        "at big = 0xFFFF (the only value where the mutated test decides differently) the block shifts by "
+        "bit_length(0xFFFF) - 16 = 0: a shift by zero",
+        "symbolic (the block's text: a shift by bit_length(big) - 16u and nothing else), and exhaustive over the "
+        "differing set: the larger magnitude 0xFFFF, the other every value, both orders, every sign",
+        lambda original, mutant: _atan2_32_block_shifts_by_bit_length(original, mutant)
+        and _atan2_32_at_the_largest_unreduced(original, mutant)),
     Equivalent(
         "heading", "{p}_heading_atan2_64", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
         "at bits = 16 the block shifts the (east, north) magnitudes by bits - 16 = 0: a shift by zero",

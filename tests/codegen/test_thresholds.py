@@ -168,6 +168,21 @@ def test_atan2_32_at_the_reduction_threshold(designs, library):
     assert np.array_equal(got, atan2_32_oracle(designs.atan2, y, x))
 
 
+@pytest.mark.kernel("atan2")
+def test_atan2_32_one_above_the_reduction_threshold(designs, library):
+    """The larger magnitude exactly one above the threshold (2^16: shifted by one bit, so
+    an odd other magnitude loses its last bit) with the other one every value up to it,
+    both orders, the four signs in turn: a few random others rarely meet a ratio where
+    that bit moves the angle."""
+    limit = values(library, "atan2", "reduce")[0] + 1
+    other = np.arange(limit + 1)
+    sy = np.where(other % 4 < 2, 1, -1)
+    sx = np.where(other % 2 == 0, 1, -1)
+    for y, x in ((sy * limit, sx * other), (sy * other, sx * limit)):
+        got = [library.atan2.atan2_32(int(a), int(b)) for a, b in zip(y, x)]
+        assert np.array_equal(got, atan2_32_oracle(designs.atan2, y, x))
+
+
 @pytest.mark.kernel("compass")
 def test_compass_at_the_heading_thresholds(designs, library):
     """Boundary vectors held for longer than every filter window (so they reach the heading

@@ -151,6 +151,29 @@ def test_c_equals_integer_model_on_edge_pairs(designs, library):
     assert np.array_equal(library.atan2.process(y, x), at.atan2_oracle(designs.atan2, y, x))
 
 
+def test_c_equals_integer_model_at_every_ratio(designs, library):
+    """Every Q16 ratio t (0..65535) of the octant through the C, bit for bit against the
+    model: random pairs leave some table segments' ends and interpolation fractions
+    unvisited, so a table entry one off can hide from them. lc_atan2_32 with magnitudes
+    below 2^16 (not reduced) reaches every t with denominators 65535 and 65534, in the
+    flat and the steep octant and all four quadrants; lc_atan2 (its process form) every
+    pair with one component at +-32767 or -32768."""
+    d = designs.atan2
+    num = np.concatenate([np.arange(65535), np.arange(65534)])
+    den = np.concatenate([np.full(65535, 65535), np.full(65534, 65534)])
+    ratios = ((num << 16) + (den >> 1)) // den          # the design's rounding of num / den
+    assert set(ratios.tolist()) == set(range(65536))
+    signs = np.where(np.arange(num.size) % 4 < 2, 1, -1), np.where(np.arange(num.size) % 2 == 0, 1, -1)
+    for y, x in ((num * signs[0], den * signs[1]), (den * signs[0], num * signs[1])):
+        got = [library.atan2.atan2_32(int(a), int(b)) for a, b in zip(y, x)]
+        assert np.array_equal(got, at.atan2_32_oracle(d, y, x))
+    every = np.arange(-32768, 32768)
+    for edge in (32767, -32767, -32768):
+        side = np.full_like(every, edge)
+        for y, x in ((every, side), (side, every)):
+            assert np.array_equal(library.atan2.process(y, x), at.atan2_oracle(d, y, x))
+
+
 @given(INT16, INT16)
 def test_error_within_bound(designs, library, y, x):
     out = library.atan2(y, x)
