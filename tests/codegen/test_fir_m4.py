@@ -37,6 +37,7 @@ from compassgen.codegen.common_c import emit_fixed_header
 from compassgen.codegen.fir_c import emit_fir
 from compassgen.design.fir import design_fir, fir_oracle
 from compassgen.design.spec import parse_spec
+from compassgen.verify.fir_edges import boundary_outputs, rounding_boundary_input
 
 BLOCKS = (1, 2, 3, 63, 64)
 DSP_OPS = {"smlad", "smladx", "smlabb", "smlabt", "smlatb", "smlatt"}
@@ -133,8 +134,10 @@ def elf_dir(tmp_path_factory):
 
 # --------------------------------------------------------------------------- inputs
 def fir_input(design, seed: int = 5) -> np.ndarray:
-    """Random full-scale samples, saturating runs, alternation, and the inputs whose last
-    N samples give the largest |acc| the proof allows (both signs), each twice in a row."""
+    """Random full-scale samples, saturating runs, alternation, the inputs whose last
+    N samples give the largest |acc| the proof allows (both signs), each twice in a row,
+    and samples whose accumulators sit on the output rounding's boundary and one below it
+    (verify/fir_edges.py: where LC_FIR_ACC0 one off changes an output)."""
     rng = np.random.default_rng(seed)
     taps = np.asarray(design.taps_int)
     worst = np.where(taps > 0, -32768, 32767)[::-1]          # time order: x[n-k] = window[k]
@@ -142,7 +145,19 @@ def fir_input(design, seed: int = 5) -> np.ndarray:
     parts = [rng.integers(-32768, 32768, 300), np.full(70, 32767), np.full(70, -32768),
              alternating, np.tile(worst, 2), rng.integers(-32768, 32768, 97), np.tile(-worst - 1, 2),
              rng.choice([-32768, -32767, -1, 0, 1, 32766, 32767], 120), rng.integers(-32768, 32768, 131)]
-    return np.concatenate(parts).astype(np.int16)
+    head = np.concatenate(parts).astype(np.int16)
+    # the boundary samples are solved for the history before them: the parts above
+    boundary = rounding_boundary_input(design.taps_int, design.output_shift, seed=seed, history=head)
+    return np.concatenate([head, boundary]).astype(np.int16)
+
+
+def test_inputs_reach_the_rounding_boundary(fir_libs):
+    """fir_input puts 24 accumulators on the output rounding's boundary or one below it for
+    every tap set with an odd coefficient (checked on the oracle's accumulator)."""
+    for lib in fir_libs.values():
+        x = fir_input(lib.design)
+        odd = any(t % 2 != 0 for t in lib.design.taps_int)
+        assert len(boundary_outputs(lib.design.taps_int, lib.design.output_shift, x)) >= (24 if odd else 0), lib.name
 
 
 class Fir:
@@ -210,6 +225,49 @@ def test_fir_bit_exact_mixed_calls(fir_libs, elf_dir, name, core, opt):
     got = mixed_calls(m, f"{lib.prefix}_fir_process", Fir(m, lib.prefix, len(x)), x, step_every=4)
     bad = np.flatnonzero(got != expected)
     assert bad.size == 0, f"{bad.size} outputs differ, first at sample {bad[0]}"
+
+
+def _unaligned_word_reads(machine, run) -> list[int]:
+    """The addresses of the reads of 4 bytes or more that run() makes at an address not a
+    multiple of 4: the loads an Armv7-M core faults on when it traps unaligned accesses
+    (CCR.UNALIGN_TRP), and pays extra cycles for when it does not. The machine must not
+    have run code yet: Unicorn does not apply a memory hook to code it has translated."""
+    import unicorn
+
+    found = []
+
+    def hook(uc, access, address, size, value, user_data):
+        if size >= 4 and address % 4 != 0:
+            found.append(address)
+
+    handle = machine.uc.hook_add(unicorn.UC_HOOK_MEM_READ, hook)
+    try:
+        run()
+    finally:
+        machine.uc.hook_del(handle)
+    return found
+
+
+@pytest.mark.kernel("fir")
+@pytest.mark.parametrize("opt", ["-O2", "-Os"])
+def test_dsp_path_reads_only_aligned_words(fir_libs, elf_dir, opt):
+    """The M4 path reads the delay line as aligned 32-bit words only (what the choice
+    between fir_acc_even and fir_acc_odd by the window start's parity, and the pairs'
+    starts, are for): process() in every block size and step(), every window start."""
+    lib = fir_libs["thesis"]
+    m = emulated(lib.source, lib.root / "include", "cortex-m4", opt, elf_dir, f"{lib.name}-aligned")
+    x = fir_input(lib.design)[:160]
+
+    def run():
+        for block in BLOCKS:
+            fir = Fir(m, lib.prefix, len(x))
+            for i in range(0, len(x), block):
+                fir.process(x[i:i + block])
+        fir = Fir(m, lib.prefix, len(x))
+        for v in x[:3 * len(lib.design.taps_int)]:
+            fir.step(int(v))
+
+    assert _unaligned_word_reads(m, run) == []
 
 
 def test_state_size_is_the_manifests(fir_libs, elf_dir):
