@@ -188,6 +188,16 @@ def flag_equivalent(stem: str, function: str, field: str) -> Equivalent:
                       "comparison with 0u", flag_only(stem, field))
 
 
+def _fir_pairs_only_from_odd_starts(original: Library, mutant: Library) -> bool:
+    """The mutant's fir_block (its own text) reaches by_wrap only on the else branch of
+    `(s & 1u) == 0u`, so with s odd there: (s + 2) / 2 = (s + 1) / 2 (symbolic)."""
+    return _text_holds(mutant, "fir", (
+        "        if (((s & 1u) == 0u) || ((i + 1u) == count)) {\n"
+        "            out[i] = fir_sample(state, in[i]);\n            i += 1u;\n        } else {\n"
+        "            const uint32_t by_count = (count - i) / 2u;\n"
+        "            const uint32_t by_wrap = (s + 2u) / 2u;\n")) and _source(mutant, "fir").count("by_wrap") == 3
+
+
 def _atan2_32_at_the_largest_unreduced(original: Library, mutant: Library) -> bool:
     """lc_atan2_32 where the larger magnitude is exactly 0xFFFF (the only pairs where `big >
     0xFFFFu` and its mutants `>=`, `> 0xFFFEu` decide differently): the other magnitude
@@ -574,6 +584,12 @@ LISTED: tuple[Equivalent, ...] = (
         "differing set: the larger magnitude 0xFFFF, the other every value, both orders, every sign",
         lambda original, mutant: _atan2_32_block_shifts_by_bit_length(original, mutant)
         and _atan2_32_at_the_largest_unreduced(original, mutant)),
+    Equivalent(
+        "fir", "fir_block", ("const uint32_t by_wrap = (s + [1u -> 2u]) / 2u;",),
+        "the M4 block function counts the pairs up to the wrap only for an odd window start s (an even one goes "
+        "alone): there (s + 2) / 2 and (s + 1) / 2 are the same integer",
+        "symbolic (the mutant's text: by_wrap is computed on the else branch of (s & 1u) == 0u only, and read "
+        "nowhere else than in the choice of pairs)", _fir_pairs_only_from_odd_starts),
     Equivalent(
         "heading", "{p}_heading_atan2_64", ("if (bits [> -> >=] 16u) {", "if (bits > [16u -> 15u]) {"),
         "at bits = 16 the block shifts the (east, north) magnitudes by bits - 16 = 0: a shift by zero",

@@ -270,6 +270,25 @@ def test_dsp_path_reads_only_aligned_words(fir_libs, elf_dir, opt):
     assert _unaligned_word_reads(m, run) == []
 
 
+@pytest.mark.kernel("fir")
+@pytest.mark.parametrize("core", ["cortex-m4", "cortex-m3"])
+def test_process_of_no_samples_changes_nothing(fir_libs, elf_dir, core):
+    """process() with count 0, at every window start: the state and the output array keep
+    their bytes, and the next outputs are the oracle's."""
+    lib = fir_libs["thesis"]
+    m = _machine(lib, core, "-O2", elf_dir)
+    x = fir_input(lib.design)[:3 * len(lib.design.taps_int)]
+    fir = Fir(m, lib.prefix, len(x))
+    size = 4 * len(lib.design.taps_int) + 4
+    got = []
+    for v in x:
+        before = bytes(m.uc.mem_read(fir.state, size)), bytes(m.uc.mem_read(fir.out, 8))
+        m.call(f"{lib.prefix}_fir_process", fir.state, fir.inp, fir.out, 0, count=False)
+        assert (bytes(m.uc.mem_read(fir.state, size)), bytes(m.uc.mem_read(fir.out, 8))) == before
+        got.append(fir.step(int(v)))
+    assert np.array_equal(got, fir_oracle(lib.design, x))
+
+
 def test_state_size_is_the_manifests(fir_libs, elf_dir):
     """One ABI: sizeof(state) as the manifest says, whatever the core."""
     import json
