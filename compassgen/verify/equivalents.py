@@ -665,6 +665,17 @@ LISTED: tuple[Equivalent, ...] = (
         "hold, another heading, a refused calibration and a tilt: every output field compared",
         _compass_run_from_any_memory),
     Equivalent(
+        "compass", "{p}_compass_init",
+        ("static const {p}_compass_output_t zero_output = {[0 -> 1]};", "[state->last = zero_output; -> ;]",
+         "state->samples = [0u -> 1u];"),
+        "the periodic step (both chains end in a block filter) reads the stored output only on a step that does "
+        "not evaluate, and every step of the first block evaluates and writes it first; it decides NOT_SETTLED "
+        "only on evaluating steps, and the settling length is one (next_evaluation) whose step before does not "
+        "evaluate, so counting from 1 changes no decision (i + 1 < S and i < S agree at every evaluating i)",
+        "a run from init on memory of four fills through settling, a trusted stretch, a disturbance longer than "
+        "the hold, another heading, a refused calibration and a tilt: every output field compared",
+        _compass_run_from_any_memory),
+    Equivalent(
         "compass", "{p}_compass_set_accel_cal",
         ("[state->accel_cal_active = 0u; -> ;]", "state->accel_cal_active = [0u -> 1u];"),
         "an identity struct installed with the flag left (or set) active is applied, and the correction by any "

@@ -142,3 +142,65 @@ def test_a_second_disturbance_gets_the_whole_hold_again(library, designs):
         assert np.array_equal(np.asarray(got[key], np.int64), np.asarray(want[key], np.int64)), key
     held = (got["step_status"] & c.status_bits["HELD"]) != 0
     assert held[300 + first + gap:].sum() == hold
+
+
+@pytest.mark.parametrize("sensor", [0, 1], ids=["mag", "accel"])
+def test_the_step_evaluates_whenever_a_chain_has_a_new_output_also_out_of_phase(library, sensor):
+    """The block chain: a step evaluates when any axis's filter output is new (the header's
+    evaluation rule), not only one sensor's. One sensor's filter states (the state's first
+    two members, as lc_compass.h declares) are replaced by their bytes from 13 steps after
+    init while the rest is 15 steps after init, as a corrupted state could put them: two
+    samples out of phase. At every step where that sensor's filters complete a block the
+    output shows their new value, the one the standalone filter gives from the same bytes."""
+    c = library.compass
+    assert c.period > 1, "the thesis spec's chains are block filters"
+    ffi, lib, prefix = library.ffi, library.lib, library.manifest["prefix"]
+    filter_type = f"{prefix}_median_average_block_state_t"
+    header = (library.directory / "include" / f"{prefix}_compass.h").read_text()
+    assert (f"typedef struct {{\n    {filter_type} mag_median_average_block[3];\n"
+            f"    {filter_type} accel_median_average_block[3];") in header
+    size = ffi.sizeof(filter_type)
+    first, last = 3 * size * sensor, 3 * size * (sensor + 1)
+    step = getattr(lib, f"{prefix}_median_average_block_step")
+    rng = np.random.default_rng(5)
+    n = 60
+    samples = rng.integers(-8000, 8000, (15 + n, 3)).astype(np.int16)
+    others = np.tile(np.array([0, 0, -8192], np.int16), (15 + n, 1))
+    mag, acc = (samples, others) if sensor == 0 else (others + samples // 8, samples)
+    c.reset()
+    c.process(mag[:13], acc[:13])
+    moved = bytes(ffi.buffer(c.state)[first:last])
+    c.reset()
+    c.process(mag[:15], acc[:15])
+    ffi.buffer(c.state)[first:last] = moved
+    filters = [ffi.new(f"{filter_type} *") for _ in range(3)]
+    for axis, copy in enumerate(filters):
+        ffi.memmove(copy, moved[axis * size:(axis + 1) * size], size)
+    out = c.process(mag[15:], acc[15:])
+    moved_new = evaluated_steps(13 + n, c.period)[13:]          # the moved filters' phase
+    assert np.any(moved_new & ~evaluated_steps(15 + n, c.period)[15:])
+    inputs, outputs = (mag, out["mag_filtered"]) if sensor == 0 else (acc, out["accel_filtered"])
+    for i in range(n):
+        values = [int(step(filters[axis], int(inputs[15 + i, axis]))) for axis in range(3)]
+        if moved_new[i]:
+            assert [int(v) for v in outputs[i]] == values, i
+
+
+def test_every_step_returns_its_status_word(library, designs):
+    """<prefix>_compass_step returns out->status on every step, the evaluating ones and the
+    ones that repeat the last output (the binding's process reads out->status): a device
+    tilted beyond the limit, so the word after settling is TILT, not OK."""
+    c = library.compass
+    ffi, lib, prefix = library.ffi, library.lib, library.manifest["prefix"]
+    n = 80
+    mag = np.tile(np.array([3547, -2048, 7094], np.int16), (n, 1))
+    acc = np.tile(np.array([0, 5000, -6000], np.int16), (n, 1))          # 40 deg of roll
+    c.reset()
+    want = np.asarray(c.process(mag, acc)["step_status"])
+    assert np.all(want[designs.compass.settle_samples:] == c.status_bits["TILT"])
+    c.reset()
+    cal, out = c.cal_struct(), ffi.new(f"{prefix}_compass_output_t *")
+    for i in range(n):
+        got = getattr(lib, f"{prefix}_compass_step")(c.state, cal, ffi.new("int16_t[3]", [int(v) for v in mag[i]]),
+                                                     ffi.new("int16_t[3]", [int(v) for v in acc[i]]), out)
+        assert got == out.status == want[i], i
