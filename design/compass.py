@@ -136,6 +136,12 @@ def evaluated_steps(n: int, period: int) -> np.ndarray:
     return (i < period) | ((i + 1) % period == 0)
 
 
+def evaluations_within(steps: int, period: int) -> int:
+    """How many of the first `steps` steps evaluate: what <prefix>_compass_learn_reference
+    needs to learn over them."""
+    return int(evaluated_steps(steps, period).sum())
+
+
 def next_evaluation(step: int, period: int) -> int:
     """The first step at or after `step` that evaluates (evaluated_steps)."""
     if step < period:

@@ -52,7 +52,7 @@ import numpy as np
 
 from ..design.calibration import fit_sphere
 from ..design.calibration.kernel import quantize
-from ..design.compass import evaluated_steps
+from ..design.compass import evaluated_steps, evaluations_within
 from ..design.disturbance import measurements
 from ..design.fixedpoint import LSB_DEG
 from ..paths import find_data
@@ -148,7 +148,7 @@ def run_step(library, mag, acc, cal=None, reference=None, learn: int = 0) -> dic
 def learn_evaluations(compass, seconds: float) -> int:
     """The n of <prefix>_compass_learn_reference(n) that learns over the first `seconds` of
     steps from init: the evaluations among those steps (compass: bindings' Compass)."""
-    return int(evaluated_steps(int(round(seconds * RATE_HZ)), compass.period).sum())
+    return evaluations_within(int(round(seconds * RATE_HZ)), compass.period)
 
 
 def simulate(library, trials: int = 1000, seed: int = 17, kinds=KINDS) -> dict:

@@ -25,7 +25,7 @@ import pytest
 from tests.helpers import ctools
 from compassgen.cli import main as compassgen
 from compassgen.design.calibration.kernel import CalParams
-from compassgen.design.compass import evaluated_steps
+from compassgen.design.compass import evaluated_steps, evaluations_within
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -102,7 +102,7 @@ def host_lines(library, p: CalParams) -> list[str]:
     sim = make_sim.build()["use"]
     c = library.compass
     c.reset()
-    c.learn_reference(int(evaluated_steps(make_sim.LEARN_SAMPLES, c.period).sum()))   # use.c's count
+    c.learn_reference(evaluations_within(make_sim.LEARN_SAMPLES, c.period))   # use.c's count
     out = c.process(sim["mag"], sim["acc"], p)
     lines = [f"cal 0 {p.method}"]
     for i in range(len(sim["mag"])):
