@@ -4,7 +4,7 @@ design.disturbance.DisturbanceDesign. The C is templates/disturbance.*.in; the a
 thresholds and durations come from the design."""
 from __future__ import annotations
 
-from ..design.disturbance import INCLINATION_UNKNOWN, LEARN_MAX, RIGHT_ANGLE
+from ..design.disturbance import INCLINATION_UNKNOWN, LEARN_INCL_MAX, LEARN_MAX, LEARN_SUM_MAX, NORM_MAX
 from ..design.fixedpoint import LSB_DEG
 from . import cfmt
 from .atan2_c import atan2_names
@@ -86,7 +86,7 @@ def emit_disturbance(design, prefix: str, spec_name: str) -> EmittedKernel:
         accel_tolerance_q16=design.accel_tolerance_q16, field_ref=design.field_ref, gravity_ref=design.gravity_ref,
         inclination_ref_c=(f"(int16_t){prefix.upper()}_DISTURBANCE_INCLINATION_UNKNOWN"
                            if incl_ref == INCLINATION_UNKNOWN else cfmt.int_literal(incl_ref)),
-        learn_max=LEARN_MAX, learn_field_max=LEARN_MAX * 56755, learn_incl_max=LEARN_MAX * RIGHT_ANGLE,
+        learn_max=LEARN_MAX, learn_field_max=LEARN_SUM_MAX, learn_incl_max=LEARN_INCL_MAX, norm_max=NORM_MAX,
         incl_enter=design.inclination_enter_lsb << k, incl_release=design.inclination_release_lsb << k,
         **{f"flag_{name.lower()}": macro for name, macro in flags.items()})
     source = cfmt.source(spec_name, f"{base}: see {header_name}.",

@@ -49,6 +49,9 @@ RIGHT_ANGLE = 16384
 REDUCED_BITS = 15
 MAX_SHIFT = 10
 LEARN_MAX = 65535
+NORM_MAX = 56756                      # round(sqrt(3 * 32768^2)): the largest |v| of an int16 vector
+LEARN_SUM_MAX = LEARN_MAX * NORM_MAX  # a learning's |B| and |a| sums (uint32)
+LEARN_INCL_MAX = LEARN_MAX * RIGHT_ANGLE   # and its |inclination| sum (int32)
 
 FLAGS = {                             # C macro suffix -> bit
     "DISTURBED": 0x01,                # the detector's state: a disturbance is going on
@@ -125,7 +128,7 @@ def design_disturbance(spec, heading: HeadingDesign, sample_rate_hz: float) -> D
     limit = Q16 << shift
     ranges = {
         "magnitude_squared": {"max": 3 * 32768 * 32768, "limit": 2**32 - 1, "type": "uint32_t"},
-        "magnitude": {"max": fx.sqrt_round(np.int64(3 * 32768 * 32768)).item(), "type": "uint16_t"},
+        "magnitude": {"max": NORM_MAX, "type": "uint16_t"},
         "product": {"max_abs": 32768 * 32768, "limit": 2**31 - 1, "type": "int32_t"},
         "dot_and_cross": {"max_abs": 3 * 32768 * 32768, "limit": 2**63 - 1, "type": "int64_t"},
         "dot_and_cross_magnitude": {"max": 3 * 32768 * 32768, "limit": 2**32 - 1, "type": "uint32_t",
@@ -134,7 +137,9 @@ def design_disturbance(spec, heading: HeadingDesign, sample_rate_hz: float) -> D
         "average": {"max_abs": limit + Q16 + 1, "limit": 2**31 - 1, "type": "int32_t",
                     "note": f"clamped to +-2^16 2^k = {limit} before each update"},
         "threshold_product": {"max": 65535 * Q16 + Q16 // 2, "limit": 2**32 - 1, "type": "uint32_t"},
-        "learn_sums": {"max": LEARN_MAX * 56755, "limit": 2**32 - 1, "type": "uint32_t / int32_t"},
+        "learn_sums": {"max": LEARN_SUM_MAX + NORM_MAX, "limit": 2**32 - 1, "type": "uint32_t / int32_t",
+                       "note": f"a learning whose sums are beyond {LEARN_SUM_MAX} (|B|, |a|) or "
+                               f"+-{LEARN_INCL_MAX} (inclination) before a sample is corrupted: it ends"},
     }
     for name, r in ranges.items():
         value = r.get("max_abs", r.get("max"))
@@ -257,13 +262,30 @@ def _mean(total: int, count: int) -> int:
     return (total + count // 2) // count
 
 
+def learning_corrupted(state: DisturbanceState) -> bool:
+    """A learning state no run of the C reaches: the C ends such a learning (as learn(0))."""
+    return (state.learn_left > LEARN_MAX or state.learn_count >= LEARN_MAX or state.learn_field > LEARN_SUM_MAX
+            or state.learn_gravity > LEARN_SUM_MAX or abs(state.learn_incl) > LEARN_INCL_MAX)
+
+
+def _mean_inclination(total: int, count: int) -> int:
+    """The inclination sum's rounded mean as the C computes it: offset by 16384 n into
+    uint32, divided, the quotient clamped to 32768. For a state a run reaches (|total| <=
+    16384 n) this is the exact rounded mean; for an inconsistent one (sums within their
+    bounds, a count they do not fit: corrupted memory) the 32-bit wrap and the clamp decide."""
+    shifted = (total + RIGHT_ANGLE * count) % 2**32
+    return min(((shifted + count // 2) % 2**32) // count, 2 * RIGHT_ANGLE) - RIGHT_ANGLE
+
+
 def step(design: DisturbanceDesign, state: DisturbanceState, field: int, gravity: int, inclination: int,
          valid: bool) -> int:
     """One sample's update (the measurements given); returns the flags."""
     flags = 0
     if state.learn_left > 0:
         flags |= FLAGS["LEARNING"]
-        if valid:
+        if valid and learning_corrupted(state):
+            learn(state, 0)
+        elif valid:
             state.learn_field += field
             state.learn_gravity += gravity
             state.learn_incl += inclination
@@ -271,9 +293,8 @@ def step(design: DisturbanceDesign, state: DisturbanceState, field: int, gravity
             state.learn_left -= 1
             if state.learn_left == 0:
                 n = state.learn_count
-                incl_mean = _mean(state.learn_incl + RIGHT_ANGLE * n, n) - RIGHT_ANGLE
                 set_reference(design, state, min(_mean(state.learn_field, n), 65535),
-                              min(_mean(state.learn_gravity, n), 65535), incl_mean)
+                              min(_mean(state.learn_gravity, n), 65535), _mean_inclination(state.learn_incl, n))
     k = design.shift
     state.field_avg = _smooth(design, state.field_avg, field - state.field_ref, state.started)
     state.started = True
@@ -297,11 +318,17 @@ def step(design: DisturbanceDesign, state: DisturbanceState, field: int, gravity
         flags |= FLAGS["INCLINATION"]
     bad, good = field_bad or incl_bad, field_good and incl_good
     if not state.disturbed:
-        state.enter_count = min(state.enter_count + 1, design.enter_samples) if bad else 0
+        if not bad:
+            state.enter_count = 0
+        elif state.enter_count < design.enter_samples:     # a count beyond (corrupted) stays
+            state.enter_count += 1
         if state.enter_count >= design.enter_samples:
             state.disturbed, state.release_count = True, 0
     else:
-        state.release_count = min(state.release_count + 1, design.release_samples) if good else 0
+        if not good:
+            state.release_count = 0
+        elif state.release_count < design.release_samples:
+            state.release_count += 1
         if state.release_count >= design.release_samples:
             state.disturbed, state.enter_count = False, 0
     if state.disturbed:

@@ -117,6 +117,32 @@ def flag_only(stem: str, field: str):
     return check
 
 
+def local_flag_only(stem: str, name: str):
+    """A check for a non-zero constant replaced by another one where a local variable gets
+    it: every use of `name` in the kernel's C (the mutant's text) is its declaration, an
+    assignment or a comparison with 0u, so 1 and 2 are the same flag (symbolic)."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        tokens = [t.text for t in tokenize(_source(mutant, stem))]
+        for i, token in enumerate(tokens):
+            if token != name:
+                continue
+            declared = tokens[i - 1] == "uint8_t" and tokens[i + 1] in ("=", ";")
+            assigned = tokens[i + 1] == "=" and tokens[i - 1] in (";", "{", "}")
+            if not (declared or assigned or tokens[i + 1:i + 3] in (["==", "0u"], ["!=", "0u"])):
+                return False
+        return True
+
+    return check
+
+
+def local_flag_equivalent(stem: str, function: str, name: str, change: str) -> Equivalent:
+    return Equivalent(stem, function, (change,), f"{name} is a local flag: every use of it compares it with 0u",
+                      f"symbolic: every use of {name} in the kernel's C is its declaration, an assignment or a "
+                      "comparison with 0u", local_flag_only(stem, name))
+
+
 def _text_holds(library: Library, stem: str, text: str) -> bool:
     """Whether the library's <prefix>_<stem>.c holds text ({P} standing for the prefix) once."""
     return _source(library, stem).count(text.replace("{P}", library.manifest["prefix"].upper())) == 1
@@ -490,11 +516,9 @@ def _heading_at_15_bits(original: Library, mutant: Library) -> bool:
     return True
 
 
-def _right_half_angles_avoid_180(original: Library, mutant: Library) -> bool:
-    """lc_heading_signed receives atan2_32(y, x) with x >= 0 (pitch: x = sqrt(d_y^2 + d_z^2),
-    roll: x = sqrt(d_x^2 + d_z^2)): an angle in [-90, 90] deg, never 32767 or 32768 (180 deg),
-    the only values where the mutants decide differently. Checked on 200 000 pairs (y any
-    int32, x >= 0; the axes, the int32 edges, |y| >> x) and pitch and roll compared."""
+def _atan2_32_right_half(original: Library, mutant: Library) -> bool:
+    """atan2_32(y, x) with x >= 0 lies in [-90, 90] deg (outside (16384, 49152)) in both
+    libraries, alike: 200 000 pairs (y any int32, x >= 0; the axes, the int32 edges, |y| >> x)."""
     rng = np.random.default_rng(180)
     ys = np.concatenate([rng.integers(-(2**31), 2**31, 100_000), rng.integers(-70000, 70000, 100_000)])
     xs = np.concatenate([rng.integers(0, 2**31, 100_000), rng.integers(0, 4, 100_000)])
@@ -504,9 +528,60 @@ def _right_half_angles_avoid_180(original: Library, mutant: Library) -> bool:
         a = original.atan2.atan2_32(int(y), int(x))
         if 16384 < a < 49152 or a != mutant.atan2.atan2_32(int(y), int(x)):
             return False
+    return True
+
+
+def _right_half_angles_avoid_180(original: Library, mutant: Library) -> bool:
+    """lc_heading_signed receives atan2_32(y, x) with x >= 0 (pitch: x = sqrt(d_y^2 + d_z^2),
+    roll: x = sqrt(d_x^2 + d_z^2)): an angle in [-90, 90] deg, never 32767 or 32768 (180 deg),
+    the only values where the mutants decide differently. Checked on 200 000 pairs and pitch
+    and roll compared."""
+    if not _atan2_32_right_half(original, mutant):
+        return False
     vectors = np.random.default_rng(181).integers(-32768, 32768, (20_000, 3))
     a, b = original.heading.process(vectors, vectors[::-1]), mutant.heading.process(vectors, vectors[::-1])
     return all(np.array_equal(a[f], b[f]) for f in ("pitch", "roll"))
+
+
+def _same_disturbance_outputs(original: Library, mutant: Library, mag, acc) -> bool:
+    """The detector from init over (mag, acc) in both libraries: every output field equal."""
+    results = []
+    for library in (original, mutant):
+        library.disturbance.reset()
+        results.append(library.disturbance.process(mag, acc))
+    return all(np.array_equal(results[0][f], results[1][f]) for f in results[0])
+
+
+def _disturbance_vector_pairs(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """n random full-scale pairs, n pairs whose dot product is 0 (m in the plane of two
+    axes, a along the third), n whose cross product is 0 (a = -m, -m/2, m and its sign
+    flips), n with one or both vectors 0, and the int16 edges."""
+    rng = np.random.default_rng(seed)
+    full = rng.integers(-32768, 32768, (n, 3))
+    plane = full.copy()
+    axis = rng.integers(0, 3, n)
+    plane[np.arange(n), axis] = 0
+    along = np.zeros((n, 3), dtype=np.int64)
+    along[np.arange(n), axis] = rng.integers(-32768, 32768, n)
+    half = rng.integers(-16384, 16384, (n, 3))
+    parallel = half * rng.choice([-2, -1, 1], (n, 1))
+    zero = np.where(rng.random((n, 1)) < 0.5, 0, full)
+    edges = np.array(list(itertools.product((-32768, -1, 0, 1, 32767), repeat=3)))
+    mag = np.concatenate([full, plane, half, zero, np.zeros((n, 3), np.int64), edges, edges])
+    acc = np.concatenate([full[::-1], along, parallel, np.zeros((n, 3), np.int64), full, edges, edges[::-1]])
+    return mag.astype(np.int16), acc.astype(np.int16)
+
+
+def _disturbance_products_zero(original: Library, mutant: Library) -> bool:
+    """The differing set of the sign tests in the reduction (a product exactly 0): pairs
+    with a zero dot product, a zero cross product, a zero vector, and random ones."""
+    return _same_disturbance_outputs(original, mutant, *_disturbance_vector_pairs(74, 20_000))
+
+
+def _disturbance_left_half_and_range(original: Library, mutant: Library) -> bool:
+    """atan2_32's range for x >= 0 (never 32766 .. 32768), and the detector on fields above
+    and below the horizontal (random, axes, zero vectors): every output field equal."""
+    return _atan2_32_right_half(original, mutant) and _disturbance_products_zero(original, mutant)
 
 
 def _heading_at_the_reduction_and_on_the_axes(original: Library, mutant: Library) -> bool:
@@ -786,6 +861,51 @@ LISTED: tuple[Equivalent, ...] = (
         partial(_ties_exhaustive, "median_average")),
     tie_equivalent("median_average_block", "median_average_block_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {")),
+    Equivalent(
+        "disturbance", "{p}_disturbance_reduce", ("if (v [< -> <=] 0) {", "if (v < [0 -> 1]) {"),
+        "they decide differently only for a product exactly 0, whose reduction negated is itself: -0 = 0",
+        "the differing set: 20 000 pairs each with a zero dot product, a zero cross product, a zero vector, and "
+        "random and edge pairs: every detector output compared", _disturbance_products_zero),
+    Equivalent(
+        "disturbance", "{p}_disturbance_inclination", ("uint32_t big = [0u -> 1u];",),
+        "big is the largest of the four magnitudes; starting it at 1 changes it only when all four are 0 (a zero "
+        "vector), where bit lengths 0 and 1 both leave the shift at 0",
+        "the differing set (a zero vector, 40 000 pairs) and the other sets above: every detector output compared",
+        _disturbance_products_zero),
+    Equivalent(
+        "disturbance", "{p}_disturbance_inclination", ("if (bits [> -> >=] 15u) {", "if (bits > [15u -> 14u]) {"),
+        "they decide differently only at bits = 15, where the guarded shift = bits - 15u is 0, its initial value",
+        "symbolic (the mutant's text: shift starts at 0u, the guarded block sets it to bits - 15u only)",
+        lambda original, mutant: _text_holds(mutant, "disturbance", "    uint32_t shift = 0u;\n")
+        and any(_text_holds(mutant, "disturbance", f"    if (bits {c}) {{\n        shift = bits - 15u;\n    }}\n")
+                for c in (">= 15u", "> 14u"))),
+    Equivalent(
+        "disturbance", "{p}_disturbance_inclination",
+        ("if (value [> -> >=] 32767) {", "if (value > [32767 -> 32768]) {", "if (value > [32767 -> 32766]) {"),
+        "the angle comes from atan2_32 with x = |m x d| >= 0: within [-90, 90] deg, never 32766 .. 32768, the "
+        "only values where the tests decide differently",
+        "atan2_32's range for x >= 0 on 200 000 pairs, and the detector on the pairs above: outputs compared",
+        _disturbance_left_half_and_range),
+    Equivalent(
+        "disturbance", "{p}_disturbance_inclination",
+        ("[value = value - 65536; -> ;]      /* x >= 0: the angle is within +-90 deg */",
+         "value = value [- -> +] 65536;      /* x >= 0: the angle is within +-90 deg */"),
+        "an angle above 32767 then reaches (int16_t)value unreduced (or 2^17 higher): converting an out-of-range "
+        "value to a signed type is implementation-defined, and gcc, clang and arm-none-eabi-gcc (every compiler "
+        "the library is built with) define it as reduction modulo 2^16, which gives value - 65536. Equivalent on "
+        "those compilers; the C subtracts so as not to depend on that definition, which no output can show",
+        "the differing set (every field above the horizontal: about half of the pairs above) and the rest: every "
+        "detector output compared", _disturbance_products_zero),
+    *(local_flag_equivalent("disturbance", "{p}_disturbance_update", name, change) for name, change in (
+        ("valid", "((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? [1u -> 2u] : 0u;"),
+        ("incl_good", "uint8_t incl_good = [1u -> 2u];   /* no reference: only |B| decides (set below otherwise) */"),
+        ("field_bad", "field_bad = ({p}_disturbance_abs(state->field_avg) > state->field_enter) ? [1u -> 2u] : 0u;"),
+        ("field_good",
+         "field_good = ({p}_disturbance_abs(state->field_avg) <= state->field_release) ? [1u -> 2u] : 0u;"),
+        ("incl_good", "incl_good = ({p}_disturbance_abs(state->incl_avg) <= 436u) ? [1u -> 2u] : 0u;"),
+        ("bad", "bad = ((field_bad != 0u) || (incl_bad != 0u)) ? [1u -> 2u] : 0u;"),
+        ("known",
+         "known = ((state->inclination_ref >= -16384) && (state->inclination_ref <= 16384)) ? [1u -> 2u] : 0u;"))),
 )
 
 

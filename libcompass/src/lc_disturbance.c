@@ -150,13 +150,13 @@ void lc_disturbance_learn(lc_disturbance_state_t *state, uint16_t samples)
 }
 
 /* Add one sample to a learning in progress; at its end the means become the reference.
-   Sums of at most 65535 samples: |B|, |a| <= 56755 (uint32), |I| <= 16384 (int32). A
+   Sums of at most 65535 samples: |B|, |a| <= 56756 (uint32), |I| <= 16384 (int32). A
    state out of these ranges (corrupted) ends the learning. */
 static uint8_t lc_disturbance_learn_sample(lc_disturbance_state_t *state, uint32_t field, uint32_t gravity, int16_t inclination)
 {
     uint8_t flags = LC_DISTURBANCE_LEARNING;
     if ((state->learn_left > 65535u) || (state->learn_count >= 65535u) ||
-        (state->learn_field > 3719438925u) || (state->learn_gravity > 3719438925u) ||
+        (state->learn_field > 3719504460u) || (state->learn_gravity > 3719504460u) ||
         (state->learn_incl > 1073725440) || (state->learn_incl < -1073725440)) {
         lc_disturbance_learn(state, 0u);
     } else {
@@ -169,7 +169,7 @@ static uint8_t lc_disturbance_learn_sample(lc_disturbance_state_t *state, uint32
             const uint32_t n = state->learn_count;
             uint32_t mean_field = (state->learn_field + (n / 2u)) / n;
             uint32_t mean_gravity = (state->learn_gravity + (n / 2u)) / n;
-            /* offset by 16384 n (< 2^31): non-negative, <= 32768 n */
+            /* offset by 16384 n (< 2^31): a state a run reaches gives 0..32768 n */
             const uint32_t scaled = 16384u * n;
             const int32_t offset = (int32_t)scaled;
             const int32_t sum = state->learn_incl + offset;
@@ -177,7 +177,7 @@ static uint8_t lc_disturbance_learn_sample(lc_disturbance_state_t *state, uint32
             uint32_t quotient = (shifted + (n / 2u)) / n;
             int32_t mean_incl;
             if (quotient > 32768u) {
-                quotient = 32768u;        /* changes nothing (shifted <= 32768 n): states the bound */
+                quotient = 32768u;        /* only a corrupted state (|learn_incl| > 16384 n) gets here */
             }
             mean_incl = (int32_t)quotient - 16384;
             if (mean_field > 65535u) {
