@@ -4,14 +4,40 @@ design.disturbance.DisturbanceDesign. The C is templates/disturbance.*.in; the a
 thresholds and durations come from the design."""
 from __future__ import annotations
 
-from ..design.disturbance import INCLINATION_UNKNOWN, LEARN_INCL_MAX, LEARN_MAX, LEARN_SUM_MAX, NORM_MAX
+from ..design.disturbance import (INCLINATION_UNKNOWN, LEARN_INCL_MAX, LEARN_MAX, LEARN_SUM_MAX, NORM_MAX,
+                                  REDUCED_BITS, RIGHT_ANGLE)
 from ..design.fixedpoint import LSB_DEG
 from . import cfmt
 from .atan2_c import atan2_names
 from .common_c import fixed_header_name
 from .heading_c import remap_lines
-from .kernel import EmittedKernel
+from .kernel import EmittedKernel, threshold
 from .render import render
+
+
+def disturbance_thresholds(design) -> dict:
+    """The constants the detector's C compares against (manifest "thresholds")."""
+    k = design.shift
+    return {
+        "average": threshold([-design.average_limit, design.average_limit],
+                             "an average outside [values] (only a corrupted state) is clamped to it before the update"),
+        "known_inclination": threshold([-RIGHT_ANGLE, RIGHT_ANGLE], "an inclination reference outside [values] is "
+                                       "unknown: only the field decides"),
+        "inclination_enter": threshold([design.inclination_enter_lsb << k], "a smoothed inclination deviation "
+                                       "(times 2^k) beyond value is BAD"),
+        "inclination_release": threshold([design.inclination_release_lsb << k], "a smoothed inclination deviation "
+                                         "(times 2^k) within value is GOOD"),
+        "reduce": threshold([1 << REDUCED_BITS], "the dot and cross products are reduced to 15 bits when the "
+                            "largest magnitude has more", "bit_length"),
+        "learn_counters": threshold([LEARN_MAX], "a learning with more than value samples left, or value taken "
+                                    "(only a corrupted state), ends"),
+        "learn_sums": threshold([LEARN_SUM_MAX], "a learning whose field or gravity sum is above value (only a "
+                                "corrupted state) ends"),
+        "learn_inclination": threshold([-LEARN_INCL_MAX, LEARN_INCL_MAX], "a learning whose inclination sum is "
+                                       "outside [values] (only a corrupted state) ends"),
+        "learn_means": threshold([65535, 2 * RIGHT_ANGLE], "the means of a learning are clamped to the reference "
+                                 "ranges (only an inconsistent, corrupted sum reaches them)"),
+    }
 
 
 def disturbance_names(prefix: str) -> dict:
@@ -120,6 +146,7 @@ def emit_disturbance(design, prefix: str, spec_name: str) -> EmittedKernel:
                       "inclination_lsb": None if incl_ref == INCLINATION_UNKNOWN else incl_ref,
                       "inclination_source": design.inclination_source},
         "ranges": design.ranges,
+        "thresholds": disturbance_thresholds(design),
         "error_bound": {"field_counts": 0.5, "gravity_counts": 0.5,
                         "inclination_lsb": float(cfmt.number(design.inclination_bound_lsb)),
                         "inclination_valid_for": "max(|m . d|, |m x d|_inf) >= 2^14"},

@@ -8,7 +8,7 @@ from ..design.frame import (ALIGNMENT_SHIFT, CROSS_BITS, KIND_METHODS, ORTHO_ONE
                             conjugation)
 from . import cfmt
 from .common_c import fixed_header_name
-from .kernel import EmittedKernel
+from .kernel import EmittedKernel, threshold
 from .render import render
 
 
@@ -77,5 +77,14 @@ No state; reentrant."""
                              "orthonormality_tolerance_q28": ORTHO_TOL, "trace_min_q14": design.trace_min,
                              "max_alignment_deg": a.max_alignment_deg},
         "proofs": design.proofs(),
+        "thresholds": {
+            "gain": threshold([design.gain_lo, design.gain_hi], "an accelerometer gain d 2^shift outside [values] is "
+                              "ERR_RANGE"),
+            "entry": threshold([-ROT_ENTRY_MAX, ROT_ENTRY_MAX], "an alignment entry outside [values] is ERR_RANGE "
+                               "(and clamped to it for the products)"),
+            "orthonormality": threshold([-ORTHO_TOL, ORTHO_TOL], "an alignment whose column products miss their "
+                                        "target by more than value is ERR_RANGE"),
+            "trace": threshold([design.trace_min], "an alignment whose trace is below value is ERR_RANGE"),
+        },
     }
     return EmittedKernel("frame", {f"include/{header_name}": header, f"src/{base}.c": source}, manifest)

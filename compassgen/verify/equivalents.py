@@ -886,16 +886,6 @@ LISTED: tuple[Equivalent, ...] = (
         "only values where the tests decide differently",
         "atan2_32's range for x >= 0 on 200 000 pairs, and the detector on the pairs above: outputs compared",
         _disturbance_left_half_and_range),
-    Equivalent(
-        "disturbance", "{p}_disturbance_inclination",
-        ("[value = value - 65536; -> ;]      /* x >= 0: the angle is within +-90 deg */",
-         "value = value [- -> +] 65536;      /* x >= 0: the angle is within +-90 deg */"),
-        "an angle above 32767 then reaches (int16_t)value unreduced (or 2^17 higher): converting an out-of-range "
-        "value to a signed type is implementation-defined, and gcc, clang and arm-none-eabi-gcc (every compiler "
-        "the library is built with) define it as reduction modulo 2^16, which gives value - 65536. Equivalent on "
-        "those compilers; the C subtracts so as not to depend on that definition, which no output can show",
-        "the differing set (every field above the horizontal: about half of the pairs above) and the rest: every "
-        "detector output compared", _disturbance_products_zero),
     *(local_flag_equivalent("disturbance", "{p}_disturbance_update", name, change) for name, change in (
         ("valid", "((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? [1u -> 2u] : 0u;"),
         ("incl_good", "uint8_t incl_good = [1u -> 2u];   /* no reference: only |B| decides (set below otherwise) */"),

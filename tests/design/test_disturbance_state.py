@@ -19,8 +19,8 @@ import numpy as np
 import pytest
 
 from compassgen.design import fixedpoint as fx
-from compassgen.design.disturbance import (LEARN_INCL_MAX, LEARN_MAX, LEARN_SUM_MAX, RIGHT_ANGLE, DisturbanceState,
-                                           initial_state, learn, measurements, set_reference, step)
+from compassgen.design.disturbance import (RIGHT_ANGLE, DisturbanceState, initial_state, learn, measurements,
+                                           set_reference, step)
 from tests.helpers.c_struct import StateBuffer
 
 pytestmark = pytest.mark.kernel("disturbance")
@@ -80,6 +80,13 @@ def raw(library, library_dir):
 @pytest.fixture(scope="module")
 def design(designs):
     return designs.disturbance
+
+
+@pytest.fixture(scope="module")
+def limits(library):
+    """The manifest's thresholds of the detector: {name: values}, the constants its C
+    compares against (tests/codegen/test_thresholds.py checks that they are)."""
+    return {k: v["values"] for k, v in library.manifest["kernels"]["disturbance"]["thresholds"].items()}
 
 
 def c_state(buffer: StateBuffer) -> dict:
@@ -165,10 +172,9 @@ def _started(design, field_ref=8192, gravity_ref=8192, inclination_ref=RIGHT_ANG
     return dataclasses.replace(state, **fields)
 
 
-def _decision_cases(design):
+def _decision_cases(design, limits):
     """(label, state, mag, acc): one sample whose new field or inclination average is each
     threshold +-1, from every counter position around its end, disturbed or not."""
-    k = design.shift
     base = _started(design)
     level_mag = (8192 - 1000, 0, 5000)
     meas = measurements(design, [level_mag], [LEVEL_ACC])
@@ -185,8 +191,7 @@ def _decision_cases(design):
         state = dataclasses.replace(base, inclination_ref=own, disturbed=disturbed, enter_count=enter,
                                     release_count=release)
         yield f"field {sign * target} {disturbed} {enter} {release}", state, [mag], [LEVEL_ACC]
-    incl_targets = [(design.inclination_enter_lsb << k) + d for d in (-1, 0, 1)]
-    incl_targets += [(design.inclination_release_lsb << k) + d for d in (-1, 0, 1)]
+    incl_targets = [limits[name][0] + d for name in ("inclination_enter", "inclination_release") for d in (-1, 0, 1)]
     for target, sign, (disturbed, enter, release) in itertools.product(incl_targets, (1, -1), counters):
         state = dataclasses.replace(base, inclination_ref=inclination - sign * target, disturbed=disturbed,
                                     enter_count=enter, release_count=release)
@@ -195,15 +200,15 @@ def _decision_cases(design):
         yield f"inclination {sign * target} {disturbed} {enter} {release}", state, [level_mag], [LEVEL_ACC]
 
 
-def test_decision_at_every_threshold_and_counter_end(raw, design):
-    for label, state, mag, acc in _decision_cases(design):
+def test_decision_at_every_threshold_and_counter_end(raw, design, limits):
+    for label, state, mag, acc in _decision_cases(design, limits):
         run(raw, design, state, mag, acc, label)
 
 
-def test_known_inclination_limits(raw, design):
+def test_known_inclination_limits(raw, design, limits):
     """A reference inclination of exactly +-90 deg is known; one LSB beyond it is not."""
     mags = [(3000, 0, 7000), (0, 0, 8192), (0, 0, -8192), (8192, 0, 0)]
-    for ref in (-RIGHT_ANGLE - 1, -RIGHT_ANGLE, -RIGHT_ANGLE + 1, RIGHT_ANGLE - 1, RIGHT_ANGLE, RIGHT_ANGLE + 1):
+    for ref in (v + d for v in limits["known_inclination"] for d in (-1, 0, 1)):
         for started in (False, True):
             state = _started(design, inclination_ref=ref)
             state.incl_started = started
@@ -224,18 +229,16 @@ def test_unsteady_samples_keep_a_disturbance(raw, design):
     run(raw, design, state, [mag] * len(accs), accs, "unsteady")
 
 
-@pytest.mark.parametrize("averages", [(131072, 0), (131073, 0), (131071, 0), (0, 131072), (0, 131073),
-                                      (-131072, -131073), (-131073, 131073), (-131071, -131072),
-                                      (2**31 - 1, -(2**31)), (-(2**31), 2**31 - 1), (262144, -262144)])
-def test_a_corrupted_average_is_clamped(raw, design, averages):
-    """Averages at the clamp +-2^16 2^k, one inside and beyond it, and at the int32 ends:
-    clamped before the update (defined behaviour, the model's outcome)."""
-    assert design.average_limit == 131072, "the cases assume k = 1"
+def test_a_corrupted_average_is_clamped(raw, design, limits):
+    """Averages at the clamp +-2^16 2^k, one inside and beyond it, and at the int32 ends, the
+    field's and the inclination's in turn: clamped before the update (defined behaviour, the
+    model's outcome)."""
+    edges = [v + d for v in limits["average"] for d in (-1, 0, 1)] + [2 * limits["average"][1], -(2**31), 2**31 - 1]
     mag = vector_with_field(8192)
     meas = measurements(design, [mag], [LEVEL_ACC])
-    state = _started(design, inclination_ref=int(meas["inclination"][0]), field_avg=averages[0],
-                     incl_avg=averages[1])
-    run(raw, design, state, [mag, mag, (9000, 0, 0)], [LEVEL_ACC] * 3, f"averages {averages}")
+    for field_avg, incl_avg in [(e, 0) for e in edges] + [(0, e) for e in edges] + list(zip(edges, edges[::-1])):
+        state = _started(design, inclination_ref=int(meas["inclination"][0]), field_avg=field_avg, incl_avg=incl_avg)
+        run(raw, design, state, [mag, mag, (9000, 0, 0)], [LEVEL_ACC] * 3, f"averages {field_avg} {incl_avg}")
 
 
 # --- learning ---------------------------------------------------------------------------------
@@ -256,18 +259,20 @@ def test_learning_skips_zero_vectors_to_its_last_sample(raw, design):
     run(raw, design, _started(design), mag, acc, "not learning")
 
 
-def _learning_states(design):
-    """Learning states with one sample to go and with many: each sum at its corrupted-state
-    bound, one beyond and at its type's end; counters at theirs; sums inconsistent with the
-    count (a small count) whose means the clamps bound."""
+def _learning_states(limits):
+    """Learning states with one sample to go and with two: each sum at its corrupted-state
+    bound, one either side and at its type's end; counters at theirs; sums inconsistent
+    with the count (a small count) whose means the clamps bound."""
     typical = dict(learn_left=2, learn_count=10, learn_field=81920, learn_gravity=81920, learn_incl=60000)
+    counter, = limits["learn_counters"]
+    total, = limits["learn_sums"]
+    low, high = limits["learn_inclination"]
     edges = {
-        "learn_left": [LEARN_MAX - 1, LEARN_MAX, LEARN_MAX + 1, 2**32 - 1],
-        "learn_count": [LEARN_MAX - 2, LEARN_MAX - 1, LEARN_MAX, 2**32 - 1],
-        "learn_field": [LEARN_SUM_MAX - 1, LEARN_SUM_MAX, LEARN_SUM_MAX + 1, 2**32 - 1],
-        "learn_gravity": [LEARN_SUM_MAX - 1, LEARN_SUM_MAX, LEARN_SUM_MAX + 1, 2**32 - 1],
-        "learn_incl": [LEARN_INCL_MAX - 1, LEARN_INCL_MAX, LEARN_INCL_MAX + 1, -LEARN_INCL_MAX + 1,
-                       -LEARN_INCL_MAX, -LEARN_INCL_MAX - 1, 2**31 - 1, -(2**31)],
+        "learn_left": [counter - 1, counter, counter + 1, 2**32 - 1],
+        "learn_count": [counter - 2, counter - 1, counter, 2**32 - 1],
+        "learn_field": [total - 1, total, total + 1, 2**32 - 1],
+        "learn_gravity": [total - 1, total, total + 1, 2**32 - 1],
+        "learn_incl": [high - 1, high, high + 1, low + 1, low, low - 1, 2**31 - 1, -(2**31)],
     }
     for name, values in edges.items():
         for value, left in itertools.product(values, (1, 2)):
@@ -276,20 +281,21 @@ def _learning_states(design):
             if name == "learn_left":
                 fields["learn_left"] = value
             yield f"{name}={value} left={left}", fields
-    for count, field, incl in itertools.product((1, 2, 7), (0, 65535 * 3 - 1, 65535 * 7 + 3, LEARN_SUM_MAX),
-                                                (0, -16384 * 7 - 1, 16384 * 7 + 1, -LEARN_INCL_MAX, LEARN_INCL_MAX,
+    field_mean, incl_range = limits["learn_means"]
+    for count, field, incl in itertools.product((1, 2, 7), (0, field_mean * 3 - 1, field_mean * 7 + 3, total),
+                                                (0, -(incl_range // 2) * 7 - 1, (incl_range // 2) * 7 + 1, low, high,
                                                  -1, -2, -3)):
         yield f"inconsistent n={count} sum={field} incl={incl}", dict(learn_left=1, learn_count=count - 1,
                                                                        learn_field=field, learn_gravity=field,
                                                                        learn_incl=incl)
 
 
-def test_learning_states_at_their_bounds(raw, design):
+def test_learning_states_at_their_bounds(raw, design, limits):
     """At its bound a learning state continues (and completes with the model's means, the
     clamps included); one beyond, it ends (learn(0)): then the samples go on with the old
     reference."""
     mag = [(5000, 0, 6000), (5100, -50, 6100), (4900, 70, 5900)]
-    for label, fields in _learning_states(design):
+    for label, fields in _learning_states(limits):
         state = dataclasses.replace(_started(design), **fields)
         run(raw, design, state, mag, [LEVEL_ACC, (10, -20, -8100), (0, 0, -8300)], label)
 

@@ -60,6 +60,13 @@ def design(designs):
     return designs["frame"]
 
 
+@pytest.fixture(scope="module")
+def limits(library):
+    """The manifest's thresholds of lc_frame.c: {name: values} (the constants its C compares
+    against, tests/codegen/test_thresholds.py)."""
+    return {k: v["values"] for k, v in library.manifest["kernels"]["frame"]["thresholds"].items()}
+
+
 def _accel(design, diagonal=None, shift=6, cross=(0, 0, 0, 0, 0, 0), method="accel_six_position") -> CalParams:
     """An accelerometer struct: nominal gains unless `diagonal` is given, cross terms as given."""
     d = list(diagonal) if diagonal is not None else [round(design.nominal_gain * (1 << (15 - shift)))] * 3
@@ -87,14 +94,14 @@ def _around(value: int) -> list[int]:
     return [value - 1, value, value + 1]
 
 
-def test_accelerometer_gain_at_its_bounds(frame, design):
+def test_accelerometer_gain_at_its_bounds(frame, design, limits):
     """For every shift, each row's diagonal at the largest value below, on and above each
     bound of d 2^shift (where the products come nearest it), and the sign edges."""
     nominal = _accel(design).matrix[0]
     for shift in range(16):
         step = 1 << shift
         near = set()
-        for bound in (design.gain_lo, design.gain_hi):
+        for bound in limits["gain"]:
             near |= {bound // step - 1, bound // step, -(-bound // step), -(-bound // step) + 1}
         near |= {-32768, -1, 0, 1, 32767}
         for row, d in itertools.product(range(3), sorted(v for v in near if -32768 <= v <= 32767)):
@@ -186,17 +193,18 @@ def test_alignment_orthogonality_at_its_tolerance(frame, design):
         assert frame.check(p, KINDS["ALIGNMENT"]) == STATUS[frame_check_model(design, p, "ALIGNMENT")], matrix
 
 
-def test_alignment_entries_at_their_clamp(frame, design):
-    """An entry at +-(2^14 + 1), one beyond and at the int16 ends, in every place."""
+def test_alignment_entries_at_their_clamp(frame, design, limits):
+    """An entry at +-(2^14 + 1), one either side and at the int16 ends, in every place."""
     r = ROT_ONE
-    for place, value in itertools.product(range(9), (r, r + 1, r + 2, -r, -r - 1, -r - 2, 32767, -32768)):
+    edges = [v + d for v in limits["entry"] for d in (-1, 0, 1)] + [32767, -32768]
+    for place, value in itertools.product(range(9), edges):
         m = [r, 0, 0, 0, r, 0, 0, 0, r]
         m[place] = value
         p = _rotation(m)
         assert frame.check(p, KINDS["ALIGNMENT"]) == STATUS[frame_check_model(design, p, "ALIGNMENT")], m
 
 
-def test_alignment_trace_at_its_limit(frame, design):
+def test_alignment_trace_at_its_limit(frame, design, limits):
     """Quantised rotations (seeded random axes, angles near the limit) whose trace is the
     limit, one below and one above: each found and checked against the model."""
     import numpy as np
@@ -204,7 +212,7 @@ def test_alignment_trace_at_its_limit(frame, design):
 
     rng = np.random.default_rng(8)
     limit = design.accel.max_alignment_deg
-    wanted = {design.trace_min - 1, design.trace_min, design.trace_min + 1}
+    wanted = {limits["trace"][0] + d for d in (-1, 0, 1)}
     seen = set()
     for _ in range(20_000):
         axis = rng.normal(size=3)
