@@ -278,6 +278,7 @@ def test_a_refused_struct_keeps_the_installed_one(designs, library):
     assert abs(int(got["accel_corrected"][-1][2]) - (-256 - good.offset[2] / 256) * 32) <= 1
 
 
+@pytest.mark.kernel("compass")
 def test_corrupted_front_end_state_is_defined(library):
     """Any bytes in the installed structs and flags: the step still gives a documented
     status (defined behaviour; the sanitizer suite runs this too). With the block chain the
@@ -297,6 +298,7 @@ def test_corrupted_front_end_state_is_defined(library):
     assert np.all(status[first:] <= 4)
 
 
+@pytest.mark.kernel("compass")
 def test_sizes_and_manifest(library):
     ffi = library.ffi
     m = library.manifest["kernels"]
