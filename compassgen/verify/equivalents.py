@@ -572,6 +572,65 @@ def _disturbance_vector_pairs(seed: int, n: int) -> tuple[np.ndarray, np.ndarray
     return mag.astype(np.int16), acc.astype(np.int16)
 
 
+def _c_name(signature: str) -> str:
+    return signature.split("(")[0].split()[-1]
+
+
+def _disturbance_from_states(library: Library, states: list[dict], mag, acc) -> list[bytes]:
+    """For each state (fields set over init's state), the detector through (mag, acc) one
+    update at a time: the state's and the result's bytes after every update."""
+    from .c_struct import StateBuffer
+
+    c = library.manifest["kernels"]["disturbance"]["c"]
+    ffi, lib = library.ffi, library.lib
+    header = (library.directory / "include" / c["header"]).read_text()
+    init, update = getattr(lib, _c_name(c["init"])), getattr(lib, _c_name(c["update"]))
+    out = ffi.new(f"{c['result_type']} *")
+    seen = []
+    for fields in states:
+        buffer = StateBuffer(ffi, c["state_type"], header)
+        init(buffer.pointer)
+        record = buffer.fields
+        for name, value in fields.items():
+            record[name] = value
+        for m, a in zip(mag, acc):
+            update(buffer.pointer, ffi.new("int16_t[3]", list(m)), ffi.new("int16_t[3]", list(a)), out)
+            seen.append(bytes(ffi.buffer(buffer.raw)) + bytes(ffi.buffer(out)))
+    return seen
+
+
+def _disturbance_averages_at_the_clamp(original: Library, mutant: Library) -> bool:
+    """Both averages at every value from 2^16 2^k - 3 to 2^16 2^k + 3 in magnitude and at
+    the int32 ends (the differing sets of the clamp's mutants: only a corrupted state gets
+    there), started, the inclination known: three updates, state and results compared."""
+    limit = original.manifest["kernels"]["disturbance"]["thresholds"]["average"]["values"][1]
+    values = [sign * (limit + d) for sign in (1, -1) for d in range(-3, 4)] + [2**31 - 1, -(2**31)]
+    states = [{"field_avg": f, "incl_avg": i, "started": 1, "incl_started": 1, "inclination_ref": 8000}
+              for f in values for i in (values[0], f, -f if f > -(2**31) else 0)]
+    mag, acc = [(4000, 0, 7000), (9000, 0, 0), (-3000, 200, -5000)], [(0, 0, -8192)] * 3
+    return _disturbance_from_states(original, states, mag, acc) == _disturbance_from_states(mutant, states, mag, acc)
+
+
+def _disturbance_every_reference(original: Library, mutant: Library) -> bool:
+    """set_reference for every uint16 field and gravity reference (each threshold product's
+    whole domain), from a busy state: the state bytes compared."""
+    from .c_struct import StateBuffer
+
+    def thresholds(library: Library) -> bytes:
+        c = library.manifest["kernels"]["disturbance"]["c"]
+        header = (library.directory / "include" / c["header"]).read_text()
+        buffer = StateBuffer(library.ffi, c["state_type"], header)
+        getattr(library.lib, _c_name(c["init"]))(buffer.pointer)
+        set_reference = getattr(library.lib, _c_name(c["set_reference"]))
+        seen = bytearray()
+        for value in range(65536):
+            set_reference(buffer.pointer, value, 65535 - value, value % 7 - 3)
+            seen += bytes(library.ffi.buffer(buffer.raw))
+        return bytes(seen)
+
+    return thresholds(original) == thresholds(mutant)
+
+
 def _disturbance_products_zero(original: Library, mutant: Library) -> bool:
     """The differing set of the sign tests in the reduction (a product exactly 0): pairs
     with a zero dot product, a zero cross product, a zero vector, and random ones."""
@@ -886,6 +945,23 @@ LISTED: tuple[Equivalent, ...] = (
         "only values where the tests decide differently",
         "atan2_32's range for x >= 0 on 200 000 pairs, and the detector on the pairs above: outputs compared",
         _disturbance_left_half_and_range),
+    Equivalent(
+        "disturbance", "{p}_disturbance_smooth",
+        ("if (s > [131072 -> 131073]) {", "s = [131072 -> 131073];", "s = -[131072 -> 131071];"),
+        "with k = 1 the update keeps s - round(s / 2) = floor(s / 2), the same for 131072 and 131073 (and for "
+        "-131072 and -131071): an average clamped to either continues alike (only a corrupted state is beyond "
+        "the clamp)",
+        "the differing sets: both averages at every magnitude from 2^17 - 3 to 2^17 + 3 and the int32 ends, "
+        "three updates each: state and result bytes compared", _disturbance_averages_at_the_clamp),
+    Equivalent(
+        "disturbance", "{p}_disturbance_set_reference",
+        ("state->field_enter = ((((uint32_t)field * 2294u) + [32768u -> 32769u]) >> 16u) * k;",
+         "state->field_release = ((((uint32_t)field * 1376u) + [32768u -> 32769u]) >> 16u) * k;",
+         "state->gravity_tolerance = (((uint32_t)gravity * 6554u) + [32768u -> 32769u]) >> 16u;"),
+        "the Q16 tolerance is even, so the product is even: adding 2^15 + 1 instead of 2^15 crosses a multiple "
+        "of 2^16 only for an odd product",
+        "exhaustive: set_reference for every uint16 field and gravity reference, state bytes compared",
+        _disturbance_every_reference),
     *(local_flag_equivalent("disturbance", "{p}_disturbance_update", name, change) for name, change in (
         ("valid", "((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? [1u -> 2u] : 0u;"),
         ("incl_good", "uint8_t incl_good = [1u -> 2u];   /* no reference: only |B| decides (set below otherwise) */"),

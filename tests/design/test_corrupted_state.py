@@ -27,7 +27,7 @@ from compassgen.design import fixedpoint as fx
 from compassgen.design.smoothing import smoothing_oracle
 from compassgen.kernels import FAMILIES
 from tests.helpers import ctools
-from tests.helpers.c_struct import StateBuffer
+from compassgen.verify.c_struct import StateBuffer
 
 MANIFEST = json.loads((ctools.LIBCOMPASS / "manifest.json").read_text()) if ctools.sources() else {"kernels": {}}
 FILTERS = [k for k, e in MANIFEST["kernels"].items() if {"state_type", "step", "process"} <= set(e["c"])]

@@ -4,7 +4,7 @@
 The outputs alone miss much of the detector: the thresholds set_reference computes are only
 seen when an average lands on them, a learned gravity mean only when the accelerometer sits
 at its tolerance, the counters and fields a restart clears only when they mattered. Here
-the state struct is read after every call (tests/helpers/c_struct.py) and compared with the
+the state struct is read after every call (compassgen/verify/c_struct.py) and compared with the
 model's DisturbanceState; and the streams are built to sit exactly on each comparison of the
 C: the thresholds the design gives, the known-inclination limits +-16384, the averages' clamp
 +-2^16 2^k, the counters at their ends, zero vectors while learning, and learning states at,
@@ -21,7 +21,7 @@ import pytest
 from compassgen.design import fixedpoint as fx
 from compassgen.design.disturbance import (RIGHT_ANGLE, DisturbanceState, initial_state, learn, measurements,
                                            set_reference, step)
-from tests.helpers.c_struct import StateBuffer
+from compassgen.verify.c_struct import StateBuffer
 
 pytestmark = pytest.mark.kernel("disturbance")
 
@@ -311,3 +311,20 @@ def test_learned_means_round_like_the_model(raw, design):
             state = _started(design)
             learn(state, n)
             run(raw, design, state, mag, acc, f"learn {n}")
+
+
+def test_learned_inclination_mean_at_its_clamp(raw, design, limits):
+    """A learning's last sample whose inclination sum makes the offset quotient exactly the
+    clamp (2^15, a mean of +90 deg), one either side, and at the rounding half below each,
+    for several counts: only an inconsistent (corrupted) sum gets there; the reference it
+    ends with is the model's, word for word."""
+    _, top = limits["learn_means"]
+    mag, acc = (5000, 0, 6000), LEVEL_ACC
+    first = int(measurements(design, [mag], [acc])["inclination"][0])
+    for n, quotient, below in itertools.product((1, 2, 7, 300), (top - 1, top, top + 1, top + 2), (0, 1)):
+        # (shifted + n / 2) / n = quotient, shifted = sum + 16384 n: the sum before this sample
+        shifted = quotient * n - ((n // 2 + 1) if below else 0)     # below: the quotient one less
+        total = shifted - (top // 2) * n - first
+        state = dataclasses.replace(_started(design), learn_left=1, learn_count=n - 1, learn_field=8192 * (n - 1),
+                                    learn_gravity=8192 * (n - 1), learn_incl=total)
+        run(raw, design, state, [mag, (4000, 0, 7000)], [acc, acc], f"n={n} quotient={quotient} below={below}")

@@ -16,7 +16,7 @@ import pytest
 
 from compassgen.design import fixedpoint as fx
 from compassgen.design.iir import iir_oracle
-from tests.helpers.c_struct import StateBuffer
+from compassgen.verify.c_struct import StateBuffer
 
 pytestmark = pytest.mark.kernel("iir")
 

@@ -17,7 +17,7 @@ import pytest
 
 from compassgen.design.setreset import (ESTIMATE_LIMIT, PAIRS_MAX, correct_model, init_model, offset_model,
                                         update_model)
-from tests.helpers.c_struct import StateBuffer
+from compassgen.verify.c_struct import StateBuffer
 
 pytestmark = pytest.mark.kernel("setreset")
 

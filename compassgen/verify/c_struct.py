@@ -1,5 +1,6 @@
-"""Generated state structs as bytes with named fields, for tests that set what the bindings
-do not expose (corrupted states, canaries).
+"""Generated state structs as bytes with named fields, for the tests and the equivalence
+checks (verify/equivalents.py) that set what the bindings do not expose (corrupted states,
+canaries).
 
 The bindings declare the state structs opaque (`typedef struct { ...; } T;`), so a field's
 place is read from the struct's definition in the generated header (integer members and
@@ -60,7 +61,8 @@ class StateBuffer:
         self.ffi = ffi
         self.dtype, self.size = (struct_layout(header_text, type_name) if header_text is not None
                                  else (None, ffi.sizeof(type_name)))
-        assert self.size == ffi.sizeof(type_name), (type_name, self.size, ffi.sizeof(type_name))
+        if self.size != ffi.sizeof(type_name):
+            raise ValueError(f"{type_name}: the header's layout has {self.size} bytes, the compiler's {ffi.sizeof(type_name)}")
         self.canary = canary
         self.raw = ffi.new("uint8_t[]", self.size + canary)
         ffi.memmove(self.raw, bytes([self.PATTERN]) * (self.size + canary), self.size + canary)
