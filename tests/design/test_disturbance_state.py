@@ -328,3 +328,18 @@ def test_learned_inclination_mean_at_its_clamp(raw, design, limits):
         state = dataclasses.replace(_started(design), learn_left=1, learn_count=n - 1, learn_field=8192 * (n - 1),
                                     learn_gravity=8192 * (n - 1), learn_incl=total)
         run(raw, design, state, [mag, (4000, 0, 7000)], [acc, acc], f"n={n} quotient={quotient} below={below}")
+
+
+def test_learned_field_and_gravity_means_at_their_clamp(raw, design, limits):
+    """Sums that make the learned |B| or |a| mean exactly the uint16 end, one either side
+    (inconsistent, corrupted sums: a consistent one stays <= 56756 a sample)."""
+    top, _ = limits["learn_means"]
+    mag, acc = (5000, 0, 6000), LEVEL_ACC
+    meas = measurements(design, [mag], [acc])
+    field, gravity = int(meas["field"][0]), int(meas["gravity"][0])
+    for n, mean, which in itertools.product((1, 2, 7, 300), (top - 1, top, top + 1, top + 2), ("field", "gravity")):
+        sums = {"field": 8192 * (n - 1), "gravity": 8192 * (n - 1)}
+        sums[which] = mean * n - (field if which == "field" else gravity)
+        state = dataclasses.replace(_started(design), learn_left=1, learn_count=n - 1, learn_field=sums["field"],
+                                    learn_gravity=sums["gravity"], learn_incl=0)
+        run(raw, design, state, [mag, (4000, 0, 7000)], [acc, acc], f"n={n} {which} mean={mean}")
