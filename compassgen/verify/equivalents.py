@@ -631,6 +631,106 @@ def _disturbance_every_reference(original: Library, mutant: Library) -> bool:
     return thresholds(original) == thresholds(mutant)
 
 
+def _frame_statuses(library: Library, cases) -> list[int]:
+    """<prefix>_frame_check on each (CalParams, kind)."""
+    from ..bindings.api import cal_params_struct
+
+    check = getattr(library.lib, _c_name(library.manifest["kernels"]["frame"]["c"]["check"]))
+    prefix = library.manifest["prefix"]
+    return [int(check(cal_params_struct(library.ffi, p, prefix=prefix), kind)) for p, kind in cases]
+
+
+def _frame_accel(matrix, shift: int):
+    from ..design.calibration.kernel import METHOD_CODES, CalParams
+
+    return CalParams(shift=shift, method=METHOD_CODES["accel_six_position"], offset=(256, -512, 1024),
+                     matrix=tuple(int(v) for v in matrix))
+
+
+def _frame_accel_cases(library: Library, diagonals, cross_terms=(0,)) -> list:
+    """Accelerometer structs for every shift: each row's diagonal in turn from `diagonals`
+    (a function of the shift), the other rows nominal, each off-diagonal term from
+    `cross_terms` (a function of the row's diagonal) in turn."""
+    limits = library.manifest["kernels"]["frame"]["accelerometer_limits"]
+    kind = library.manifest["kernels"]["frame"]["kinds"]["ACCEL"]["value"]
+    cases = []
+    for shift in range(16):
+        nominal = min(32767, round(limits["nominal_gain"] * (1 << (15 - shift))))
+        for row in range(3):
+            for d in diagonals(shift):
+                for position in range(6):
+                    for m in (cross_terms(d) if callable(cross_terms) else cross_terms):
+                        matrix = [nominal, 0, 0, 0, nominal, 0, 0, 0, nominal]
+                        matrix[4 * row] = d
+                        matrix[[1, 2, 3, 5, 6, 7][position]] = m
+                        cases.append((_frame_accel(matrix, shift), kind))
+    return cases
+
+
+def _frame_small_diagonals(original: Library, mutant: Library) -> bool:
+    """The differing set of `diagonal <= 0`'s mutants (a diagonal of 0 or 1), with -2..2
+    around it, every shift, each row: a gain d 2^shift <= 2^15 is far below the gain limit
+    either way. Statuses compared."""
+    cases = _frame_accel_cases(original, lambda shift: range(-2, 3))
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
+def _frame_gain_bounds_unreachable(original: Library, mutant: Library) -> bool:
+    """No diagonal 1..32767 and shift 0..15 give a gain d 2^shift within 1 of either gain
+    limit (exhaustive), which holds every value where the mutants decide differently; and
+    the nearest gains each side of each limit, every shift and row: statuses compared."""
+    low, high = original.manifest["kernels"]["frame"]["thresholds"]["gain"]["values"]
+    near = {low - 1, low, low + 1, high - 1, high, high + 1}
+    if any((d << shift) in near for shift in range(16) for d in range(1, 32768)):
+        return False
+
+    def diagonals(shift):
+        values = {v for bound in (low, high) for v in (bound >> shift, (bound >> shift) + 1)}
+        return sorted(v for v in values if 1 <= v <= 32767)
+
+    cases = _frame_accel_cases(original, diagonals)
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
+def _frame_cross_bound_never_met(original: Library, mutant: Library) -> bool:
+    """|m| 2^16 = cross_q d has no solution with d <= 32767 for an odd cross_q (it would
+    need 2^16 | d), checked exhaustively; and terms at the limit and one above, for the
+    diagonals the gain limits accept: statuses compared."""
+    cross_q = original.manifest["kernels"]["frame"]["accelerometer_limits"]["cross_q16"]
+    if any(((cross_q * d) >> 16) << 16 == cross_q * d for d in range(1, 32768)):
+        return False
+    low, high = original.manifest["kernels"]["frame"]["thresholds"]["gain"]["values"]
+
+    def diagonals(shift):
+        return range(-(-low >> shift), min(high >> shift, 32767) + 1, 151)
+
+    cases = _frame_accel_cases(original, diagonals, lambda d: ((cross_q * d) >> 16, ((cross_q * d) >> 16) + 1))
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
+def _frame_entries_beyond_the_clamp(original: Library, mutant: Library) -> bool:
+    """An alignment entry at every magnitude from 2^14 - 1 to 2^14 + 6 and far beyond
+    (either sign, every place, the others a rotation's): a column holding |v| >= 2^14 + 1
+    misses 2^28 by >= 2^15 + 1, so the orthonormality test refuses it whatever the clamp did.
+    Statuses compared; and two such entries in one struct."""
+    from ..design.calibration.kernel import METHOD_CODES, CalParams
+
+    kind = original.manifest["kernels"]["frame"]["kinds"]["ALIGNMENT"]["value"]
+    one = 1 << 14
+    magnitudes = [*range(one - 1, one + 7), 20000, 32767]
+    cases = []
+    for place, magnitude, sign in itertools.product(range(9), magnitudes, (1, -1)):
+        for other in (None, (place + 4) % 9):
+            matrix = [one, 0, 0, 0, one, 0, 0, 0, one]
+            matrix[place] = sign * magnitude
+            if other is not None:
+                matrix[other] = -sign * magnitude
+            cases.append((CalParams(shift=1, method=METHOD_CODES["alignment"], offset=(0, 0, 0), matrix=tuple(matrix)),
+                          kind))
+    cases += [(CalParams(shift=1, method=METHOD_CODES["alignment"], offset=(0, 0, 0), matrix=(-32768,) * 9), kind)]
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
 def _disturbance_products_zero(original: Library, mutant: Library) -> bool:
     """The differing set of the sign tests in the reduction (a product exactly 0): pairs
     with a zero dot product, a zero cross product, a zero vector, and random ones."""
@@ -962,6 +1062,42 @@ LISTED: tuple[Equivalent, ...] = (
         "of 2^16 only for an odd product",
         "exhaustive: set_reference for every uint16 field and gravity reference, state bytes compared",
         _disturbance_every_reference),
+    Equivalent(
+        "frame", "{p}_frame_accel_limits", ("if (diagonal [<= -> <] 0) {", "if (diagonal <= [0 -> 1]) {"),
+        "they decide differently only for a diagonal of 0 or 1, whose gain d 2^shift <= 2^15 is far below the "
+        "gain limit: ERR_RANGE either way",
+        "the differing set and its neighbours (-2..2), every shift and row: statuses compared",
+        _frame_small_diagonals),
+    Equivalent(
+        "frame", "{p}_frame_accel_limits", (
+            "if ((gain [< -> <=] 891290u) || (gain > 1205862u)) {",
+            "if ((gain < [891290u -> 891291u]) || (gain > 1205862u)) {",
+            "if ((gain < [891290u -> 891289u]) || (gain > 1205862u)) {",
+            "if ((gain < 891290u) || (gain [> -> >=] 1205862u)) {",
+            "if ((gain < 891290u) || (gain > [1205862u -> 1205863u])) {",
+            "if ((gain < 891290u) || (gain > [1205862u -> 1205861u])) {"),
+        "they decide differently only for a gain within 1 of a limit, and no gain d 2^shift (d <= 32767, shift "
+        "<= 15) is there: the limits are 2 times an odd number (or odd), reachable only with a d beyond int16",
+        "exhaustive over every diagonal and shift (no gain in the differing sets), and the nearest gains each "
+        "side of each limit through both libraries: statuses compared", _frame_gain_bounds_unreachable),
+    Equivalent(
+        "frame", "{p}_frame_accel_limits", ("if ((m << 16u) [> -> >=] (3277u * d)) {   /* <= 2^31, < 2^30 */",),
+        "|m| 2^16 = 3277 d has no solution with 0 < d <= 32767 (3277 is odd, so 2^16 would divide d): the two "
+        "tests never decide differently",
+        "exhaustive over every diagonal (no equality), and terms at the limit and one above for accepted "
+        "diagonals, every shift, row and place: statuses compared", _frame_cross_bound_never_met),
+    Equivalent(
+        "frame", "{p}_frame_rotation_limits", (
+            "if (v [> -> >=] 16385) {", "if (v > [16385 -> 16386]) {", "if (v > [16385 -> 16384]) {",
+            "v = [16385 -> 16386];", "v = [16385 -> 16384];", "[status = {P}_CAL_ERR_RANGE; -> ;]",
+            "} else if (v [< -> <=] -16385) {", "} else if (v < -[16385 -> 16386]) {",
+            "} else if (v < -[16385 -> 16384]) {", "v = -[16385 -> 16386];", "v = -[16385 -> 16384];"),
+        "an entry of magnitude >= 2^14 + 1 is refused by its column's norm whatever the clamp does (the column's "
+        "squared norm is >= (2^14 + 1)^2 = 2^28 + 2^15 + 1, beyond the tolerance 2^15), and a clamp to 2^14 + 2 "
+        "keeps every product within int32 (3 (2^14 + 2)^2 < 2^31): only the status could differ, and it does not",
+        "the differing sets (|v| = 2^14, 2^14 + 1, 2^14 + 2) and magnitudes from 2^14 - 1 to 2^14 + 6, 20000 and "
+        "32767, either sign, every place, one or two such entries: statuses compared",
+        _frame_entries_beyond_the_clamp),
     *(local_flag_equivalent("disturbance", "{p}_disturbance_update", name, change) for name, change in (
         ("valid", "((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? [1u -> 2u] : 0u;"),
         ("incl_good", "uint8_t incl_good = [1u -> 2u];   /* no reference: only |B| decides (set below otherwise) */"),

@@ -112,16 +112,24 @@ def test_accelerometer_gain_at_its_bounds(frame, design, limits):
             assert frame.check(p, KINDS["ACCEL"]) == STATUS[frame_check_model(design, p, "ACCEL")], (shift, row, d)
 
 
-def test_accelerometer_cross_terms_at_their_bound(frame, design):
-    """Each off-diagonal term at the largest |m| within cross_q d / 2^16 and one above, both
-    signs, for diagonals over the whole range."""
-    for d in [*range(1, 600), *range(600, 32768, 97), 32767]:
+def test_accelerometer_cross_terms_at_their_bound(frame, design, limits):
+    """Each off-diagonal term at the largest |m| within cross_q d / 2^16 of its row's d and
+    one above, both signs, for every third diagonal the gain limits accept (shift 6), the
+    other rows at the nominal gain (so that a term checked against another row's d would
+    decide differently)."""
+    shift = 6
+    low, high = (-(-limits["gain"][0] // (1 << shift)), limits["gain"][1] >> shift)
+    nominal = round(design.nominal_gain * (1 << (15 - shift)))
+    for d in [*range(low, high + 1, 3), high]:
         for position, sign in itertools.product(range(6), (1, -1)):
+            row = (0, 0, 1, 1, 2, 2)[position]
+            diagonal = [nominal] * 3
+            diagonal[row] = d
             limit = (design.cross_q * d) >> CROSS_BITS
             for m in (limit, limit + 1):
                 cross = [0] * 6
                 cross[position] = sign * m
-                p = _accel(design, diagonal=[d, d, d], shift=5, cross=cross)
+                p = _accel(design, diagonal=diagonal, shift=shift, cross=cross)
                 assert frame.check(p, KINDS["ACCEL"]) == STATUS[frame_check_model(design, p, "ACCEL")], (d, position, m)
 
 
