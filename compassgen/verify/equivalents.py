@@ -731,6 +731,62 @@ def _frame_entries_beyond_the_clamp(original: Library, mutant: Library) -> bool:
     return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
 
 
+def _frame_method_codes_beyond_the_count(original: Library, mutant: Library) -> bool:
+    """Each kind's accepted struct with every method code from METHOD_COUNT - 1 to 255."""
+    from ..design.calibration.kernel import METHOD_COUNT, identity_params
+
+    base = identity_params()
+    cases = [(type(base)(shift=base.shift, method=method, offset=base.offset, matrix=base.matrix), kind)
+             for method in range(METHOD_COUNT - 1, 256) for kind in (0, 1, 2, 3, 255)]
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
+def _frame_sensor_codes(original: Library, mutant: Library) -> bool:
+    """lc_frame_alignment_sensor for every sensor code and three alignments: output bytes."""
+    from ..bindings.api import cal_params_struct
+    from ..design.calibration.kernel import CalParams
+
+    def outputs(library: Library) -> bytes:
+        c = library.manifest["kernels"]["frame"]["c"]
+        function, prefix = getattr(library.lib, _c_name(c["alignment_sensor"])), library.manifest["prefix"]
+        out = library.ffi.new(f"{prefix}_cal_params_t *")
+        seen = bytearray()
+        for matrix in ((16384, 0, 0, 0, 16384, 0, 0, 0, 16384), (-32768, 32767, -1, 0, 1, 2, 3, 4, 5),
+                       (16000, -3000, 2000, 3100, 15900, -800, -1900, 1200, 16100)):
+            p = CalParams(shift=1, method=7, offset=(0, 0, 0), matrix=matrix)
+            for sensor in range(256):
+                function(cal_params_struct(library.ffi, p, prefix=prefix), sensor, out)
+                seen += bytes(library.ffi.buffer(out))
+        return bytes(seen)
+
+    return outputs(original) == outputs(mutant)
+
+
+def _frame_rotations_near_the_limit(original: Library, mutant: Library) -> bool:
+    """Alignments around what the frame check accepts: 20 000 quantised rotations of random
+    axes and angles up to 1.2 x the limit (uniform in the angle), each also with a random
+    entry +-1 and +-40, and mirrored (a row negated): statuses compared."""
+    from scipy.spatial.transform import Rotation
+
+    from ..design.calibration.kernel import METHOD_CODES, CalParams
+
+    frame = original.manifest["kernels"]["frame"]
+    kind, limit = frame["kinds"]["ALIGNMENT"]["value"], frame["alignment_limits"]["max_alignment_deg"]
+    rng = np.random.default_rng(10)
+    n = 20_000
+    axes = rng.normal(size=(n, 3))
+    angles = np.radians(rng.uniform(0.0, 1.2 * limit, n))
+    rotations = Rotation.from_rotvec(axes / np.linalg.norm(axes, axis=1)[:, None] * angles[:, None]).as_matrix()
+    entries = np.floor(rotations.reshape(n, 9) * (1 << 14) + 0.5).astype(np.int64)
+    nudged = entries.copy()
+    nudged[np.arange(n), rng.integers(0, 9, n)] += rng.choice([-40, -1, 1, 40], n)
+    mirrored = entries.copy()
+    mirrored[np.arange(n)[:, None], 3 * rng.integers(0, 3, n)[:, None] + np.arange(3)] *= -1
+    cases = [(CalParams(shift=1, method=METHOD_CODES["alignment"], offset=(0, 0, 0), matrix=tuple(int(v) for v in m)),
+              kind) for m in np.concatenate([entries, nudged, mirrored])]
+    return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
+
+
 def _disturbance_products_zero(original: Library, mutant: Library) -> bool:
     """The differing set of the sign tests in the reduction (a product exactly 0): pairs
     with a zero dot product, a zero cross product, a zero vector, and random ones."""
@@ -1098,6 +1154,67 @@ LISTED: tuple[Equivalent, ...] = (
         "the differing sets (|v| = 2^14, 2^14 + 1, 2^14 + 2) and magnitudes from 2^14 - 1 to 2^14 + 6, 20000 and "
         "32767, either sign, every place, one or two such entries: statuses compared",
         _frame_entries_beyond_the_clamp),
+    Equivalent(
+        "frame", "{p}_frame_rotation_limits", (
+            'det = ((int64_t)e[0] * (((int64_t)e[4] * (int64_t)e[8]) [- -> +] ((int64_t)e[5] * (int64_t)e[7])))',
+            'det = ((int64_t)e[0] * (((int64_t)e[4] * (int64_t)e[8]) - ((int64_t)e[[5 -> 6]] * (int64_t)e[7])))',
+            'det = ((int64_t)e[0] * (((int64_t)e[4] * (int64_t)e[8]) - ((int64_t)e[[5 -> 4]] * (int64_t)e[7])))',
+            'det = ((int64_t)e[0] * (((int64_t)e[4] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[[7 -> 8]])))',
+            'det = ((int64_t)e[0] * (((int64_t)e[4] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[[7 -> 6]])))',
+            '[- -> +] ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[[1 -> 2]] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[[1 -> 0]] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[[3 -> 4]] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[[3 -> 2]] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[[8 -> 7]]) - ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) [- -> +] ((int64_t)e[5] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[[5 -> 6]] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[[5 -> 4]] * (int64_t)e[6])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[[6 -> 7]])))',
+            '- ((int64_t)e[1] * (((int64_t)e[3] * (int64_t)e[8]) - ((int64_t)e[5] * (int64_t)e[[6 -> 5]])))',
+            '[+ -> -] ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[[2 -> 3]] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[[2 -> 1]] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[[3 -> 4]] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[[3 -> 2]] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[[7 -> 8]]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[[7 -> 6]]) - ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) [- -> +] ((int64_t)e[4] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[[4 -> 5]] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[[4 -> 3]] * (int64_t)e[6])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[[6 -> 7]])));',
+            '+ ((int64_t)e[2] * (((int64_t)e[3] * (int64_t)e[7]) - ((int64_t)e[4] * (int64_t)e[[6 -> 5]])));',
+            'if ((det [<= -> <] 0) || (trace < 48653)) {',
+            'if ((det <= [0 -> 1]) || (trace < 48653)) {',
+        ),
+        "the determinant decides only for a matrix the orthonormality and trace tests accept, a rotation of at "
+        "most max_alignment_deg within the tolerance: there e0 e4 e8 > 2^41.9 and every other product of three "
+        "entries is below 2^39 (off-diagonal entries <= 2^14 sin 10 deg + 1), and each of these mutants keeps "
+        "e0 e4 e8 and changes smaller terms (or tests det < 0, det <= 1 against a value near 2^42): the sign stays "
+        "positive, as the original's. A reflection (det < 0) has a trace of at most 1 + tolerance and is refused by "
+        "the trace test either way",
+        "sampled around the accepted set: 20 000 quantised rotations up to 1.2 x the angle limit, the same with "
+        "an entry moved by +-1 or +-40, and mirrored: statuses compared", _frame_rotations_near_the_limit),
+    Equivalent(
+        "frame", "{p}_frame_rotation_limits",
+        ("for (i = 0u; i [< -> <=] 3u; i++) {", "for (i = 0u; i < [3u -> 4u]; i++) {"),
+        "the extra outer iteration i = 3 starts the inner loop at j = i = 3, which does not run: nothing is read "
+        "or written",
+        "symbolic (the mutant's text: the inner loop is `for (j = i; j < 3u; j++)`) and the rotations above",
+        lambda original, mutant: _text_holds(mutant, "frame", "        for (j = i; j < 3u; j++) {\n")
+        and _frame_rotations_near_the_limit(original, mutant)),
+    Equivalent(
+        "frame", "{p}_frame_check", ("if ((params->method [>= -> >] {P}_CAL_METHOD_COUNT)",),
+        "a method code >= LC_CAL_METHOD_COUNT is refused (ERR_PARAMS) by lc_cal_params_check before this test, "
+        "which states the bound for static analysers only",
+        "the differing set (method = LC_CAL_METHOD_COUNT) and every code from COUNT - 1 to 255, each kind code "
+        "0..3 and 255: statuses compared", _frame_method_codes_beyond_the_count),
+    Equivalent(
+        "frame", "{p}_frame_alignment_sensor", ("if (sensor [== -> !=] {P}_FRAME_MAG) {",),
+        "with the spec's axis maps the magnetometer's and the accelerometer's conjugations are the same entries "
+        "(both maps +x, +y, +z), so both branches write the same struct",
+        "exhaustive over the only input the test reads: every sensor code 0..255, three alignments: the output "
+        "structs compared", _frame_sensor_codes),
     *(local_flag_equivalent("disturbance", "{p}_disturbance_update", name, change) for name, change in (
         ("valid", "((accel[0] != 0) || (accel[1] != 0) || (accel[2] != 0))) ? [1u -> 2u] : 0u;"),
         ("incl_good", "uint8_t incl_good = [1u -> 2u];   /* no reference: only |B| decides (set below otherwise) */"),

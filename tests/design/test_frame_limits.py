@@ -134,10 +134,12 @@ def test_accelerometer_cross_terms_at_their_bound(frame, design, limits):
 
 
 def test_is_identity_at_every_shift(frame):
-    for shift in range(0, 18):
+    """Every shift code (the identity's unit at each, each entry +-1, an all-zero matrix,
+    which a unit computed beyond shift 15 could match), with and without an offset."""
+    for shift in [*range(0, 18), 31, 32, 255]:
         one = min(1 << (15 - shift), 32767) if shift <= 15 else 1     # shift 0: not an identity anyway
         unit = (one, 0, 0, 0, one, 0, 0, 0, one)
-        cases = [unit]
+        cases = [unit, (0,) * 9]
         for k, delta in itertools.product(range(9), (-1, 1)):
             cases.append(tuple(max(-32768, min(32767, v + delta)) if i == k else v for i, v in enumerate(unit)))
         for matrix in cases:
@@ -210,6 +212,18 @@ def test_alignment_entries_at_their_clamp(frame, design, limits):
         m[place] = value
         p = _rotation(m)
         assert frame.check(p, KINDS["ALIGNMENT"]) == STATUS[frame_check_model(design, p, "ALIGNMENT")], m
+
+
+def test_alignment_offsets_one_axis_at_a_time(frame, design):
+    """An alignment must have no offset: each axis alone at +-1 and at the int32 ends, the
+    rotation otherwise the identity, and every shift code around 1."""
+    r = ROT_ONE
+    for axis, value, shift in itertools.product(range(3), (1, -1, 2**23, -(2**23)), (0, 1, 2)):
+        offset = [0, 0, 0]
+        offset[axis] = value
+        p = CalParams(shift=shift, method=METHOD_CODES["alignment"], offset=tuple(offset),
+                      matrix=(r, 0, 0, 0, r, 0, 0, 0, r))
+        assert frame.check(p, KINDS["ALIGNMENT"]) == STATUS[frame_check_model(design, p, "ALIGNMENT")], (axis, value)
 
 
 def test_alignment_trace_at_its_limit(frame, design, limits):
