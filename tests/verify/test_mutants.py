@@ -169,7 +169,7 @@ def test_subsets_by_mark_or_by_name():
 # full run holds at >= 95 % (docs/mutation.md; a file joins when its full run does).
 CI_FILES = ("lc_limit.c", "lc_mean.c", "lc_median.c", "lc_median_average.c", "lc_median_average_block.c",
             "lc_moving_average.c", "lc_setreset.c", "lc_iir.c", "lc_cal.c", "lc_compass.c", "lc_heading.c",
-            "lc_atan2.c", "lc_fir.c", "lc_disturbance.c")
+            "lc_atan2.c", "lc_fir.c", "lc_disturbance.c", "lc_frame.c")
 TOTAL = 10
 SEED = 19
 
