@@ -731,6 +731,13 @@ def _frame_entries_beyond_the_clamp(original: Library, mutant: Library) -> bool:
     return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
 
 
+def _frame_inner_loop_starts_at_the_outer_index(original: Library, mutant: Library) -> bool:
+    """The dot products' inner loop runs from j = i (so not at all for i = 3), and the
+    rotations around the accepted set give the same statuses."""
+    return _text_holds(mutant, "frame", "        for (j = i; j < 3u; j++) {\n") \
+        and _frame_rotations_near_the_limit(original, mutant)
+
+
 def _frame_method_codes_beyond_the_count(original: Library, mutant: Library) -> bool:
     """Each kind's accepted struct with every method code from METHOD_COUNT - 1 to 255."""
     from ..design.calibration.kernel import METHOD_COUNT, identity_params
@@ -1201,8 +1208,7 @@ LISTED: tuple[Equivalent, ...] = (
         "the extra outer iteration i = 3 starts the inner loop at j = i = 3, which does not run: nothing is read "
         "or written",
         "symbolic (the mutant's text: the inner loop is `for (j = i; j < 3u; j++)`) and the rotations above",
-        lambda original, mutant: _text_holds(mutant, "frame", "        for (j = i; j < 3u; j++) {\n")
-        and _frame_rotations_near_the_limit(original, mutant)),
+        _frame_inner_loop_starts_at_the_outer_index),
     Equivalent(
         "frame", "{p}_frame_check", ("if ((params->method [>= -> >] {P}_CAL_METHOD_COUNT)",),
         "a method code >= LC_CAL_METHOD_COUNT is refused (ERR_PARAMS) by lc_cal_params_check before this test, "
