@@ -13,6 +13,7 @@ matter, stated in `method`."""
 from __future__ import annotations
 
 import itertools
+import re
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -525,6 +526,218 @@ def _heading_at_the_reduction_and_on_the_axes(original: Library, mutant: Library
     return True
 
 
+def _function_text(library: Library, stem: str, name: str) -> str:
+    """The text of function `name` ({p} for the prefix) in <prefix>_<stem>.c: from its
+    signature line to the first line that is a lone `}`."""
+    text = _source(library, stem)
+    name = name.replace("{p}", library.manifest["prefix"])
+    start = text.find(f" {name}(")
+    start = text.rfind("\n", 0, start) + 1 if start >= 0 else -1
+    end = text.find("\n}\n", start)
+    return text[start:end + 3] if start >= 0 and end >= 0 else ""
+
+
+def _cal3d_online_int32_ties(original: Library, mutant: Library) -> bool:
+    """Symbolic, on both texts: the mutant's <prefix>_cal3d_online_int32 is the original's
+    with one clamp made non-strict or its bound moved one inward (the four listed changes), so
+    it decides differently only at v = 2^31 - 1 (or -(2^31 - 1)), where the clamp's constant
+    and the cast give the same value."""
+    body = _function_text(original, "cal3d_online", "{p}_cal3d_online_int32")
+    forms = [body.replace(a, b) for a, b in (
+        ("(v > 2147483647LL)", "(v >= 2147483647LL)"), ("(v > 2147483647LL)", "(v > 2147483646LL)"),
+        ("(v < -2147483647LL)", "(v <= -2147483647LL)"), ("(v < -2147483647LL)", "(v < -2147483646LL)"))]
+    return "r = (int32_t)v;" in body and _function_text(mutant, "cal3d_online", "{p}_cal3d_online_int32") in forms
+
+
+ONLINE_RADIUS = 8192
+
+
+def _online_ellipsoid(n: int, seed: int) -> np.ndarray:
+    """n samples of an ellipsoid (centre (300, -200, 100), semi-axes 6000, 5500, 6500 counts)."""
+    rng = np.random.default_rng(seed)
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    return np.round(np.array([300, -200, 100]) + d * np.array([6000, 5500, 6500])).astype(np.int16)
+
+
+def _online_effects(library: Library, edits, max_step: int = 1) -> list[bytes]:
+    """For each edit: <prefix>_cal3d_online_init(8192, max_step, ellipsoid 10) on memory of
+    0xA5 bytes, 1500 ellipsoid samples through add (a refit whenever it is due), then
+    edit(state) and a refit, and 300 more samples through add (refitting when due): the
+    state and the 64 bytes after it, the report and every return value, as bytes."""
+    prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
+    state_type, report_type = f"{prefix}_cal3d_online_t", f"{prefix}_cal3d_online_report_t"
+    add, refit = getattr(lib, f"{prefix}_cal3d_online_add"), getattr(lib, f"{prefix}_cal3d_online_refit")
+    samples = _online_ellipsoid(1800, 1)
+    effects = []
+    for edit in edits:
+        size = ffi.sizeof(state_type) + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, b"\xa5" * size, size)
+        state = ffi.cast(f"{state_type} *", memory)
+        report = ffi.new(f"{report_type} *")
+        returns = [getattr(lib, f"{prefix}_cal3d_online_init")(state, ONLINE_RADIUS, max_step, 10)]
+        for k, raw in enumerate(samples):
+            if k == 1500:
+                edit(state)
+                returns.append(refit(state, report))
+            if add(state, ffi.new("int16_t[3]", [int(v) for v in raw])) != 0:
+                returns.append(refit(state, report))
+        effects.append(bytes(ffi.buffer(memory)) + bytes(ffi.buffer(report)) + bytes(returns))
+    return effects
+
+
+def _online_offsets_at_the_int32_edges(original: Library, mutant: Library) -> bool:
+    """Refits and adds of states whose adopted offsets sit at the int32 edges (each axis in
+    turn, all three, both signs), a step limit of 1 so that every blend step j = 1..8 is
+    computed: the largest arguments <prefix>_cal3d_online_int32 can get (|round((n - c) /
+    2)| <= 2^30 + 2^24 with c the edge and n the fit's offset): the same bytes."""
+    edges = (-(2**31), -(2**31) + 1, 2**31 - 2, 2**31 - 1)
+
+    def edit(offset):
+        def apply(state):
+            state.params.offset = list(offset)
+            state.calibrated = 1
+        return apply
+
+    offsets = [tuple(e if k == axis else 0 for k in range(3)) for e in edges for axis in range(3)]
+    offsets += [(e, e, e) for e in edges] + [(edges[0], edges[3], edges[1])]
+    edits = [edit(o) for o in offsets]
+    return _online_effects(original, edits) == _online_effects(mutant, edits)
+
+
+def _online_has_a_flag(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: <prefix>_cal3d_online_has stores 1u -> 2u in `has`, and
+    every call of it is compared with 0u."""
+    text = _source(mutant, "cal3d_online").replace(mutant.manifest["prefix"], "{p}")
+    calls = text.count("{p}_cal3d_online_has(")
+    compared = len(re.findall(r"\{p\}_cal3d_online_has\([^()]*\) != 0u\)", text))
+    return "        has = 2u;\n" in text and calls == compared + 1 and calls > 1
+
+
+def _online_init_memory_effect(original: Library, mutant: Library) -> bool:
+    """<prefix>_cal3d_online_init on a struct and 64 bytes after it filled with 0x00, 0xA5 or
+    0xFF, arguments accepted and refused: the same bytes (init reads no state)."""
+    def effect(library: Library, fill: int, args) -> bytes:
+        prefix, ffi = library.manifest["prefix"], library.ffi
+        size = ffi.sizeof(f"{prefix}_cal3d_online_t") + 64
+        memory = ffi.new("uint8_t[]", size)
+        ffi.memmove(memory, bytes([fill]) * size, size)
+        status = getattr(library.lib, f"{prefix}_cal3d_online_init")(ffi.cast(f"{prefix}_cal3d_online_t *", memory),
+                                                                       *args)
+        return bytes(ffi.buffer(memory)) + bytes([status])
+
+    cases = itertools.product((0x00, 0xA5, 0xFF), ((8192, 64, 10), (1, 0, 4), (16384, 65535, 7), (0, 0, 10)))
+    return all(effect(original, fill, args) == effect(mutant, fill, args) for fill, args in cases)
+
+
+def _online_ratio_always_written(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: <prefix>_cal_num_muldiv stores *result (0) at its top
+    level before the test that decides success (its one return is at the end), and the
+    error's ratio is read only after that call returned success; and the refits of
+    _online_effects give the same bytes."""
+    prefix = mutant.manifest["prefix"]
+    muldiv = _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
+    error = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_error")
+    store, test = muldiv.find("\n    *result = 0;\n"), muldiv.find("\n    if ((c > 0) && (hi < d)) {\n")
+    written = 0 <= store < test and muldiv.count("return") == 1 and muldiv.count("*result = ") == 3
+    reads = error.count("ratio")
+    return (written and "    int64_t ratio = 1;\n" in error and reads == 4
+            and f"if (({prefix}_cal_num_muldiv(total, 4294967296LL, " in error
+            and "&ratio)\n         != 0u) && (ratio >= 0)) {\n" in error
+            and "const uint64_t root = " + f"{prefix}_cal_num_isqrt((uint64_t)ratio);" in error
+            and _online_effects(original, [lambda state: None]) == _online_effects(mutant, [lambda state: None]))
+
+
+def _online_error_saturation_at_none(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: error starts as ERROR_NONE (65535) and `root <=
+    65535` stores root only where `root < 65535` does, or at root = 65535: the same value."""
+    error = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_error")
+    return ("    uint16_t error = {P}_CAL3D_ERROR_NONE;\n".replace("{P}", mutant.manifest["prefix"].upper()) in error
+            and error.count("error = ") == 2 and "#define {P}_CAL3D_ERROR_NONE 65535u".replace(
+                "{P}", mutant.manifest["prefix"].upper()) in _source(mutant, "cal3d_online")
+            and "        if (root <= (uint64_t){P}_CAL3D_ERROR_NONE) {\n            error = (uint16_t)root;\n".replace(
+                "{P}", mutant.manifest["prefix"].upper()) in error)
+
+
+def _stores_the_same_on_a_tie(stem: str, function: str, block: str):
+    """A check for `if (a > b) { b = a; }` made `>=` (or `<=`): the mutant's function holds
+    `block` (the comparison and its one assignment) once: at a == b it stores the value b
+    already holds (symbolic)."""
+    def check(original: Library, mutant: Library) -> bool:
+        return _function_text(mutant, stem, function).count(block) == 1
+    return check
+
+
+def _online_shift_difference_within_15(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: <prefix>_cal3d_online_at is called only by the blend,
+    with `from` one of two shifts masked by `& 15u` and `to` the larger of them, so d = to -
+    from is 0..15 and `d <= 16u` decides as `d <= 15u`."""
+    prefix = mutant.manifest["prefix"]
+    blend = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_blend")
+    return (_source(mutant, "cal3d_online").count(f"{prefix}_cal3d_online_at(") == 3
+            and blend.count(f"{prefix}_cal3d_online_at(") == 2
+            and "    const uint32_t from_cur = (uint32_t)cur->shift & 15u;\n" in blend
+            and "    const uint32_t from_next = (uint32_t)next->shift & 15u;\n" in blend
+            and "    uint32_t shift = from_cur;\n" in blend
+            and "    if (from_next > shift) {\n        shift = from_next;\n    }\n" in blend
+            and blend.count("shift = ") == 3
+            and f"{prefix}_cal3d_online_at(cur->matrix[i], from_cur, shift);" in blend
+            and f"{prefix}_cal3d_online_at(next->matrix[i], from_next, shift);" in blend)
+
+
+def local_flag(stem: str, function: str, name: str):
+    """A check for a local flag's non-zero constant replaced by another: in the mutant's
+    function every use of `name` is an assignment of a constant or a comparison with 0u
+    (symbolic)."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        tokens = [t.text for t in tokenize(_function_text(mutant, stem, function))]
+        uses = [i for i, t in enumerate(tokens) if t == name]
+        for i in uses:
+            after = tokens[i + 1:i + 3]
+            if after[:1] == ["="] and after[1].rstrip("uU").isdigit():
+                continue
+            if after in (["==", "0u"], ["!=", "0u"]):
+                continue
+            return False
+        return len(uses) > 2
+    return check
+
+
+def _online_top_axis_is_not_zero(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the sign test of v[face] sits inside `if (top != 0u)`
+    with top = mag[face] = |v[face]|, so v[face] != 0 there and `<= 0` (or `< 1`) decides as
+    `< 0`."""
+    bin_text = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_bin")
+    prefix = mutant.manifest["prefix"]
+    top, guard = bin_text.find("        const uint32_t top = mag[face];\n"), bin_text.find("        if (top != 0u) {\n")
+    sign = max(bin_text.find("        if (v[face] <= 0) {\n"), bin_text.find("        if (v[face] < 1) {\n"))
+    return (f"        mag[i] = {prefix}_magnitude32(v[i]);\n" in bin_text and 0 <= top < guard < sign
+            and bin_text.count("top") == 3 and bin_text.count("v[face]") == 1)
+
+
+def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text and the manifest's struct: the error and the change are
+    called only by the refit, after its loop that clears fresh[], and fresh[] is the member
+    right after filled[3], so the extra bin 96 tests bit 0 of fresh[0], which is 0 there; and
+    refits of states with every fresh bit set give the same bytes."""
+    prefix = mutant.manifest["prefix"]
+    text = _source(mutant, "cal3d_online")
+    refit = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_refit")
+    clear = refit.find("        state->fresh[i] = 0u;\n")
+    calls = [f"{prefix}_cal3d_online_error(state", f"{prefix}_cal3d_online_change(state"]
+    cdef = " ".join(mutant.manifest["kernels"]["calibration3d"]["c"]["cdef"])
+    layout = "uint32_t filled[3]; uint32_t fresh[3];" in cdef
+
+    def every_fresh_bit(state):
+        state.fresh = [0xFFFFFFFF, 0xFFFFFFFF, 0xFFFFFFFF]
+
+    return (layout and clear >= 0 and all(text.count(c) == refit.count(c) > 0 and refit.find(c) > clear for c in calls)
+            and _online_effects(original, [every_fresh_bit]) == _online_effects(mutant, [every_fresh_bit]))
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -786,6 +999,103 @@ LISTED: tuple[Equivalent, ...] = (
         partial(_ties_exhaustive, "median_average")),
     tie_equivalent("median_average_block", "median_average_block_sample", (
         "if ((m == 0u) || (x [< -> <=] state->low)) {", "if ((m == 0u) || (x [> -> >=] state->high)) {")),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_int32",
+        ("if (v [> -> >=] 2147483647LL) {", "if (v > [2147483647LL -> 2147483646LL]) {",
+         "} else if (v [< -> <=] -2147483647LL) {", "} else if (v < -[2147483647LL -> 2147483646LL]) {"),
+        "a clamp made non-strict, or its bound moved one inward, decides differently only at v = +-(2^31 - 1), "
+        "where the clamp stores the value the cast gives",
+        "symbolic (the mutant's function is the original's with exactly one of these four changes)",
+        _cal3d_online_int32_ties),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_int32",
+        ("if (v > [2147483647LL -> 2147483648LL]) {", "[r = 2147483647; -> ;]", "r = [2147483647 -> 2147483648];",
+         "r = [2147483647 -> 2147483646];", "} else if (v < -[2147483647LL -> 2147483648LL]) {",
+         "[r = -2147483647; -> ;]", "r = -[2147483647 -> 2147483648];", "r = -[2147483647 -> 2147483646];"),
+        "these change the result only for |v| >= 2^31, which no call reaches from any state: add passes raw - "
+        "round(offset / 256) (|.| <= 2^15 + 2^23), the shift of a matrix entry is an int16 shifted right, and the "
+        "blend passes round((n - c) / 2^j), j >= 1, and c + that, with c, n int16 entries or int32 offsets of which "
+        "the fit's is below 2^25 (the centre check): at most 2^30 + 2^24, and between c and n",
+        "refits and adds of states whose adopted offsets are at the int32 edges (each axis, all three, both "
+        "signs), with a step limit of 1 so that every blend step is computed: state, report and returns compared",
+        _online_offsets_at_the_int32_edges),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_has", ("has = [1u -> 2u];",),
+        "the result is a flag: every call of the function compares it with 0u",
+        "symbolic (the mutant's text: every call is `... != 0u)`)", _online_has_a_flag),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_init",
+        ("for (i = 0u; i [< -> <=] {P}_CAL3D_BINS; i++) {", "for (i = 0u; i [< -> <=] 3u; i++) {",
+         "for (i = 0u; i < [3u -> 4u]; i++) {"),
+        "a clearing loop one longer writes zeros one element past its arrays (sample[96]: filled[0..1]; filled[3], "
+        "fresh[3], box_min[3], box_max[3]: fresh[0], box_min[0..1], box_max[0], seen), every one of which init "
+        "zeroes too: undefined behaviour (an index one past an array) that UBSan reports, but the same bytes",
+        "init's memory effect: the state and 64 bytes after it, from three fill patterns, accepted and refused "
+        "arguments", _online_init_memory_effect),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_error", ("int64_t ratio = [0 -> 1];",),
+        "ratio is read only after {p}_cal_num_muldiv returned success, and muldiv stores *result (0, then the "
+        "quotient) on every path before it returns",
+        "symbolic (the texts of the mutant's error and of muldiv) and a run of add and refit, bytes compared",
+        _online_ratio_always_written),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_error", ("if (root [< -> <=] (uint64_t){P}_CAL3D_ERROR_NONE) {",),
+        "decides differently only at root = 65535, where it stores 65535 into error, which holds 65535 "
+        "(ERROR_NONE) already",
+        "symbolic (the mutant's text: error's initial value, its two assignments, the define)",
+        _online_error_saturation_at_none),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_change", ("if (d [> -> >=] worst) {",),
+        "decides differently only at d == worst, where it stores the value worst holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        _stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_change",
+                                  "            if (d >= worst) {\n                worst = d;\n            }\n")),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_blend", ("if (from_next [> -> >=] shift) {",),
+        "decides differently only at from_next == shift, where it stores the value shift holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        _stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_blend",
+                                  "    if (from_next >= shift) {\n        shift = from_next;\n    }\n")),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_at", ("if ((d >= 1u) && (d <= [15u -> 16u])) {",),
+        "d = to - from is at most 15 at every call (both shifts masked by 15, `to` the larger), so `d <= 16u` "
+        "is `d <= 15u`",
+        "symbolic (the mutant's text: the blend's two calls, the masks, the larger shift)",
+        _online_shift_difference_within_15),
+    flag_equivalent("cal3d_online", "{p}_cal3d_online_refit", "state->calibrated"),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_refit", ("found = [1u -> 2u];",),
+        "found is a flag: its uses are assignments of constants and comparisons with 0u",
+        "symbolic (the mutant's function: every use of found)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
+                                                                        "found")),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_refit", ("uint8_t usable = [1u -> 2u];", "usable = [1u -> 2u];"),
+        "usable is a flag: its uses are assignments of constants and comparisons with 0u",
+        "symbolic (the mutant's function: every use of usable)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
+                                                                         "usable")),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_bin", ("if (v[face] [< -> <=] 0) {", "if (v[face] < [0 -> 1]) {"),
+        "the test differs from `< 0` only at v[face] = 0, and it sits inside `top != 0u` with top = |v[face]|",
+        "symbolic (the mutant's function: top, its guard, the one sign test of v[face])",
+        _online_top_axis_is_not_zero),
+    Equivalent(
+        "cal3d_online", "{p}_cal3d_online_add",
+        ("if (raw[i] [< -> <=] state->box_min[i]) {", "if (raw[i] [> -> >=] state->box_max[i]) {"),
+        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        lambda original, mutant: any(_stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_add", block)(
+            original, mutant) for block in (
+                "        if (raw[i] <= state->box_min[i]) {\n            state->box_min[i] = raw[i];\n        }\n",
+                "        if (raw[i] >= state->box_max[i]) {\n            state->box_max[i] = raw[i];\n        }\n"))),
+    *(Equivalent(
+        "cal3d_online", function, (f"for ({var} = 0u; {var} [< -> <=] {{P}}_CAL3D_BINS; {var}++) {{",),
+        "the extra bin 96 tests bit 0 of filled[3], one past the array: fresh[0], the struct's next member, which "
+        "the refit (the only caller) has cleared before: undefined behaviour (an index one past an array) that "
+        "UBSan reports, but no sample is added",
+        "symbolic (the refit's text: its clearing of fresh before every call; the manifest's member order) and "
+        "refits of states with every fresh bit set, bytes compared",
+        _online_error_scans_after_the_fresh_bits_are_cleared)
+      for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
 )
 
 
