@@ -652,12 +652,12 @@ def _online_ratio_always_written(original: Library, mutant: Library) -> bool:
 def _online_error_saturation_at_none(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's text: error starts as ERROR_NONE (65535) and `root <=
     65535` stores root only where `root < 65535` does, or at root = 65535: the same value."""
+    upper = mutant.manifest["prefix"].upper()
     error = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_error")
-    return ("    uint16_t error = {P}_CAL3D_ERROR_NONE;\n".replace("{P}", mutant.manifest["prefix"].upper()) in error
-            and error.count("error = ") == 2 and "#define {P}_CAL3D_ERROR_NONE 65535u".replace(
-                "{P}", mutant.manifest["prefix"].upper()) in _source(mutant, "cal3d_online")
-            and "        if (root <= (uint64_t){P}_CAL3D_ERROR_NONE) {\n            error = (uint16_t)root;\n".replace(
-                "{P}", mutant.manifest["prefix"].upper()) in error)
+    return (f"    uint16_t error = {upper}_CAL3D_ERROR_NONE;\n" in error and error.count("error = ") == 2
+            and f"#define {upper}_CAL3D_ERROR_NONE 65535u" in _source(mutant, "cal3d_online")
+            and f"        if (root <= (uint64_t){upper}_CAL3D_ERROR_NONE) {{\n            error = (uint16_t)root;\n"
+            in error)
 
 
 def _stores_the_same_on_a_tie(stem: str, function: str, block: str):
@@ -1034,7 +1034,7 @@ LISTED: tuple[Equivalent, ...] = (
         "arguments", _online_init_memory_effect),
     Equivalent(
         "cal3d_online", "{p}_cal3d_online_error", ("int64_t ratio = [0 -> 1];",),
-        "ratio is read only after {p}_cal_num_muldiv returned success, and muldiv stores *result (0, then the "
+        "ratio is read only after cal_num_muldiv returned success, and muldiv stores *result (0, then the "
         "quotient) on every path before it returns",
         "symbolic (the texts of the mutant's error and of muldiv) and a run of add and refit, bytes compared",
         _online_ratio_always_written),
@@ -1044,18 +1044,6 @@ LISTED: tuple[Equivalent, ...] = (
         "(ERROR_NONE) already",
         "symbolic (the mutant's text: error's initial value, its two assignments, the define)",
         _online_error_saturation_at_none),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_change", ("if (d [> -> >=] worst) {",),
-        "decides differently only at d == worst, where it stores the value worst holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        _stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_change",
-                                  "            if (d >= worst) {\n                worst = d;\n            }\n")),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_blend", ("if (from_next [> -> >=] shift) {",),
-        "decides differently only at from_next == shift, where it stores the value shift holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        _stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_blend",
-                                  "    if (from_next >= shift) {\n        shift = from_next;\n    }\n")),
     Equivalent(
         "cal3d_online", "{p}_cal3d_online_at", ("if ((d >= 1u) && (d <= [15u -> 16u])) {",),
         "d = to - from is at most 15 at every call (both shifts masked by 15, `to` the larger), so `d <= 16u` "
@@ -1069,7 +1057,7 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's function: every use of found)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
                                                                         "found")),
     Equivalent(
-        "cal3d_online", "{p}_cal3d_online_refit", ("uint8_t usable = [1u -> 2u];", "usable = [1u -> 2u];"),
+        "cal3d_online", "{p}_cal3d_online_refit", ("usable = [1u -> 2u];",),
         "usable is a flag: its uses are assignments of constants and comparisons with 0u",
         "symbolic (the mutant's function: every use of usable)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
                                                                          "usable")),
