@@ -615,22 +615,6 @@ def _online_has_a_flag(original: Library, mutant: Library) -> bool:
     return "        has = 2u;\n" in text and calls == compared + 1 and calls > 1
 
 
-def _online_init_memory_effect(original: Library, mutant: Library) -> bool:
-    """<prefix>_cal3d_online_init on a struct and 64 bytes after it filled with 0x00, 0xA5 or
-    0xFF, arguments accepted and refused: the same bytes (init reads no state)."""
-    def effect(library: Library, fill: int, args) -> bytes:
-        prefix, ffi = library.manifest["prefix"], library.ffi
-        size = ffi.sizeof(f"{prefix}_cal3d_online_t") + 64
-        memory = ffi.new("uint8_t[]", size)
-        ffi.memmove(memory, bytes([fill]) * size, size)
-        status = getattr(library.lib, f"{prefix}_cal3d_online_init")(ffi.cast(f"{prefix}_cal3d_online_t *", memory),
-                                                                       *args)
-        return bytes(ffi.buffer(memory)) + bytes([status])
-
-    cases = itertools.product((0x00, 0xA5, 0xFF), ((8192, 64, 10), (1, 0, 4), (16384, 65535, 7), (0, 0, 10)))
-    return all(effect(original, fill, args) == effect(mutant, fill, args) for fill, args in cases)
-
-
 def _online_ratio_always_written(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's texts: <prefix>_cal_num_muldiv stores *result (0) at its top
     level before the test that decides success (its one return is at the end), and the
@@ -1009,9 +993,9 @@ LISTED: tuple[Equivalent, ...] = (
         _cal3d_online_int32_ties),
     Equivalent(
         "cal3d_online", "{p}_cal3d_online_int32",
-        ("if (v > [2147483647LL -> 2147483648LL]) {", "[r = 2147483647; -> ;]", "r = [2147483647 -> 2147483648];",
-         "r = [2147483647 -> 2147483646];", "} else if (v < -[2147483647LL -> 2147483648LL]) {",
-         "[r = -2147483647; -> ;]", "r = -[2147483647 -> 2147483648];", "r = -[2147483647 -> 2147483646];"),
+        ("if (v > [2147483647LL -> 2147483648LL]) {", "r = [2147483647 -> 2147483646];",
+         "} else if (v < -[2147483647LL -> 2147483648LL]) {", "r = -[2147483647 -> 2147483648];",
+         "r = -[2147483647 -> 2147483646];"),
         "these change the result only for |v| >= 2^31, which no call reaches from any state: add passes raw - "
         "round(offset / 256) (|.| <= 2^15 + 2^23), the shift of a matrix entry is an int16 shifted right, and the "
         "blend passes round((n - c) / 2^j), j >= 1, and c + that, with c, n int16 entries or int32 offsets of which "
@@ -1023,15 +1007,6 @@ LISTED: tuple[Equivalent, ...] = (
         "cal3d_online", "{p}_cal3d_online_has", ("has = [1u -> 2u];",),
         "the result is a flag: every call of the function compares it with 0u",
         "symbolic (the mutant's text: every call is `... != 0u)`)", _online_has_a_flag),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_init",
-        ("for (i = 0u; i [< -> <=] {P}_CAL3D_BINS; i++) {", "for (i = 0u; i [< -> <=] 3u; i++) {",
-         "for (i = 0u; i < [3u -> 4u]; i++) {"),
-        "a clearing loop one longer writes zeros one element past its arrays (sample[96]: filled[0..1]; filled[3], "
-        "fresh[3], box_min[3], box_max[3]: fresh[0], box_min[0..1], box_max[0], seen), every one of which init "
-        "zeroes too: undefined behaviour (an index one past an array) that UBSan reports, but the same bytes",
-        "init's memory effect: the state and 64 bytes after it, from three fill patterns, accepted and refused "
-        "arguments", _online_init_memory_effect),
     Equivalent(
         "cal3d_online", "{p}_cal3d_online_error", ("int64_t ratio = [0 -> 1];",),
         "ratio is read only after cal_num_muldiv returned success, and muldiv stores *result (0, then the "
