@@ -76,7 +76,7 @@ class Library:
         raise AttributeError(name)
 
 
-def _c_name(signature: str) -> str:
+def c_function_name(signature: str) -> str:
     """The function name of a C declaration such as 'uint16_t lc_atan2(int16_t y, ...)'."""
     return signature.split("(")[0].split()[-1]
 
@@ -88,9 +88,9 @@ class Atan2:
         self._ffi, self._lib = module.ffi, module.lib
         self.name = name
         self.manifest = entry
-        self._atan2 = getattr(self._lib, _c_name(entry["c"]["atan2"]))
-        self._atan2_32 = getattr(self._lib, _c_name(entry["c"]["atan2_32"]))
-        self._process = getattr(self._lib, _c_name(entry["c"]["process"]))
+        self._atan2 = getattr(self._lib, c_function_name(entry["c"]["atan2"]))
+        self._atan2_32 = getattr(self._lib, c_function_name(entry["c"]["atan2_32"]))
+        self._process = getattr(self._lib, c_function_name(entry["c"]["process"]))
 
     def __call__(self, y: int, x: int) -> int:
         return int(self._atan2(_int16_scalar(y), _int16_scalar(x)))
@@ -123,10 +123,10 @@ class Heading:
         self.name = name
         self.manifest = entry
         self.result_type = entry["c"]["result_type"]
-        self._heading = getattr(self._lib, _c_name(entry["c"]["heading"]))
-        self._process = getattr(self._lib, _c_name(entry["c"]["process"]))
-        self._set_declination = getattr(self._lib, _c_name(entry["c"]["set_declination"]))
-        self._get_declination = getattr(self._lib, _c_name(entry["c"]["get_declination"]))
+        self._heading = getattr(self._lib, c_function_name(entry["c"]["heading"]))
+        self._process = getattr(self._lib, c_function_name(entry["c"]["process"]))
+        self._set_declination = getattr(self._lib, c_function_name(entry["c"]["set_declination"]))
+        self._get_declination = getattr(self._lib, c_function_name(entry["c"]["get_declination"]))
         self.status = {code: getattr(self._lib, item["macro"]) for code, item in entry["c"]["status"].items()}
         ffi, t = self._ffi, self.result_type
         self._dtype = np.dtype({
@@ -178,7 +178,7 @@ class Compass:
         self._ffi, self._lib = module.ffi, module.lib
         self.name = name
         self.manifest = entry
-        base = _c_name(entry["c"]["init"]).removesuffix("_init")
+        base = c_function_name(entry["c"]["init"]).removesuffix("_init")
         self.prefix = base.removesuffix("_compass")
         self._init = getattr(self._lib, f"{base}_init")
         self._process = getattr(self._lib, f"{base}_process")
@@ -273,7 +273,7 @@ class Disturbance:
         c = entry["c"]
         self.result_type = c["result_type"]
         self._init, self._set_reference, self._learn, self._process = (
-            getattr(self._lib, _c_name(c[key])) for key in ("init", "set_reference", "learn", "process"))
+            getattr(self._lib, c_function_name(c[key])) for key in ("init", "set_reference", "learn", "process"))
         self.flags = {k: getattr(self._lib, item["macro"]) for k, item in c["flags"].items()}
         self._state = self._ffi.new(f"{c['state_type']} *")
         ffi, t = self._ffi, self.result_type
@@ -314,7 +314,7 @@ class WmmTable:
         self.name = name
         self.manifest = entry
         self.result_type = entry["c"]["result_type"]
-        self._process = getattr(self._lib, _c_name(entry["c"]["process"]))
+        self._process = getattr(self._lib, c_function_name(entry["c"]["process"]))
         ffi, t = self._ffi, self.result_type
         self._dtype = np.dtype({"names": list(self.FIELDS), "formats": list(self.FORMATS),
                                 "offsets": [ffi.offsetof(t, f) for f in self.FIELDS], "itemsize": ffi.sizeof(t)})
@@ -349,9 +349,9 @@ class SetReset:
         self.name = name
         self.manifest = entry
         c = entry["c"]
-        self._split, self._init = getattr(self._lib, _c_name(c["split"])), getattr(self._lib, _c_name(c["init"]))
-        self._update, self._offset = getattr(self._lib, _c_name(c["update"])), getattr(self._lib, _c_name(c["offset"]))
-        self._correct = getattr(self._lib, _c_name(c["correct"]))
+        self._split, self._init = getattr(self._lib, c_function_name(c["split"])), getattr(self._lib, c_function_name(c["init"]))
+        self._update, self._offset = getattr(self._lib, c_function_name(c["update"])), getattr(self._lib, c_function_name(c["offset"]))
+        self._correct = getattr(self._lib, c_function_name(c["correct"]))
         self.state = self._ffi.new(f"{c['state_type']} *")
         self.reset()
 

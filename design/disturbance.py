@@ -262,6 +262,14 @@ def _mean(total: int, count: int) -> int:
     return (total + count // 2) // count
 
 
+def _count(count: int, hit: bool, end: int) -> int:
+    """A run counter: 0 on a miss, one more on a hit until `end` (a count beyond it, only a
+    corrupted state, stays where it is, as in the C)."""
+    if not hit:
+        return 0
+    return count + 1 if count < end else count
+
+
 def learning_corrupted(state: DisturbanceState) -> bool:
     """A learning state no run of the C reaches: the C ends such a learning (as learn(0))."""
     return (state.learn_left > LEARN_MAX or state.learn_count >= LEARN_MAX or state.learn_field > LEARN_SUM_MAX
@@ -318,17 +326,11 @@ def step(design: DisturbanceDesign, state: DisturbanceState, field: int, gravity
         flags |= FLAGS["INCLINATION"]
     bad, good = field_bad or incl_bad, field_good and incl_good
     if not state.disturbed:
-        if not bad:
-            state.enter_count = 0
-        elif state.enter_count < design.enter_samples:     # a count beyond (corrupted) stays
-            state.enter_count += 1
+        state.enter_count = _count(state.enter_count, bad, design.enter_samples)
         if state.enter_count >= design.enter_samples:
             state.disturbed, state.release_count = True, 0
     else:
-        if not good:
-            state.release_count = 0
-        elif state.release_count < design.release_samples:
-            state.release_count += 1
+        state.release_count = _count(state.release_count, good, design.release_samples)
         if state.release_count >= design.release_samples:
             state.disturbed, state.enter_count = False, 0
     if state.disturbed:

@@ -21,7 +21,7 @@ from typing import Callable
 
 import numpy as np
 
-from ..bindings.api import Heading, Library
+from ..bindings.api import Heading, Library, c_function_name
 from .mutate import Mutant
 
 
@@ -118,30 +118,33 @@ def flag_only(stem: str, field: str):
     return check
 
 
-def local_flag_only(stem: str, name: str):
+def local_flag_only(stem: str, function: str, name: str):
     """A check for a non-zero constant replaced by another one where a local variable gets
-    it: every use of `name` in the kernel's C (the mutant's text) is its declaration, an
-    assignment or a comparison with 0u, so 1 and 2 are the same flag (symbolic)."""
+    it: every use of `name` in the mutant's function is its declaration, an assignment or a
+    comparison with 0u, so 1 and 2 are the same flag (symbolic)."""
     def check(original: Library, mutant: Library) -> bool:
         from .mutate import tokenize
 
-        tokens = [t.text for t in tokenize(_source(mutant, stem))]
+        tokens = [t.text for t in tokenize(_function_text(mutant, stem, function))]
+        compared = 0
         for i, token in enumerate(tokens):
             if token != name:
                 continue
             declared = tokens[i - 1] == "uint8_t" and tokens[i + 1] in ("=", ";")
             assigned = tokens[i + 1] == "=" and tokens[i - 1] in (";", "{", "}")
-            if not (declared or assigned or tokens[i + 1:i + 3] in (["==", "0u"], ["!=", "0u"])):
+            if tokens[i + 1:i + 3] in (["==", "0u"], ["!=", "0u"]):
+                compared += 1
+            elif not (declared or assigned):
                 return False
-        return True
+        return compared > 0
 
     return check
 
 
 def local_flag_equivalent(stem: str, function: str, name: str, change: str) -> Equivalent:
     return Equivalent(stem, function, (change,), f"{name} is a local flag: every use of it compares it with 0u",
-                      f"symbolic: every use of {name} in the kernel's C is its declaration, an assignment or a "
-                      "comparison with 0u", local_flag_only(stem, name))
+                      f"symbolic: every use of {name} in the mutant's function is its declaration, an assignment "
+                      "or a comparison with 0u", local_flag_only(stem, function, name))
 
 
 def _text_holds(library: Library, stem: str, text: str) -> bool:
@@ -573,24 +576,28 @@ def _disturbance_vector_pairs(seed: int, n: int) -> tuple[np.ndarray, np.ndarray
     return mag.astype(np.int16), acc.astype(np.int16)
 
 
-def _c_name(signature: str) -> str:
-    return signature.split("(")[0].split()[-1]
+def _disturbance_state(library: Library):
+    """A state buffer of the detector (fields by name, compassgen/verify/c_struct.py) after
+    init, and the manifest's C entry."""
+    from .c_struct import StateBuffer
+
+    c = library.manifest["kernels"]["disturbance"]["c"]
+    header = (library.directory / "include" / c["header"]).read_text()
+    buffer = StateBuffer(library.ffi, c["state_type"], header)
+    getattr(library.lib, c_function_name(c["init"]))(buffer.pointer)
+    return buffer, c
 
 
 def _disturbance_from_states(library: Library, states: list[dict], mag, acc) -> list[bytes]:
     """For each state (fields set over init's state), the detector through (mag, acc) one
     update at a time: the state's and the result's bytes after every update."""
-    from .c_struct import StateBuffer
-
+    ffi = library.ffi
     c = library.manifest["kernels"]["disturbance"]["c"]
-    ffi, lib = library.ffi, library.lib
-    header = (library.directory / "include" / c["header"]).read_text()
-    init, update = getattr(lib, _c_name(c["init"])), getattr(lib, _c_name(c["update"]))
+    update = getattr(library.lib, c_function_name(c["update"]))
     out = ffi.new(f"{c['result_type']} *")
     seen = []
     for fields in states:
-        buffer = StateBuffer(ffi, c["state_type"], header)
-        init(buffer.pointer)
+        buffer, _ = _disturbance_state(library)
         record = buffer.fields
         for name, value in fields.items():
             record[name] = value
@@ -615,14 +622,9 @@ def _disturbance_averages_at_the_clamp(original: Library, mutant: Library) -> bo
 def _disturbance_every_reference(original: Library, mutant: Library) -> bool:
     """set_reference for every uint16 field and gravity reference (each threshold product's
     whole domain), from a busy state: the state bytes compared."""
-    from .c_struct import StateBuffer
-
     def thresholds(library: Library) -> bytes:
-        c = library.manifest["kernels"]["disturbance"]["c"]
-        header = (library.directory / "include" / c["header"]).read_text()
-        buffer = StateBuffer(library.ffi, c["state_type"], header)
-        getattr(library.lib, _c_name(c["init"]))(buffer.pointer)
-        set_reference = getattr(library.lib, _c_name(c["set_reference"]))
+        buffer, c = _disturbance_state(library)
+        set_reference = getattr(library.lib, c_function_name(c["set_reference"]))
         seen = bytearray()
         for value in range(65536):
             set_reference(buffer.pointer, value, 65535 - value, value % 7 - 3)
@@ -636,7 +638,7 @@ def _frame_statuses(library: Library, cases) -> list[int]:
     """<prefix>_frame_check on each (CalParams, kind)."""
     from ..bindings.api import cal_params_struct
 
-    check = getattr(library.lib, _c_name(library.manifest["kernels"]["frame"]["c"]["check"]))
+    check = getattr(library.lib, c_function_name(library.manifest["kernels"]["frame"]["c"]["check"]))
     prefix = library.manifest["prefix"]
     return [int(check(cal_params_struct(library.ffi, p, prefix=prefix), kind)) for p, kind in cases]
 
@@ -741,10 +743,10 @@ def _frame_inner_loop_starts_at_the_outer_index(original: Library, mutant: Libra
 
 def _frame_method_codes_beyond_the_count(original: Library, mutant: Library) -> bool:
     """Each kind's accepted struct with every method code from METHOD_COUNT - 1 to 255."""
-    from ..design.calibration.kernel import METHOD_COUNT, identity_params
+    from ..design.calibration.kernel import METHOD_COUNT, CalParams, identity_params
 
     base = identity_params()
-    cases = [(type(base)(shift=base.shift, method=method, offset=base.offset, matrix=base.matrix), kind)
+    cases = [(CalParams(shift=base.shift, method=method, offset=base.offset, matrix=base.matrix), kind)
              for method in range(METHOD_COUNT - 1, 256) for kind in (0, 1, 2, 3, 255)]
     return _frame_statuses(original, cases) == _frame_statuses(mutant, cases)
 
@@ -756,7 +758,7 @@ def _frame_sensor_codes(original: Library, mutant: Library) -> bool:
 
     def outputs(library: Library) -> bytes:
         c = library.manifest["kernels"]["frame"]["c"]
-        function, prefix = getattr(library.lib, _c_name(c["alignment_sensor"])), library.manifest["prefix"]
+        function, prefix = getattr(library.lib, c_function_name(c["alignment_sensor"])), library.manifest["prefix"]
         out = library.ffi.new(f"{prefix}_cal_params_t *")
         seen = bytearray()
         for matrix in ((16384, 0, 0, 0, 16384, 0, 0, 0, 16384), (-32768, 32767, -1, 0, 1, 2, 3, 4, 5),
@@ -965,26 +967,6 @@ def _online_shift_difference_within_15(original: Library, mutant: Library) -> bo
             and blend.count("shift = ") == 3
             and f"{prefix}_cal3d_online_at(cur->matrix[i], from_cur, shift);" in blend
             and f"{prefix}_cal3d_online_at(next->matrix[i], from_next, shift);" in blend)
-
-
-def local_flag(stem: str, function: str, name: str):
-    """A check for a local flag's non-zero constant replaced by another: in the mutant's
-    function every use of `name` is an assignment of a constant or a comparison with 0u
-    (symbolic)."""
-    def check(original: Library, mutant: Library) -> bool:
-        from .mutate import tokenize
-
-        tokens = [t.text for t in tokenize(_function_text(mutant, stem, function))]
-        uses = [i for i, t in enumerate(tokens) if t == name]
-        for i in uses:
-            after = tokens[i + 1:i + 3]
-            if after[:1] == ["="] and after[1].rstrip("uU").isdigit():
-                continue
-            if after in (["==", "0u"], ["!=", "0u"]):
-                continue
-            return False
-        return len(uses) > 2
-    return check
 
 
 def _online_top_axis_is_not_zero(original: Library, mutant: Library) -> bool:
@@ -1471,16 +1453,8 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's text: the blend's two calls, the masks, the larger shift)",
         _online_shift_difference_within_15),
     flag_equivalent("cal3d_online", "{p}_cal3d_online_refit", "state->calibrated"),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_refit", ("found = [1u -> 2u];",),
-        "found is a flag: its uses are assignments of constants and comparisons with 0u",
-        "symbolic (the mutant's function: every use of found)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
-                                                                        "found")),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_refit", ("usable = [1u -> 2u];",),
-        "usable is a flag: its uses are assignments of constants and comparisons with 0u",
-        "symbolic (the mutant's function: every use of usable)", local_flag("cal3d_online", "{p}_cal3d_online_refit",
-                                                                         "usable")),
+    *(local_flag_equivalent("cal3d_online", "{p}_cal3d_online_refit", name, f"{name} = [1u -> 2u];")
+      for name in ("found", "usable")),
     Equivalent(
         "cal3d_online", "{p}_cal3d_online_bin", ("if (v[face] [< -> <=] 0) {", "if (v[face] < [0 -> 1]) {"),
         "the test differs from `< 0` only at v[face] = 0, and it sits inside `top != 0u` with top = |v[face]|",

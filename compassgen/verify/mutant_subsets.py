@@ -4,9 +4,9 @@ A test belongs to family K's subset when it is marked `@pytest.mark.kernel("K", 
 when it carries no kernel mark, runs the compiled library (requests the `library` fixture)
 and names K: as its module (test_K.py, test_K_c.py) or as a parameter id (`[K]`,
 `[K-chirp]`: the filter contract's parametrisation over the registry). A mark overrides the
-module's name: a compass test in test_frame.py is the compass's. The same naming rule decides whether a
-generated file is exercised at all (tests/test_coverage_map.py), so a new kernel's tests
-join its subset without a list to update. The "generated == committed" check
+module's name: a compass test in test_frame.py is the compass's. The same naming rule
+decides whether a generated file is exercised at all (tests/test_coverage_map.py), so a new
+kernel's tests join its subset without a list to update. The "generated == committed" check
 (tests/test_c_quality.py) neither carries a mark nor names a kernel: it would kill every
 mutant trivially."""
 from __future__ import annotations

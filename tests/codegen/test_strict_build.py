@@ -10,8 +10,6 @@ N invokes undefined behavior") while the compiled code happens to give the same 
 from __future__ import annotations
 
 import json
-import os
-import subprocess
 
 import pytest
 
@@ -38,7 +36,5 @@ def test_kernel_sources_of_the_library_under_test_build_strict(library_dir, kern
     for rel in kernel_sources[kernel]:
         source = library_dir / rel
         assert source.is_file(), f"{kernel}: no {rel} in {library_dir}"
-        argv = [cc, *compiler.flags, *ctools.WARN_FLAGS, f"-I{library_dir / 'include'}", "-c", str(source),
-                "-o", os.devnull]
-        proc = subprocess.run(argv, capture_output=True, text=True, check=False)
-        assert proc.returncode == 0, " ".join(argv) + "\n" + proc.stderr
+        proc = ctools.compile_file(cc, compiler, source, include=library_dir / "include")
+        assert proc.returncode == 0, " ".join(proc.args) + "\n" + proc.stderr

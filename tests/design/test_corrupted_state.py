@@ -23,6 +23,7 @@ import json
 import numpy as np
 import pytest
 
+from compassgen.bindings.api import c_function_name
 from compassgen.design import fixedpoint as fx
 from compassgen.design.smoothing import smoothing_oracle
 from compassgen.kernels import FAMILIES
@@ -47,10 +48,6 @@ def marked(cases):
     return [pytest.param(*case, marks=pytest.mark.kernel(case[0])) for case in cases]
 
 
-def _name(signature: str) -> str:
-    return signature.split("(")[0].split()[-1]
-
-
 class RawFilter:
     """A filter kernel called through cffi on a state buffer of our own (fields settable)."""
 
@@ -60,8 +57,8 @@ class RawFilter:
         self.ffi, self.lib = library.ffi, library.lib
         self.header = (library_dir / "include" / c["header"]).read_text()
         self.type = c["state_type"]
-        self.init, self.step = getattr(self.lib, _name(c["init"])), getattr(self.lib, _name(c["step"]))
-        self.block = getattr(self.lib, _name(c["process"]))
+        self.init, self.step = getattr(self.lib, c_function_name(c["init"])), getattr(self.lib, c_function_name(c["step"]))
+        self.block = getattr(self.lib, c_function_name(c["process"]))
 
     def state(self, history=()) -> StateBuffer:
         buffer = StateBuffer(self.ffi, self.type, self.header)
@@ -315,7 +312,7 @@ def _tail_intact(ffi, array, n: int) -> bool:
 @pytest.mark.kernel("atan2")
 def test_atan2_process_writes_count_outputs(designs, library):
     ffi, lib = library.ffi, library.lib
-    process = getattr(lib, _name(library.manifest["kernels"]["atan2"]["c"]["process"]))
+    process = getattr(lib, c_function_name(library.manifest["kernels"]["atan2"]["c"]["process"]))
     y = np.array([0, 1, -1, 32767, -32768, 5, -7], dtype=np.int16)
     x = np.array([1, 0, -1, -32768, 32767, -9, 3], dtype=np.int16)
     for n in range(len(y) + 1):
@@ -329,7 +326,7 @@ def test_atan2_process_writes_count_outputs(designs, library):
 def test_heading_process_writes_count_results(designs, library):
     ffi, lib = library.ffi, library.lib
     entry = library.manifest["kernels"]["heading"]["c"]
-    process = getattr(lib, _name(entry["process"]))
+    process = getattr(lib, c_function_name(entry["process"]))
     rng = np.random.default_rng(3)
     mag = rng.integers(-32768, 32768, (6, 3)).astype(np.int16)
     acc = rng.integers(-32768, 32768, (6, 3)).astype(np.int16)
@@ -345,7 +342,7 @@ def test_compass_writes_only_its_state_and_outputs(designs, library):
     """init and process: nothing past the state struct or the n output records."""
     ffi, lib = library.ffi, library.lib
     compass = library["compass"]
-    base = _name(library.manifest["kernels"]["compass"]["c"]["init"]).removesuffix("_init")
+    base = c_function_name(library.manifest["kernels"]["compass"]["c"]["init"]).removesuffix("_init")
     state = StateBuffer(ffi, f"{base}_state_t")
     getattr(lib, f"{base}_init")(state.pointer)
     assert state.canary_intact()

@@ -18,6 +18,7 @@ import itertools
 import numpy as np
 import pytest
 
+from compassgen.bindings.api import c_function_name
 from compassgen.design import fixedpoint as fx
 from compassgen.design.disturbance import (RIGHT_ANGLE, DisturbanceState, initial_state, learn, measurements,
                                            set_reference, step)
@@ -29,10 +30,6 @@ FIELDS = [f.name for f in dataclasses.fields(DisturbanceState)]
 LEVEL_ACC = (0, 0, -8192)
 
 
-def _name(signature: str) -> str:
-    return signature.split("(")[0].split()[-1]
-
-
 class RawDetector:
     """The detector's C functions on a state buffer of our own (every field settable)."""
 
@@ -42,7 +39,7 @@ class RawDetector:
         self.header = (library_dir / "include" / c["header"]).read_text()
         self.type, self.result_type = c["state_type"], c["result_type"]
         self.init, self.set_reference, self.learn, self.update, self.block = (
-            getattr(lib, _name(c[key])) for key in ("init", "set_reference", "learn", "update", "process"))
+            getattr(lib, c_function_name(c[key])) for key in ("init", "set_reference", "learn", "update", "process"))
 
     def buffer(self, state: DisturbanceState | None = None) -> StateBuffer:
         """A state buffer holding `state` (init's state without one)."""

@@ -11,7 +11,7 @@ import itertools
 
 import pytest
 
-from compassgen.bindings.api import cal_params_struct
+from compassgen.bindings.api import c_function_name, cal_params_struct
 from compassgen.design.calibration.kernel import METHOD_CODES, METHOD_COUNT, STATUS, CalParams, identity_params
 from compassgen.design.frame import (CROSS_BITS, KINDS, ROT_ONE, alignment_sensor_model, frame_check_model,
                                      is_identity_model)
@@ -22,15 +22,11 @@ KIND_CODES = [0, 1, 2, 3, 4, 127, 255]
 METHOD_CODES_TRIED = [*range(METHOD_COUNT + 2), 127, 255]
 
 
-def _name(signature: str) -> str:
-    return signature.split("(")[0].split()[-1]
-
-
 class RawFrame:
     def __init__(self, library):
         c = library.manifest["kernels"]["frame"]["c"]
         self.ffi, lib = library.ffi, library.lib
-        self._check, self._sensor, self._identity = (getattr(lib, _name(c[k]))
+        self._check, self._sensor, self._identity = (getattr(lib, c_function_name(c[k]))
                                                      for k in ("check", "alignment_sensor", "is_identity"))
         self.params_type = library.manifest["kernels"]["calibration"]["c"]["params_type"]
 

@@ -165,12 +165,14 @@ def require_generated() -> None:
 # --------------------------------------------------------------------------
 # compiling
 # --------------------------------------------------------------------------
-def compile_argv(cc: str, compiler: Compiler, extra=()) -> list[str]:
-    return [cc, *compiler.flags, *WARN_FLAGS, f"-I{INCLUDE}", *extra]
+def compile_argv(cc: str, compiler: Compiler, extra=(), include: Path = INCLUDE) -> list[str]:
+    return [cc, *compiler.flags, *WARN_FLAGS, f"-I{include}", *extra]
 
 
-def compile_file(cc: str, compiler: Compiler, path: Path) -> subprocess.CompletedProcess:
-    argv = compile_argv(cc, compiler, ("-c", str(path), "-o", os.devnull))
+def compile_file(cc: str, compiler: Compiler, path: Path, include: Path = INCLUDE) -> subprocess.CompletedProcess:
+    """`path` compiled alone with the strict flags against `include` (the committed headers
+    unless another library's are given)."""
+    argv = compile_argv(cc, compiler, ("-c", str(path), "-o", os.devnull), include)
     return subprocess.run(argv, capture_output=True, text=True, check=False, cwd=REPO)
 
 
