@@ -119,19 +119,9 @@ def run(raw, design, state: DisturbanceState, mag, acc, label) -> None:
 
 
 def vector_with_field(field: int) -> tuple[int, int, int]:
-    """An int16 vector of |v| exactly `field` (0 .. 56755: axis or sums of squares)."""
-    if field <= 32767:
-        return (field, 0, 0)
-    for x in range(32767, 0, -1):
-        rest = field * field - x * x
-        y = int(np.sqrt(rest))
-        for yy in (y, y + 1):
-            z2 = rest - yy * yy
-            if 0 <= yy <= 32767 and z2 >= 0:
-                z = int(np.sqrt(z2))
-                if z <= 32767 and z * z == z2:
-                    return (x, yy, z)
-    raise AssertionError(field)
+    """An int16 vector of |v| exactly `field` (0 .. 32767): along x."""
+    assert 0 <= field <= 32767, field
+    return (field, 0, 0)
 
 
 # --- init and set_reference ----------------------------------------------------------------
