@@ -34,6 +34,7 @@ class Outcome:
     failed: str = ""             # the first failing test's node id
     detail: str = ""             # its error's last line, the signal, or pytest's exit code
     durations: dict = field(default_factory=dict)   # node id -> seconds (setup, call, teardown)
+    results: dict = field(default_factory=dict)     # what an extra plugin reported (start(plugin=...))
 
 
 @dataclass
@@ -72,9 +73,10 @@ class ForkedPytest:
         self.rootdir = Path(rootdir).resolve()
         self.options = list(options)
 
-    def _main(self, args: list[str], recorder: _Recorder) -> int:
+    def _main(self, args: list[str], recorder: _Recorder, plugin=None) -> int:
         os.chdir(self.rootdir)
-        return int(pytest.main([*self.options, *args], plugins=[recorder]))
+        plugins = [recorder] if plugin is None else [recorder, plugin]
+        return int(pytest.main([*self.options, *args], plugins=plugins))
 
     def collect(self, paths: list[str]) -> list[Collected]:
         """Every test under paths (node id, fixtures, kernel marks), in-process."""
@@ -103,16 +105,18 @@ class ForkedPytest:
                        recorder.durations)
 
     def start(self, args: list[str], env: dict[str, str], log: Path, timeout: float,
-              order: dict | None = None) -> "Running":
+              order: dict | None = None, plugin=None) -> "Running":
         """Fork a child that runs pytest.main(args) with `env` added, its output into `log`,
-        the tests in `order` (quickest first) if given."""
+        the tests in `order` (quickest first) if given, and `plugin` too if given (its
+        results() reach the Outcome)."""
         result_file = Path(log).with_suffix(".result.json")
 
         def child() -> int:
             os.environ.update(env)
             recorder = _Recorder(order=order or {})
-            code = self._main(args, recorder)
-            result_file.write_text(json.dumps({"failed": recorder.failed, "detail": recorder.detail}))
+            code = self._main(args, recorder, plugin)
+            result_file.write_text(json.dumps({"failed": recorder.failed, "detail": recorder.detail,
+                                               "results": plugin.results() if plugin is not None else {}}))
             return code
 
         return fork_call(child, log, timeout, result_file)
@@ -189,9 +193,10 @@ class Running:
         found = self.result_file is not None and self.result_file.exists()
         result = json.loads(self.result_file.read_text()) if found else {}
         if code == 0:
-            return Outcome("passed", seconds)
+            return Outcome("passed", seconds, results=result.get("results", {}))
         if code == 1:
-            return Outcome("failed", seconds, result.get("failed", ""), result.get("detail", ""))
+            return Outcome("failed", seconds, result.get("failed", ""), result.get("detail", ""),
+                           results=result.get("results", {}))
         return Outcome("error", seconds, result.get("failed", ""), f"pytest exit code {code}; see {self.log}")
 
 

@@ -56,12 +56,15 @@ from .mutation_report import render_markdown, replace_block, scores
 from .mutant_library import LIBRARY_ENV, emitted_files, needed_kernels, owners, write_copy
 from .mutant_subsets import subset
 from .sanitizer_run import run_sanitized
+from .table_mutants import PatchLoop, TableMutant, table_mutant, tables
 from .object_code import BUILDS, CompileError, first_difference, missing_compilers, object_codes
 
 PYTEST_OPTIONS = ["-q", "-x", "-p", "no:cacheprovider", "--hypothesis-profile=mutants", "-W", "ignore"]
 DEFAULT_OUT = Path("mutants")
 DEFAULT_MIN_SCORE = 95.0
 SAVE_EVERY = 20
+TABLE_BATCH = 1000          # table mutants per forked child of the fast path
+TABLE_CHECKS = 2            # of each table's fast-path kills, also run the ordinary way
 
 
 @dataclass
@@ -102,6 +105,9 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--doc", type=Path, default=None,
                         help="also write the Markdown between the mutants:begin/end markers of this file")
     parser.add_argument("--keep", action="store_true", help="keep the work folder (mutant libraries, logs)")
+    parser.add_argument("--table-fast-path", action=argparse.BooleanOptionalAction, default=True,
+                        help="judge the mutants of large constant tables on one loaded library, the entry "
+                             "patched in memory (verify/table_mutants.py); default: on")
     parser.add_argument("--sanitize", action=argparse.BooleanOptionalAction, default=True,
                         help="run each survivor's tests again under ASan + UBSan, to note undefined behaviour "
                              "no behavioural test sees; default: on")
@@ -174,6 +180,9 @@ class MutationRun:
         self.needs: dict[str, list[str] | None] = {}  # kernel -> the kernels its tests' library holds (None: all)
         self.timeouts: dict[str, float] = {}
         self.durations: dict[str, dict] = {}        # kernel -> {test: seconds} of its baseline
+        self.baselines: dict[str, Path] = {}        # kernel -> the unmutated library its baseline passed on
+        self.seconds: dict[str, float] = {}         # kernel -> its baseline's seconds
+        self.table_of: dict[str, str] = {}          # table mutant id -> "file:table"
         self.objects: dict[str, dict[str, bytes]] = {}
 
     def mutants(self) -> list[Mutant]:
@@ -211,6 +220,8 @@ class MutationRun:
                 raise RuntimeError(f"the {kernel} tests fail on the unmutated library: {outcome.failed} "
                                    f"({outcome.detail}); fix that first")
             self.needs[kernel] = needs
+            self.baselines[kernel] = library
+            self.seconds[kernel] = outcome.seconds
             self.durations[kernel] = outcome.durations
             self.timeouts[kernel] = max(60.0, 10.0 * outcome.seconds)
             _progress(f"baseline: {kernel} passed in {outcome.seconds:.1f} s")
@@ -272,15 +283,98 @@ class MutationRun:
         return self.verdict(m, "survived", note, seconds)
 
     def test(self, chosen: list[Mutant], save) -> list[Verdict]:
-        """Every chosen mutant's verdict, `jobs` forked test runs at a time."""
-        verdicts: list[Verdict | None] = [None] * len(chosen)
+        """Every chosen mutant's verdict: the table fast path's kills first, then `jobs`
+        forked test runs at a time for the rest (and for a sample of those kills, which
+        the ordinary way must kill too)."""
+        fast = self.table_fast_path(chosen) if self.args.table_fast_path else {}
+        save(list(fast.values()))
+        checks = self.fast_path_checks(fast)
+        ordinary = [m for m in chosen if m.id not in fast or m.id in checks]
+        verdicts: list[Verdict | None] = [None] * len(ordinary)
         running: dict[int, tuple] = {}
         try:
-            self._test(chosen, verdicts, running, save)
+            self._test(ordinary, verdicts, running, lambda judged: save([*fast.values(), *judged]))
         finally:
             for _, run in running.values():
                 run.stop()
-        return verdicts
+        judged = {v.id: v for v in verdicts if v is not None}
+        for mutant_id in checks:
+            v = judged[mutant_id]
+            if v.status == "killed":
+                v.detail += "; the table fast path killed it too"
+            else:
+                v.status, v.detail = "error", (f"the table fast path killed it ({fast[mutant_id].detail}), "
+                                               f"the compiled mutant is {v.status}: {v.detail}")
+        return [judged.get(m.id) or fast[m.id] for m in chosen]
+
+    def table_fast_path(self, chosen: list[Mutant]) -> dict[str, Verdict]:
+        """The kills of the table fast path (verify/table_mutants.py), each kernel's table
+        mutants in batches of TABLE_BATCH, `jobs` forked children at a time."""
+        file_tables = {name: tables((self.original / "src" / name).read_text()) for name in {m.file for m in chosen}}
+        found = [t for t in (table_mutant(m, file_tables[m.file]) for m in chosen) if t is not None]
+        self.table_of = {t.mutant.id: f"{t.mutant.file}:{t.table.name}" for t in found}
+        by_kernel: dict[str, list[TableMutant]] = {}
+        for t in found:
+            if self.subsets.get(self.owners[t.mutant.file]):
+                by_kernel.setdefault(self.owners[t.mutant.file], []).append(t)
+        batches = [(kernel, group[i:i + TABLE_BATCH]) for kernel, group in sorted(by_kernel.items())
+                   for i in range(0, len(group), TABLE_BATCH)]
+        if batches:
+            _progress(f"table fast path: {len(found)} mutants of constant tables in {len(batches)} batches")
+        kills: dict[str, Verdict] = {}
+        running: dict[int, tuple] = {}
+        queue = list(range(len(batches)))
+        try:
+            while queue or running:
+                while queue and len(running) < max(1, self.args.jobs):
+                    i = queue.pop(0)
+                    running[i] = self._start_batch(i, *batches[i])
+                for i in list(running):
+                    folder, run, loop = running[i]
+                    outcome = run.poll()
+                    if outcome is not None:
+                        del running[i]
+                        kills.update(self._batch_kills(batches[i], outcome, folder))
+                        _progress(f"table fast path: batch {i + 1}/{len(batches)} {outcome.status}, "
+                                  f"{len(kills)} killed so far")
+                time.sleep(0.05)
+        finally:
+            for _, run, _ in running.values():
+                run.stop()
+        return kills
+
+    def _start_batch(self, index: int, kernel: str, batch: list[TableMutant]):
+        folder = self.work / f"tables{index:03d}"
+        folder.mkdir(parents=True)
+        loop = PatchLoop(batch)
+        timeout = max(600.0, len(batch) * self.seconds[kernel])
+        run = self.runner.start([f"--basetemp={folder / 'tmp'}", *self.subsets[kernel]],
+                                {LIBRARY_ENV: str(self.baselines[kernel])}, folder / "pytest.log", timeout,
+                                self.durations.get(kernel), plugin=loop)
+        return folder, run, loop
+
+    def _batch_kills(self, batch: tuple[str, list[TableMutant]], outcome: Outcome, folder: Path) -> dict[str, Verdict]:
+        """A batch's kills, if its run is sound (every test passed unpatched after its loop);
+        else none: its mutants go the ordinary way."""
+        kernel, mutants = batch
+        results = outcome.results
+        if outcome.status != "passed" or results.get("disturbed"):
+            _progress(f"table fast path: a {kernel} batch is not used ({outcome.status}: "
+                      f"{outcome.failed or outcome.detail}); its mutants go the ordinary way")
+            return {}
+        self._clean(folder)
+        each = outcome.seconds / max(1, len(mutants))
+        return {t.mutant.id: self.verdict(t.mutant, "killed", f"{results['kills'][t.mutant.id][0]}: "
+                                          f"{results['kills'][t.mutant.id][1]} (table fast path)", each)
+                for t in mutants if t.mutant.id in results["kills"]}
+
+    def fast_path_checks(self, fast: dict[str, Verdict]) -> set[str]:
+        """TABLE_CHECKS of each table's fast-path kills, drawn with the run's seed."""
+        rng = random.Random(self.args.seed)
+        groups: dict[str, list[str]] = {}
+        for mutant_id in sorted(fast):
+            groups.setdefault(self.table_of[mutant_id], []).append(mutant_id)
+        return {i for ids in groups.values() for i in rng.sample(ids, min(TABLE_CHECKS, len(ids)))}
 
     def _test(self, chosen, verdicts, running, save) -> None:
         queue = list(range(len(chosen)))
