@@ -338,6 +338,28 @@ def _validity(design: WmmTableDesign, coeffs) -> tuple[float, float]:
     return bounds[0], bounds[1]
 
 
+def interpolate_cell(table, corners, wx, wy, wrap: bool):
+    """One channel at the corners (i00, i01, i10, i11) of its cells, weights wx, wy in
+    [0, 2^WEIGHT_BITS], bit for bit as the C blends it: with `wrap` (the declination) the
+    corner differences and the result are taken mod 2^16. The blend lies between the
+    corner differences; the C clamps it to +-32767 (declination) or +-65535, which acts
+    only where two declination corners are exactly 180 degrees apart (a difference of
+    -32768). The plain channels' clamp to their range never acts on in-range corners."""
+    t = np.asarray(table, dtype=np.int64)
+    i00, i01, i10, i11 = corners
+    one = 1 << WEIGHT_BITS
+    base = t[i00]
+    d01, d10, d11 = (t[i] - base for i in (i01, i10, i11))
+    if wrap:
+        d01, d10, d11 = (_wrap16(d) for d in (d01, d10, d11))
+    a0 = d01 * wx
+    a1 = d10 * (one - wx) + d11 * wx
+    b = a0 * (one - wy) + a1 * wy
+    limit = 32767 if wrap else 65535
+    value = base + np.clip((b + (1 << 27)) >> 28, -limit, limit)
+    return _wrap16(value) if wrap else value
+
+
 def wmm_table_oracle(design: WmmTableDesign, lat_e7, lon_e7) -> dict:
     """Bit-exact model of <prefix>_wmm_table_lookup for int32 inputs (degrees * 1e7)."""
     lat = np.asarray(lat_e7, dtype=np.int64)
@@ -357,22 +379,12 @@ def wmm_table_oracle(design: WmmTableDesign, lat_e7, lon_e7) -> dict:
     lon_mdeg = np.where(lon_mdeg >= 360_000, lon_mdeg - 360_000, lon_mdeg)
     col, fx = lon_mdeg // s, lon_mdeg % s
     col1 = np.where(col + 1 < design.cols, col + 1, 0)
-    one = 1 << WEIGHT_BITS
     wx, wy = (fx << WEIGHT_BITS) // s, (fy << WEIGHT_BITS) // s
     i00, i01 = row * design.cols + col, row * design.cols + col1
     i10, i11 = i00 + design.cols, i01 + design.cols
 
     def interpolate(table, wrap: bool):
-        t = np.asarray(table, dtype=np.int64)
-        base = t[i00]
-        d01, d10, d11 = (t[i] - base for i in (i01, i10, i11))
-        if wrap:
-            d01, d10, d11 = (_wrap16(d) for d in (d01, d10, d11))
-        a0 = d01 * wx
-        a1 = d10 * (one - wx) + d11 * wx
-        b = a0 * (one - wy) + a1 * wy
-        value = base + ((b + (1 << 27)) >> 28)
-        return _wrap16(value) if wrap else value
+        return interpolate_cell(table, (i00, i01, i10, i11), wx, wy, wrap)
 
     zero = np.zeros_like(lat)
     cell = row * design.cols + col

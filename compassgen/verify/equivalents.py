@@ -1005,6 +1005,32 @@ def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, muta
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
 
+def _wmm_blend_bounds_give_the_bound(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the blend starts from `result = limit`, stores
+    `-limit` for a negative offset outside the test, and its two callers pass the positive
+    limits 32767 and 65535. So at offset = -limit the mutated `>` stores -limit = offset,
+    and at offset = limit the mutated `<` keeps limit = offset."""
+    blend = _function_text(mutant, "wmm_table", "{p}_wmm_table_blend")
+    text = _source(mutant, "wmm_table")
+    calls = [a for a in re.findall(r"_wmm_table_blend\(([^()]*)\)", text) if "int32_t" not in a]   # not the definition
+    tests = [f"    if ((offset {low} -(int64_t)limit) && (offset {high} (int64_t)limit)) {{\n"
+             f"        result = (int32_t)offset;\n" for low, high in ((">", "<="), (">=", "<"))]
+    return (sum(blend.count(t) for t in tests) == 1
+            and blend.count("    int32_t result = limit;\n") == 1 and blend.count("result = ") == 3
+            and "    } else if (offset < 0) {\n        result = -limit;\n    } else {\n" in blend
+            and len(calls) == 2 and sorted(c.rsplit(",", 1)[1].strip() for c in calls) == ["32767", "65535"])
+
+
+def _wmm_latitudes_at_the_poles(original: Library, mutant: Library) -> bool:
+    """The lookups at and beside +-90 degrees (+-899 999 998 .. +-900 000 002, 1e-7 degree
+    steps), at 145 longitudes: every output field compared."""
+    lat = np.array([sign * (900_000_000 + k) for sign in (-1, 1) for k in range(-2, 3)], dtype=np.int64)
+    lon = np.linspace(-1_800_000_000, 1_800_000_000, 145).astype(np.int64)
+    lat, lon = (v.ravel() for v in np.meshgrid(lat, lon, indexing="ij"))
+    a, b = original.wmm_table.lookup(lat, lon), mutant.wmm_table.lookup(lat, lon)
+    return all(np.array_equal(a[k], b[k]) for k in a)
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "heading", "{p}_heading_atan2_64", ("[my = my & 0xFFFFu; -> ;]", "[mx = mx & 0xFFFFu; -> ;]"),
@@ -1478,6 +1504,27 @@ LISTED: tuple[Equivalent, ...] = (
         "refits of states with every fresh bit set, bytes compared",
         _online_error_scans_after_the_fresh_bits_are_cleared)
       for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
+    Equivalent(
+        "wmm_table", "{p}_wmm_table_blend",
+        ("if ((offset [>= -> >] -(int64_t)limit) && (offset <= (int64_t)limit)) {",
+         "if ((offset >= -(int64_t)limit) && (offset [<= -> <] (int64_t)limit)) {"),
+        "they decide differently only at offset = -limit or +limit, where the branch taken instead stores -limit "
+        "or keeps the initial limit: the same value",
+        "symbolic (the mutant's blend: its initial result, its one other store, its two callers' positive "
+        "limits)", _wmm_blend_bounds_give_the_bound),
+    Equivalent(
+        "wmm_table", "{p}_wmm_table_at",
+        ("if ((latitude_e7 [>= -> >] -900000000) && (latitude_e7 <= 900000000) &&",
+         "if ((latitude_e7 >= -[900000000 -> 900000001]) && (latitude_e7 <= 900000000) &&",
+         "if ((latitude_e7 >= -[900000000 -> 899999999]) && (latitude_e7 <= 900000000) &&",
+         "if ((latitude_e7 >= -900000000) && (latitude_e7 [<= -> <] 900000000) &&",
+         "if ((latitude_e7 >= -900000000) && (latitude_e7 <= [900000000 -> 900000001]) &&",
+         "if ((latitude_e7 >= -900000000) && (latitude_e7 <= [900000000 -> 899999999]) &&"),
+        "they decide differently only at +-90 degrees and 1e-7 degree beside it, all in the polar caps the "
+        "table leaves out (it spans -60 to 75 degrees): the latitude test after it rejects them either way "
+        "(no sum overflows there)",
+        "the differing set: latitudes +-90 degrees and two 1e-7 steps either side, at 145 longitudes, every "
+        "output field compared", _wmm_latitudes_at_the_poles),
 )
 
 

@@ -108,6 +108,9 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--table-fast-path", action=argparse.BooleanOptionalAction, default=True,
                         help="judge the mutants of large constant tables on one loaded library, the entry "
                              "patched in memory (verify/table_mutants.py); default: on")
+    parser.add_argument("--table-entries", action=argparse.BooleanOptionalAction, default=True,
+                        help="include the mutants of the fast path's table entries (CI draws its sample of "
+                             "the code without them and tests the tables on their own); default: on")
     parser.add_argument("--sanitize", action=argparse.BooleanOptionalAction, default=True,
                         help="run each survivor's tests again under ASan + UBSan, to note undefined behaviour "
                              "no behavioural test sees; default: on")
@@ -195,7 +198,12 @@ class MutationRun:
         found = []
         for name in sorted(self.owners):
             if not wanted or name in wanted:
-                found.extend(find_mutants(name, (self.original / "src" / name).read_text(), operators))
+                text = (self.original / "src" / name).read_text()
+                of_file = find_mutants(name, text, operators)
+                if not self.args.table_entries:
+                    file_tables = tables(text)
+                    of_file = [m for m in of_file if table_mutant(m, file_tables) is None]
+                found.extend(of_file)
         return found
 
     def prepare_tests(self, kernels: set[str]) -> None:

@@ -166,7 +166,9 @@ def test_subsets_by_mark_or_by_name():
 
 # CI's sample: a fixed seed (the same mutants on every commit, so that a drop in the score is
 # the tests' or the C's, not the draw's), TOTAL mutants drawn over the kernel files the last
-# full run holds at >= 95 % (docs/mutation.md; a file joins when its full run does).
+# full run holds at >= 95 % (docs/mutation.md; a file joins when its full run does). The
+# entries of the large tables (16 000 of the WMM grid's alone) would be most of any draw:
+# they are left out of it, and tests/verify/test_table_mutants.py runs two of them.
 CI_FILES = ("lc_limit.c", "lc_mean.c", "lc_median.c", "lc_median_average.c", "lc_median_average_block.c",
             "lc_moving_average.c", "lc_setreset.c", "lc_iir.c", "lc_cal.c", "lc_compass.c", "lc_heading.c",
             "lc_atan2.c", "lc_fir.c", "lc_disturbance.c", "lc_frame.c", "lc_cal3d_online.c")
@@ -181,7 +183,7 @@ def test_sampled_mutation_run_scores_at_least_95_percent(tmp_path):
         ctools.require_tool(tool)
     files = [arg for name in CI_FILES for arg in ("--file", name)]
     argv = [sys.executable, "-m", "compassgen.cli", "mutants", "--total", str(TOTAL), "--seed", str(SEED), *files,
-            "--jobs", "2", "--no-sanitize", "--min-score", "0", "--out", str(tmp_path / "out")]
+            "--no-table-entries", "--jobs", "2", "--no-sanitize", "--min-score", "0", "--out", str(tmp_path / "out")]
     proc = subprocess.run(argv, capture_output=True, text=True, cwd=ctools.REPO, timeout=1800,
                           env=dict(os.environ, COMPASSGEN_CACHE=str(tmp_path / "cache")))
     rerun = "rerun: compassgen mutants " + " ".join(argv[4:-2])
