@@ -1031,6 +1031,29 @@ def _wmm_latitudes_at_the_poles(original: Library, mutant: Library) -> bool:
     return all(np.array_equal(a[k], b[k]) for k in a)
 
 
+def _wmm_channel_clamps_never_reached(original: Library, mutant: Library) -> bool:
+    """The inclination and field node values of the mutant's tables (read from its source)
+    lie within [-16383, 16383] and [1, 65534], inside every listed bound, original or
+    mutated; a blend lies between its corners, so neither clamp acts. Confirmed on the
+    lookups at every node and every cell's centre: every output field compared."""
+    from .table_mutants import tables
+
+    found = {t.name.rsplit("_", 1)[-1]: t.values for t in tables(_source(mutant, "wmm_table"))}
+    inside = (-16383 <= min(found["inclination"]) and max(found["inclination"]) <= 16383
+              and 1 <= min(found["field"]) and max(found["field"]) <= 65534)
+    header = (original.directory / "include" / f"{original.manifest['prefix']}_wmm_table.h").read_text()
+
+    def define(name: str) -> int:
+        return int(re.search(rf"#define \w+_WMM_TABLE_{name} \(?(-?\d+)u?\)?\n", header)[1])
+
+    spacing = define("SPACING_MDEG")
+    lat = define("SOUTH_MDEG") + np.arange(2 * define("ROWS") - 1) * spacing // 2
+    lon = -180_000 + np.arange(2 * define("COLS")) * spacing // 2
+    lat, lon = (v.ravel() * 10_000 for v in np.meshgrid(lat, lon, indexing="ij"))
+    a, b = original.wmm_table.lookup(lat, lon), mutant.wmm_table.lookup(lat, lon)
+    return inside and all(np.array_equal(a[k], b[k]) for k in a)
+
+
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
         "heading", "{p}_heading_atan2_64", ("[my = my & 0xFFFFu; -> ;]", "[mx = mx & 0xFFFFu; -> ;]"),
@@ -1525,6 +1548,16 @@ LISTED: tuple[Equivalent, ...] = (
         "(no sum overflows there)",
         "the differing set: latitudes +-90 degrees and two 1e-7 steps either side, at 145 longitudes, every "
         "output field compared", _wmm_latitudes_at_the_poles),
+    Equivalent(
+        "wmm_table", "{p}_wmm_table_at",
+        ("wx, wy, -[16384 -> 16385], 16384);", "wx, wy, -[16384 -> 16383], 16384);",
+         "wx, wy, -16384, [16384 -> 16385]);", "wx, wy, -16384, [16384 -> 16383]);",
+         "wx, wy, [0 -> 1], 65535) * 2u;", "wx, wy, 0, [65535 -> 65536]) * 2u;", "wx, wy, 0, [65535 -> 65534]) * 2u;"),
+        "the inclination and field channels' final clamps act only on a blend beyond the range; a blend lies "
+        "between its cell's corner values, and this table's are within -15 928 .. 15 799 and 11 015 .. 33 465 "
+        "(field / 2 nT): no bound one step tighter or looser is met",
+        "the mutant's tables read from its source (every node within [-16383, 16383], [1, 65534]), and the "
+        "lookups at every node and cell centre, every output field compared", _wmm_channel_clamps_never_reached),
 )
 
 

@@ -170,3 +170,33 @@ def test_every_output_field_is_written_whatever_the_memory_held(library, designs
         assert fields == {k: int(want[k][i]) for k in fields}, (lat[i], lon[i])
         assert returned[i] == fields["status"]
     assert [f["status"] for f in got] == [1] * 11 + [0] * 4
+
+
+def test_positions_beside_each_millidegree_step(library, designs):
+    """The lookup truncates positions to millidegrees: at remainders 0, 1, 9 998 and 9 999
+    (1e-7 degree units) either side of a step, over random cells, the C equals the model."""
+    table = designs.wmm_table
+    rng = np.random.default_rng(9999)
+    lat_mdeg = rng.integers(table.south_mdeg, table.north_mdeg, 400)
+    lon_mdeg = rng.integers(-180_000, 180_000, 400)
+    rest = np.array([0, 1, 9_998, 9_999])
+    lat = (lat_mdeg[:, None] * 10_000 + rest[None, :]).ravel()
+    lon = (lon_mdeg[:, None] * 10_000 + rest[None, :]).ravel()
+    for a, b in ((lat, np.repeat(lon_mdeg * 10_000, 4)), (np.repeat(lat_mdeg * 10_000, 4), lon)):
+        got, want = library.wmm_table.lookup(a, b), wmm_table_oracle(table, a, b)
+        for k in want:
+            assert np.array_equal(got[k].astype(np.int64), np.asarray(want[k], dtype=np.int64)), k
+
+
+def test_180_degrees_east_is_180_degrees_west(library, designs):
+    """At 2 000 latitudes over the table (rows and between them), the lookups at +180 and
+    -180 degrees are the same in every field, and the model's."""
+    table = designs.wmm_table
+    lat = np.random.default_rng(180).integers(table.south_mdeg * 10_000, table.north_mdeg * 10_000, 2000)
+    lat = np.r_[lat, np.arange(table.south_mdeg, table.north_mdeg + 1, table.spacing_mdeg) * 10_000]
+    east = library.wmm_table.lookup(lat, np.full_like(lat, 1_800_000_000))
+    west = library.wmm_table.lookup(lat, np.full_like(lat, -1_800_000_000))
+    want = wmm_table_oracle(table, lat, np.full_like(lat, -1_800_000_000))
+    for k in want:
+        assert np.array_equal(east[k], west[k]), k
+        assert np.array_equal(west[k].astype(np.int64), np.asarray(want[k], dtype=np.int64)), k
