@@ -200,3 +200,13 @@ def test_180_degrees_east_is_180_degrees_west(library, designs):
     for k in want:
         assert np.array_equal(east[k], west[k]), k
         assert np.array_equal(west[k].astype(np.int64), np.asarray(want[k], dtype=np.int64)), k
+
+
+def test_valid_on_each_day_at_and_beside_both_ends(library, designs):
+    """valid_on(milliyears) is 1 from the first to the last stated milliyear, both included
+    (the design's validity, rounded to 1/1000 year), 0 one step beyond either end."""
+    table = designs.wmm_table
+    valid_on = getattr(library.lib, c_function_name(library.manifest["kernels"]["wmm_table"]["c"]["valid_on"]))
+    first, last = round(table.valid_from * 1000), round(table.valid_until * 1000)
+    for m in (0, first - 1, first, first + 1, (first + last) // 2, last - 1, last, last + 1, 2**32 - 1):
+        assert valid_on(m) == int(first <= m <= last), m
