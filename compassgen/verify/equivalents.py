@@ -1031,16 +1031,8 @@ def _wmm_latitudes_at_the_poles(original: Library, mutant: Library) -> bool:
     return all(np.array_equal(a[k], b[k]) for k in a)
 
 
-def _wmm_channel_clamps_never_reached(original: Library, mutant: Library) -> bool:
-    """The inclination and field node values of the mutant's tables (read from its source)
-    lie within [-16383, 16383] and [1, 65534], inside every listed bound, original or
-    mutated; a blend lies between its corners, so neither clamp acts. Confirmed on the
-    lookups at every node and every cell's centre: every output field compared."""
-    from .table_mutants import tables
-
-    found = {t.name.rsplit("_", 1)[-1]: t.values for t in tables(_source(mutant, "wmm_table"))}
-    inside = (-16383 <= min(found["inclination"]) and max(found["inclination"]) <= 16383
-              and 1 <= min(found["field"]) and max(found["field"]) <= 65534)
+def _wmm_lookups_at_nodes_and_centres(original: Library, mutant: Library) -> bool:
+    """The lookups at every node and every cell's centre: every output field compared."""
     header = (original.directory / "include" / f"{original.manifest['prefix']}_wmm_table.h").read_text()
 
     def define(name: str) -> int:
@@ -1051,8 +1043,36 @@ def _wmm_channel_clamps_never_reached(original: Library, mutant: Library) -> boo
     lon = -180_000 + np.arange(2 * define("COLS")) * spacing // 2
     lat, lon = (v.ravel() * 10_000 for v in np.meshgrid(lat, lon, indexing="ij"))
     a, b = original.wmm_table.lookup(lat, lon), mutant.wmm_table.lookup(lat, lon)
-    return inside and all(np.array_equal(a[k], b[k]) for k in a)
+    return all(np.array_equal(a[k], b[k]) for k in a)
 
+
+def _wmm_channel_clamps_never_reached(original: Library, mutant: Library) -> bool:
+    """The inclination and field node values of the mutant's tables (read from its source)
+    lie within [-16383, 16383] and [1, 65534], inside every listed bound, original or
+    mutated; a blend lies between its corners, so neither clamp acts. Confirmed on the
+    lookups at every node and cell centre."""
+    from .table_mutants import tables
+
+    found = {t.name.rsplit("_", 1)[-1]: t.values for t in tables(_source(mutant, "wmm_table"))}
+    inside = (-16383 <= min(found["inclination"]) and max(found["inclination"]) <= 16383
+              and 1 <= min(found["field"]) and max(found["field"]) <= 65534)
+    return inside and _wmm_lookups_at_nodes_and_centres(original, mutant)
+
+
+def _wmm_plain_differences_within_16_bits(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: plain's two calls pass the corners of the int16_t
+    inclination and uint16_t field tables, so each corner difference, and the blend between
+    them, lies within +-65535, where a clamp at +-65536 acts no more than one at +-65535.
+    Confirmed on the lookups at every node and cell centre."""
+    from .table_mutants import tables
+
+    text = _source(mutant, "wmm_table")
+    types = {t.name.rsplit("_", 1)[-1]: t.ctype for t in tables(text)}
+    corners = re.findall(r"_wmm_table_plain\(((?:\(int32_t\)\w+\[[^\]]*\],\s*){4})wx, wy,", text)
+    names = {n for c in corners for n in re.findall(r"_wmm_table_(\w+)\[", c)}
+    return (len(corners) == 2 and names == {"inclination", "field"}
+            and (types.get("inclination"), types.get("field")) == ("int16_t", "uint16_t")
+            and _wmm_lookups_at_nodes_and_centres(original, mutant))
 
 LISTED: tuple[Equivalent, ...] = (
     Equivalent(
@@ -1558,6 +1578,18 @@ LISTED: tuple[Equivalent, ...] = (
         "(field / 2 nT): no bound one step tighter or looser is met",
         "the mutant's tables read from its source (every node within [-16383, 16383], [1, 65534]), and the "
         "lookups at every node and cell centre, every output field compared", _wmm_channel_clamps_never_reached),
+    Equivalent(
+        "wmm_table", "{p}_wmm_table_clamp", ("if (r [< -> <=] lo) {",),
+        "it decides differently only at r = lo, where it stores lo, the value r holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        _stores_the_same_on_a_tie("wmm_table", "{p}_wmm_table_clamp", "    if (r <= lo) {\n        r = lo;\n    }")),
+    Equivalent(
+        "wmm_table", "{p}_wmm_table_plain",
+        ("const int32_t offset = {p}_wmm_table_blend(v01 - v00, v10 - v00, v11 - v00, wx, wy, [65535 -> 65536]);",),
+        "the plain channels' corners are int16 and uint16 table values: their differences, and the blend between "
+        "them, lie within +-65535, which a clamp at +-65536 leaves as one at +-65535 does",
+        "symbolic (the mutant's two calls of plain and its tables' element types) and the lookups at every node "
+        "and cell centre, every output field compared", _wmm_plain_differences_within_16_bits),
 )
 
 
