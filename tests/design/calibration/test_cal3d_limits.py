@@ -119,23 +119,21 @@ def batch(library):
 
 # --- the fit with the solve replaced ------------------------------------------------------------
 
-@pytest.fixture(scope="module")
-def harness(library_dir, tmp_path_factory):
-    """cal3d_fit_harness.c (the library under test's lc_cal3d.c, solve replaced) with
-    lc_cal_num.c and lc_cal.c of the same library, as a cffi module."""
+def build_harness(library_dir: Path, out: Path):
+    """cal3d_fit_harness.c (library_dir's lc_cal3d.c, solve replaced) with lc_cal_num.c and
+    lc_cal.c of the same library, as a cffi module built in out."""
     library_dir = library_dir.resolve()
     manifest = json.loads((library_dir / "manifest.json").read_text())
     cdef = [line for k in ("calibration", "calibration3d") for line in manifest["kernels"][k]["c"]["cdef"]
             if line.startswith("typedef") or "lc_cal3d_finish(" in line]
     cdef = [line for line in cdef if "lc_cal_params_t" in line or "lc_cal_wide_t;" in line or "lc_cal3d_" in line]
+    ffi_declaration = "void harness_set(uint32_t size, uint8_t status, const int64_t coef[9], int64_t pivot, int32_t expo);\n"
     ffi = cffi.FFI()
-    ffi.cdef("\n".join(cdef) + "\nvoid harness_set(uint32_t size, uint8_t status, const int64_t coef[9], "
-             "int64_t pivot, int32_t expo);\n")
-    name = "_cal3d_fit_harness"
-    out = tmp_path_factory.mktemp("harness")
+    ffi.cdef("\n".join(cdef) + "\n" + ffi_declaration)
+    name = "_cal3d_fit_harness_" + out.name.replace("-", "_")
     source = out / HARNESS.name
     source.write_text(HARNESS.read_text())
-    ffi.set_source(name, '#include "lc_cal3d.h"\n',
+    ffi.set_source(name, '#include "lc_cal3d.h"\n' + ffi_declaration,
                    sources=[str(source), str(library_dir / "src" / "lc_cal_num.c"), str(library_dir / "src" / "lc_cal.c")],
                    include_dirs=[str(library_dir / "include"), str(library_dir / "src")],
                    extra_compile_args=["-std=c99", "-O2"])
@@ -144,6 +142,11 @@ def harness(library_dir, tmp_path_factory):
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+@pytest.fixture(scope="module")
+def harness(library_dir, tmp_path_factory):
+    return build_harness(library_dir, tmp_path_factory.mktemp("harness"))
 
 
 class Solved:
@@ -567,3 +570,19 @@ def test_random_coefficients_equal_the_model(solved, genuine, hamagure_state, mo
         solved.set(model, c, int(pivot * rng.uniform(0.1, 10)), expo)
         seen.append(solved.finish(st, model)[0])
     assert seen.count("OK") >= 30, seen
+
+
+# (dev b, d, q22) with a = e = f = 0, so that det Q = q11 q22 - round(d^2 q22 / 2^26) (Q48)
+# is exactly 2^44 - 1, 2^44 and 2^44 + 1: found by a search over q22 (q11 = 2 - q22)
+DET_EDGES = {(1 << 44) - 1: (15332519, 36574008), 1 << 44: (11695926, 40969004), (1 << 44) + 1: (15699806, 32920022)}
+
+
+@pytest.mark.parametrize("det", sorted(DET_EDGES))
+def test_det_at_its_lower_limit(solved, genuine, hamagure_state, det):
+    """det Q one below, at and one above 1/16 (2^44 in Q48): refused (ERR_RANGE) only below."""
+    coef, pivot, expo = genuine[k3.ELLIPSOID10]
+    b, d = DET_EDGES[det]
+    solved.set(k3.ELLIPSOID10, [0, b, d, 0, 0] + list(coef[5:]), pivot, expo)
+    assert solved.trace(hamagure_state, k3.ELLIPSOID10)["det_q48"] == det
+    status, rep = solved.finish(hamagure_state, k3.ELLIPSOID10)
+    assert (status == "ERR_RANGE") == (det < k3.DET_MIN_Q24 << 24)
