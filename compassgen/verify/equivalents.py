@@ -848,6 +848,104 @@ def _cal3d_online_int32_ties(original: Library, mutant: Library) -> bool:
     return "r = (int32_t)v;" in body and _function_text(mutant, "cal3d_online", "{p}_cal3d_online_int32") in forms
 
 
+# --- cal3d: the least-squares basis table of <prefix>_cal3d_fit ------------------------------------
+
+_BASIS_TABLE = re.compile(r"static const \w+_cal_basis_t table\[10\] = \{\n(.*?)\n    \};", re.S)
+_LITERAL = re.compile(r"-?\d+")
+
+
+def _basis_rows(text: str) -> list[list[int]]:
+    """The basis table's rows as their 14 literals: terms, the 3 x 3 exponents, the 3 signs, the format."""
+    match = _BASIS_TABLE.search(text)
+    rows = [[int(v) for v in _LITERAL.findall(line)] for line in match.group(1).splitlines()] if match else []
+    return rows if rows and all(len(row) == 14 for row in rows) else []
+
+
+def _unread_or_same_sign(before: list[int], after: list[int]) -> bool:
+    """Whether a row changed only where lc_cal_num's Gram entries cannot see it: an exponent or a
+    sign of a term beyond the row's count (never read), or a read sign keeping its sign."""
+    if before[0] != after[0] or before[13] != after[13]:
+        return False
+    terms = before[0]
+    for i in range(1, 13):
+        slot = (i - 1) // 3 if i < 10 else i - 10
+        if before[i] == after[i] or slot >= terms:
+            continue
+        if i < 10 or (before[i] > 0) != (after[i] > 0) or (before[i] < 0) != (after[i] < 0):
+            return False
+    return True
+
+
+def _basis_table_sites() -> tuple[str, ...]:
+    """describe() of every mutant of the basis table (codegen/templates/cal3d.c.in) that
+    _unread_or_same_sign admits."""
+    from ..codegen.render import load_template
+    from .mutate import find_mutants
+
+    match = _BASIS_TABLE.search(load_template("cal3d.c.in").replace("{{p}}", "lc"))
+    text = "void f(void)\n{\n" + match.group(0) + "\n}\n"
+    sites = []
+    for m in find_mutants("table.c", text):
+        before, after = _basis_rows(text), _basis_rows(m.apply(text))
+        if before and after and all(_unread_or_same_sign(b, a) for b, a in zip(before, after)):
+            sites.append(m.describe(text))
+    return tuple(sites)
+
+
+def _cal3d_basis_unread_or_same_sign(original: Library, mutant: Library) -> bool:
+    """Symbolic, on both texts: the mutant's basis table is the original's with one literal
+    changed where _unread_or_same_sign admits it, lc_cal3d_fit copies its rows whole, and
+    lc_cal_num.c reads a basis function's exponents and signs only in the Gram entry, for the
+    terms below its count, and its signs only through the sign of their product."""
+    before, after = _basis_rows(_source(original, "cal3d")), _basis_rows(_source(mutant, "cal3d"))
+    num = _source(mutant, "cal_num")
+    gram = _function_text(mutant, "cal_num", "{p}_cal_num_gram_entry")
+    return (len(before) == len(after) == 10 and sum(b != a for b, a in zip(before, after)) == 1
+            and all(_unread_or_same_sign(b, a) for b, a in zip(before, after))
+            and "basis[size] = table[i];" in _source(mutant, "cal3d")
+            and num.count("->sign[") == 2 and num.count("->exponent[") == 6
+            and "for (s = 0u; s < (uint32_t)a->terms; s++) {" in gram
+            and "for (t = 0u; t < (uint32_t)b->terms; t++) {" in gram
+            and "if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) < 0) {" in gram)
+
+
+# Q eigenvalues (trace 3) of the shapes the fit admits at its edges: the sphere, det Q just
+# above 1/16 (the smallest eigenvalue there is the smallest any admitted Q has, 4 det / 9 at
+# least), and one eigenvalue near 1/36 with two equal
+CAL3D_SHAPES = ((1.0, 1.0, 1.0), (2.44, 0.5, 0.06), (2.38, 0.58, 0.04), (0.03, 1.485, 1.485), (1.9, 1.05, 0.05))
+
+
+def _cal3d_fit_effects(library: Library) -> list[bytes]:
+    """<prefix>_cal3d_finish on 600 samples of an ellipsoid of each CAL3D_SHAPES (rotated,
+    moved by up to 300 counts, fields of 40 and 2000 counts and the largest within int16),
+    each model and radius 1, 8192, 16384: status, params and report bytes."""
+    ffi, lib, prefix = library.ffi, library.lib, library.manifest["prefix"]
+    init, add, finish = (getattr(lib, f"{prefix}_cal3d_{name}") for name in ("init", "add", "finish"))
+    rng = np.random.default_rng(36)
+    out = []
+    for eigen in CAL3D_SHAPES:
+        rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+        axes = 1 / np.sqrt(np.array(eigen))                      # semi-axes for k = 1
+        for field in (40.0, 2000.0, 32000.0 / axes.max()):
+            u = rng.normal(size=(600, 3))
+            u /= np.linalg.norm(u, axis=1, keepdims=True)
+            points = np.round((u * axes * field) @ rotation.T + rng.uniform(-300, 300, 3))
+            state = ffi.new(f"{prefix}_cal3d_t *")
+            init(state)
+            for p in np.clip(points, -32768, 32767).astype(int).tolist():
+                add(state, ffi.new("int16_t[3]", p))
+            for model, radius in itertools.product((4, 7, 10), (1, 8192, 16384)):
+                params = ffi.new(f"{prefix}_cal_params_t *")
+                report = ffi.new(f"{prefix}_cal3d_report_t *")
+                status = finish(state, model, radius, params, report)
+                out.append(bytes([status]) + bytes(ffi.buffer(params)) + bytes(ffi.buffer(report)))
+    return out
+
+
+def _cal3d_fits_agree(original: Library, mutant: Library) -> bool:
+    return _cal3d_fit_effects(original) == _cal3d_fit_effects(mutant)
+
+
 ONLINE_RADIUS = 8192
 
 
@@ -1478,6 +1576,44 @@ LISTED: tuple[Equivalent, ...] = (
         "refits of states with every fresh bit set, bytes compared",
         _online_error_scans_after_the_fresh_bits_are_cleared)
       for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
+    Equivalent(
+        "cal3d", "{p}_cal3d_fit", _basis_table_sites(),
+        "the least-squares basis table: lc_cal_num's Gram entry reads the exponents and signs of a basis "
+        "function's terms below its count only (a change to an unused slot is never read), and a sign only "
+        "through whether the product of two signs is negative (1 -> 2 and -1 -> -2 keep every product's sign)",
+        "symbolic (both tables parsed: exactly one literal differs, in an unread slot or a read sign keeping its "
+        "sign; lc_cal3d_fit copies rows whole; lc_cal_num.c reads ->sign[ and ->exponent[ only in "
+        "lc_cal_num_gram_entry's loops below a->terms, b->terms, and the signs only in `sign * sign < 0`)",
+        _cal3d_basis_unread_or_same_sign),
+    *(Equivalent(
+        "cal3d", function, changes,
+        "range limits no admitted fit comes near: Newton-Schulz runs on A = Q / 2 only after Q is shown positive "
+        "definite with trace 3 and det Q >= 1/16, so every eigenvalue of A is in [1/72, 3/2); Y, Z and T are "
+        "polynomials in A whose eigenvalues go monotonically from lambda, 1, (3 - lambda) / 2 to sqrt(lambda), "
+        "lambda^-1/2 and 1, so no entry passes sqrt(72) < 9 (the limit is 64: 2^36 in Q30); |Z d| in Q15 stays "
+        "below 9 x 3 x 2^15 < 2^24, the extent below 2^32 x 2^22 / 46341 < 2^58, sqrtm(Q) sqrt 2 below 2^31 < 2^37: "
+        "the clamps and the overflow flag of the products never act, and a limit moved by one, a comparison made "
+        "non-strict or the flag's store changed decides nothing",
+        "sampled at the admitted shapes' edges: ellipsoids with the eigenvalues of CAL3D_SHAPES (det Q just "
+        "above 1/16, the smallest eigenvalue near 1/36), rotated, at fields of 40 counts to full scale, every "
+        "model and radius 1, 8192, 16384: status, params and report bytes compared", _cal3d_fits_agree)
+      for function, changes in (
+          ("", ("#define {P}_CAL3D_NS_LIMIT [68719476736LL -> 68719476737LL]",
+                "#define {P}_CAL3D_NS_LIMIT [68719476736LL -> 68719476735LL]")),
+          ("{p}_cal3d_clamp", ("if (r [> -> >=] limit) {", "[r = limit; -> ;]", "} else if (r [< -> <=] -limit) {",
+                               "[r = -limit; -> ;]")),
+          ("{p}_cal3d_matmul", (
+              "if ({p}_cal_num_wide_scale(&sum, 30, {P}_CAL3D_NS_LIMIT [- -> +] 1, &out[i]) == 0u) {",
+              "if ({p}_cal_num_wide_scale(&sum, 30, {P}_CAL3D_NS_LIMIT - [1 -> 2], &out[i]) == 0u) {",
+              "if ({p}_cal_num_wide_scale(&sum, 30, {P}_CAL3D_NS_LIMIT - [1 -> 0], &out[i]) == 0u) {",
+              "[*ok = 0u; -> ;]", "*ok = [0u -> 1u];")),
+          ("{p}_cal3d_coverage", (
+              "zd = {p}_cal3d_clamp({p}_round_shift64(zd, 15u), [16777216LL -> 16777217LL]);",
+              "zd = {p}_cal3d_clamp({p}_round_shift64(zd, 15u), [16777216LL -> 16777215LL]);",
+              "[288230376151711744LL -> 288230376151711745LL]);", "[288230376151711744LL -> 288230376151711743LL]);")),
+          ("{p}_cal3d_fit", (
+              "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 3]),",
+              "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 1]),")))),
 )
 
 

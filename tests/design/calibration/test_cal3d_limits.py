@@ -24,6 +24,7 @@ import cffi
 import numpy as np
 import pytest
 
+from compassgen.design import fixedpoint as fx
 from compassgen.design.calibration import kernel3d as k3
 from compassgen.design.calibration.intmath import box_centre, muldiv, scale_pow2, solve, wrap128
 from compassgen.design.calibration.kernel import COUNTER_MAX, MAX_RADIUS, STATUS, CalParams
@@ -586,3 +587,44 @@ def test_det_at_its_lower_limit(solved, genuine, hamagure_state, det):
     assert solved.trace(hamagure_state, k3.ELLIPSOID10)["det_q48"] == det
     status, rep = solved.finish(hamagure_state, k3.ELLIPSOID10)
     assert (status == "ERR_RANGE") == (det < k3.DET_MIN_Q24 << 24)
+
+
+# Deviations (ELLIPSOID7: a, b, Q24) whose Z = Q^(-1/2) (Newton-Schulz, Q30) puts component 1
+# of Z d for the axis d = (1, -1, 0) one below a rounding tie of its Q15 value (the sum is
+# 2^14 - 1 modulo 2^15), where one more would make |Z d| one less: found by a search over
+# random deviations with the model's newton_schulz.
+NORM_EDGE = (k3.ELLIPSOID7, (4444990, 111664), 4, 1)
+
+
+def test_a_bin_decided_by_the_last_unit_of_its_extent(solved, genuine, hamagure_state):
+    """The bin +d of that axis with its reach between 8 times the extents of |Z d| and of
+    |Z d| - 1 (G moved so that sqrt(k) puts it there): the bin is not reached, as the model
+    says; the sums' rounding tie is asserted from the model's Z."""
+    model, devs, j, comp = NORM_EDGE
+    coef, pivot, expo = genuine[model]
+    coef = list(devs) + list(coef[len(devs):])
+    st = copy_state(hamagure_state)
+    solved.set(model, coef, pivot, expo)
+    tr = solved.trace(st, model)
+    axis = k3.AXES[j]
+    sums = [sum(tr["Z"][i][m] * axis[m] for m in range(3)) for i in range(3)]
+    assert sums[comp] % (1 << 15) == (1 << 14) - 1
+    w = [fx.round_shift(v, 15) for v in sums]
+    norm = k3.isqrt(sum(v * v for v in w))
+    w[comp] = fx.round_shift(sums[comp] + 1, 15)
+    assert k3.isqrt(sum(v * v for v in w)) == norm - 1
+    box = [box_centre(st.lo[i], st.hi[i]) for i in range(3)]
+    dc = sum(d * c for d, c in zip(axis, tr["centre_q16"]))
+    db = sum(d * b for d, b in zip(axis, box))
+    reach = (st.hi[j] - db) * 65536 - dc
+    # sqrt(k) (Q16) with 8 md(sqrt k, norm - 1, SQRT2) <= 10 reach < 8 md(sqrt k, norm, SQRT2)
+    root = (10 * reach * k3.SQRT2_Q15) // (8 * norm) + 1 + (10 * reach * k3.SQRT2_Q15) // (8 * norm * norm) // 2
+    k_target = -(-root * root // 65536)
+    coef[-1] += (tr["k_q16"] - k_target) // 256
+    solved.set(model, coef, pivot, expo)
+    tr = solved.trace(st, model)
+    root_k = k3.isqrt(tr["k_q16"] << 16)
+    extents = [muldiv(root_k, n, k3.SQRT2_Q15) for n in (norm - 1, norm)]
+    assert 8 * extents[0] <= 10 * reach < 8 * extents[1], (extents, reach)
+    status, rep = solved.finish(st, model)
+    assert not (rep.covered >> (2 * j)) & 1 and rep.field > 0
