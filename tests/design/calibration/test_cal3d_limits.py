@@ -628,3 +628,70 @@ def test_a_bin_decided_by_the_last_unit_of_its_extent(solved, genuine, hamagure_
     assert 8 * extents[0] <= 10 * reach < 8 * extents[1], (extents, reach)
     status, rep = solved.finish(st, model)
     assert not (rep.covered >> (2 * j)) & 1 and rep.field > 0
+
+
+ONE_Q24 = 1 << 24
+
+
+@pytest.mark.parametrize("devs, q00, m2, det", [
+    ((-ONE_Q24, 0, 0, 0, 0), 0, None, None),                       # q00 = 0
+    ((-ONE_Q24 + 1, 0, 0, 0, 0), 1, None, None),                   # q00 = 1 (det tiny: out of range)
+    ((-ONE_Q24 + 1, -ONE_Q24 + 1, 2, 0, 0), 1, 0, None),           # q00 q11 - d^2 / 4 = 0
+    ((-ONE_Q24 + 1, -ONE_Q24 + 1, 0, 0, 0), 1, 1, None),           # ... = 1
+    ((ONE_Q24 // 2, ONE_Q24 // 2, 0, 0, 0), None, None, 0),        # q22 = 0: det Q = 0
+    ((ONE_Q24 // 2, ONE_Q24 // 2 - 1, 0, 0, 0), None, None, None),  # q22 = 2^-24: det Q tiny
+])
+def test_positive_definiteness_at_zero_and_one(solved, genuine, hamagure_state, devs, q00, m2, det):
+    """Q's leading minors exactly 0 and 1 (Q24, Q48): 0 is no ellipsoid (ERR_NOT_ELLIPSE), a
+    positive minor passes to the det range test (ERR_RANGE for these tiny ones)."""
+    coef, pivot, expo = genuine[k3.ELLIPSOID10]
+    solved.set(k3.ELLIPSOID10, list(devs) + list(coef[5:]), pivot, expo)
+    tr = solved.trace(hamagure_state, k3.ELLIPSOID10)
+    a, b, d = devs[:3]
+    assert q00 is None or ONE_Q24 + a == q00
+    assert m2 is None or (ONE_Q24 + a) * (ONE_Q24 + b) - fx.round_shift(d * d, 2) == m2
+    assert det is None or tr["det_q48"] == det
+    status, _ = solved.finish(hamagure_state, k3.ELLIPSOID10)
+    zero = 0 in (q00, m2, det)
+    assert status == ("ERR_NOT_ELLIPSE" if zero else "ERR_RANGE"), status
+
+
+def bin_terms(tr: dict, st: k3.State3d, j: int, plus: bool) -> tuple[int, int]:
+    """(reach, norm) of bin +-AXES[j] from the fit's trace: the coverage rule's two sides are
+    10 reach and 8 md(sqrt k, norm, SQRT2_Q15)."""
+    axis = k3.AXES[j]
+    box = [box_centre(st.lo[i], st.hi[i]) for i in range(3)]
+    dc = sum(d * c for d, c in zip(axis, tr["centre_q16"]))
+    db = sum(d * b for d, b in zip(axis, box))
+    reach = (st.hi[j] - db) * 65536 - dc if plus else (db - st.lo[j]) * 65536 + dc
+    w = [fx.round_shift(sum(tr["Z"][i][m] * axis[m] for m in range(3)), 15) for i in range(3)]
+    return reach, k3.isqrt(sum(v * v for v in w))
+
+
+@pytest.mark.parametrize("j, plus", [(3, True), (3, False), (12, True), (12, False)])
+def test_a_bin_reached_exactly_at_its_threshold(solved, genuine, hamagure_state, j, plus):
+    """A sphere fit whose bin +-d has 10 reach == 8 extent exactly (D and the extreme moved
+    so that reach is a multiple of 4 and some sqrt(k) gives the extent 10 reach / 8, G so
+    that k has that root): reached."""
+    genuine_coef, pivot, expo = genuine[k3.SPHERE]
+    for shift, further in itertools.product(range(8), range(4)):   # D by 2: the centre's x by 1 (Q16)
+        coef = [genuine_coef[0] + 2 * shift] + list(genuine_coef[1:])
+        st = copy_state(hamagure_state)
+        (st.hi if plus else st.lo)[j] += further if plus else -further
+        solved.set(k3.SPHERE, coef, pivot, expo)
+        reach, norm = bin_terms(solved.trace(st, k3.SPHERE), st, j, plus)
+        extent = 10 * reach // 8
+        roots = [r for r in range(extent * k3.SQRT2_Q15 // norm - 2, extent * k3.SQRT2_Q15 // norm + 3)
+                 if muldiv(r, norm, k3.SQRT2_Q15) == extent]
+        if reach % 4 == 0 and roots:
+            break
+    assert reach % 4 == 0 and roots, (reach, norm)
+    k0 = solved.trace(st, k3.SPHERE)["k_q16"]
+    k = -(-roots[0] ** 2 // 65536)
+    k += (k0 - k) % 256                                     # k0 - 256 dG
+    coef[3] += (k0 - k) // 256
+    solved.set(k3.SPHERE, coef, pivot, expo)
+    tr = solved.trace(st, k3.SPHERE)
+    assert k3.isqrt(tr["k_q16"] << 16) == roots[0] and bin_terms(tr, st, j, plus) == (reach, norm)
+    status, rep = solved.finish(st, k3.SPHERE)
+    assert (rep.covered >> (2 * j + (0 if plus else 1))) & 1
