@@ -946,6 +946,16 @@ def _cal3d_fits_agree(original: Library, mutant: Library) -> bool:
     return _cal3d_fit_effects(original) == _cal3d_fit_effects(mutant)
 
 
+def _cal3d_fit_holds(*lines: str):
+    """A symbolic check: the mutant's <prefix>_cal3d_fit holds every one of `lines` ({P} the
+    prefix) once - the statements the listing's reason rests on."""
+    def check(original: Library, mutant: Library) -> bool:
+        fit = _function_text(mutant, "cal3d", "{p}_cal3d_fit")
+        upper = mutant.manifest["prefix"].upper()
+        return bool(fit) and all(fit.count(line.replace("{P}", upper)) == 1 for line in lines)
+    return check
+
+
 ONLINE_RADIUS = 8192
 
 
@@ -1614,6 +1624,39 @@ LISTED: tuple[Equivalent, ...] = (
           ("{p}_cal3d_fit", (
               "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 3]),",
               "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 1]),")))),
+    Equivalent(
+        "cal3d", "{p}_cal3d_add",
+        ("if ((state->count == 0u) || (d [< -> <=] state->min[j])) {",
+         "if ((state->count == 0u) || (d [> -> >=] state->max[j])) {"),
+        "decides differently only when the projection equals the extreme, where it stores the value the extreme "
+        "holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        lambda original, mutant: any(_stores_the_same_on_a_tie("cal3d", "{p}_cal3d_add", block)(
+            original, mutant) for block in (
+                "            if ((state->count == 0u) || (d <= state->min[j])) {\n                state->min[j] = d;\n",
+                "            if ((state->count == 0u) || (d >= state->max[j])) {\n                state->max[j] = d;\n"))),
+    *(Equivalent(
+        "cal3d", function, (change,),
+        "det Q is range-tested only after q00 > 0, q00 q11 - q01^2 > 0 and det Q > 0 (Q positive definite), and a "
+        "positive definite Q of trace 3 has det Q <= (trace / 3)^3 = 1, 2^48 in Q48 (three roundings add at most "
+        "2): never near the upper limit 4 (2^50), so the limit moved by one or the test made non-strict decides "
+        "nothing",
+        "symbolic (the mutant's fit tests q[0], adj[5] and det <= 0 first, then the range)",
+        _cal3d_fit_holds("if ((q[0] <= 0) || (adj[5] <= 0) || (det <= 0)) {",
+                         "{P}_CAL3D_Q24 + dev[0], {P}_CAL3D_Q24 + dev[1], ({P}_CAL3D_Q24 - dev[0]) - dev[1] };"))
+      for function, change in (
+          ("", "#define {P}_CAL3D_DET_MAX [1125899906842624LL -> 1125899906842625LL]"),
+          ("", "#define {P}_CAL3D_DET_MAX [1125899906842624LL -> 1125899906842623LL]"),
+          ("{p}_cal3d_fit", "} else if ((ok == 0u) || (det < {P}_CAL3D_DET_MIN) || (det [> -> >=] {P}_CAL3D_DET_MAX)) {"))),
+    Equivalent(
+        "cal3d", "{p}_cal3d_fit", ("[centre[i] = 0; -> ;]", "centre[i] = [0 -> 1];"),
+        "the centre out of range clears ok, and with ok cleared the fit returns ERR_RANGE right after the loop "
+        "without reading centre[] (the loop itself only writes it): the value stored there is never read",
+        "symbolic (the mutant's fit holds the loop's store and `if (ok == 0u)` -> ERR_RANGE right after the loop, "
+        "whose else branch and the status == OK block after it are the only reads of centre[])",
+        _cal3d_fit_holds("                    centre[i] = -sum;\n",
+                         "                }\n                if (ok == 0u) {\n                    status = {P}_CAL_ERR_RANGE;\n"
+                         "                } else {\n                    /* k = c' Q c - G")),
 )
 
 

@@ -38,6 +38,7 @@ RADIUS = 8192
 MODELS = (k3.SPHERE, k3.ELLIPSOID7, k3.ELLIPSOID10)
 SIZE = {m: k3.DEVIATIONS_OF[m] + 5 for m in MODELS}       # basis functions of each model (the target last)
 MASK64 = 2**64 - 1
+ONE_Q24 = 1 << 24
 
 
 # --- states and reports -------------------------------------------------------------------------
@@ -384,13 +385,19 @@ def test_each_deviation_at_its_range_limit(solved, genuine, hamagure_state, mode
 
 @pytest.mark.parametrize("model", MODELS)
 def test_linear_terms_and_constant_at_their_range_limit(solved, genuine, hamagure_state, model):
-    """D, E, F at +-2^40 and one inside, G at +-2^46 and one inside."""
+    """D, E, F at +-2^40 and one inside, G at +-2^46 and one inside, with the recording's
+    deviations and (ellipsoids) with q00 = 0, where inside the limits the verdict is the
+    shape's (ERR_NOT_ELLIPSE), not the range's."""
     coef, pivot, expo = genuine[model]
     nd = k3.DEVIATIONS_OF[model]
-    for i, limit in [(nd, k3.LIN_LIMIT), (nd + 1, k3.LIN_LIMIT), (nd + 2, k3.LIN_LIMIT), (nd + 3, k3.G_LIMIT)]:
+    shapes = [coef] if model == k3.SPHERE else [coef, with_coef(coef, c0=-ONE_Q24)]
+    for base, (i, limit) in itertools.product(shapes, [(nd, k3.LIN_LIMIT), (nd + 1, k3.LIN_LIMIT),
+                                                        (nd + 2, k3.LIN_LIMIT), (nd + 3, k3.G_LIMIT)]):
         for value in (limit, limit - 1, -limit, -limit + 1):
-            solved.set(model, with_coef(coef, **{f"c{i}": value}), pivot, expo)
-            solved.finish(hamagure_state, model)
+            solved.set(model, with_coef(base, **{f"c{i}": value}), pivot, expo)
+            status, _ = solved.finish(hamagure_state, model)
+            if base is not coef:
+                assert status == ("ERR_RANGE" if abs(value) == limit else "ERR_NOT_ELLIPSE")
     solved.set(model, with_coef(coef, **{f"c{nd + 3}": k3.G_LIMIT - 1}), pivot, expo)
     assert solved.finish(hamagure_state, model)[0] == "ERR_NOT_ELLIPSE"          # k < 0, not refused by G's range
 
@@ -629,8 +636,6 @@ def test_a_bin_decided_by_the_last_unit_of_its_extent(solved, genuine, hamagure_
     status, rep = solved.finish(st, model)
     assert not (rep.covered >> (2 * j)) & 1 and rep.field > 0
 
-
-ONE_Q24 = 1 << 24
 
 
 @pytest.mark.parametrize("devs, q00, m2, det", [
