@@ -17,6 +17,7 @@ from __future__ import annotations
 import importlib.util
 import itertools
 import json
+from fractions import Fraction
 from pathlib import Path
 from unittest import mock
 
@@ -700,3 +701,34 @@ def test_a_bin_reached_exactly_at_its_threshold(solved, genuine, hamagure_state,
     assert k3.isqrt(tr["k_q16"] << 16) == roots[0] and bin_terms(tr, st, j, plus) == (reach, norm)
     status, rep = solved.finish(st, k3.SPHERE)
     assert (rep.covered >> (2 * j + (0 if plus else 1))) & 1
+
+
+def error_fraction(pivot: int, expo: int, count: int, k: int) -> Fraction:
+    """rms 2^23 / k before the fit error's last rounding (rms itself rounded, as the model)."""
+    rms = muldiv(scale_pow2(pivot, expo - 7), 1 << 16, k3.isqrt(count << 32))
+    return Fraction(rms << 23, k)
+
+
+@pytest.mark.parametrize("model", MODELS)
+def test_fit_error_rounding_at_its_half(solved, genuine, hamagure_state, model):
+    """Pivots whose fit error rms 2^23 / k lies within 10^-4 below and above a half (count
+    301: sqrt(N) 2^16 odd), about 3 %: the rounding of each step and its constants decide."""
+    st = copy_state(hamagure_state)
+    st.count = 301
+    coef, _, expo = genuine[model]
+    k = solved.trace(st, model)["k_q16"]
+    start = pivot_for_error(k, st.count, expo, 2000)
+    found = {}
+    for pivot in range(start, start + 200000):
+        part = error_fraction(pivot, expo, st.count, k) % 1
+        side = "below" if Fraction(1, 2) - Fraction(1, 10000) <= part < Fraction(1, 2) else \
+            "above" if Fraction(1, 2) <= part < Fraction(1, 2) + Fraction(1, 10000) else None
+        if side is not None and side not in found:
+            found[side] = pivot
+            if len(found) == 2:
+                break
+    assert len(found) == 2, found
+    for pivot in found.values():
+        solved.set(model, coef, pivot, expo)
+        status, rep = solved.finish(st, model)
+        assert rep.fit_error == int(error_fraction(pivot, expo, st.count, k) + Fraction(1, 2))     # halves up
