@@ -526,8 +526,9 @@ def test_fit_error_at_its_ends(solved, genuine, hamagure_state, want):
 def test_a_refused_ellipsoid_is_judged_by_the_sphere(solved, genuine, hamagure_state, thresholds, model, refusal):
     """An ellipsoid refused for its shape (by the solve, or a deviation at its limit) with
     the sphere's fit error at 10 % (6554) and one either side, and the sphere's bins one
-    short of and at the ellipsoid's need: ERR_COVERAGE with the sphere's bins only when
-    both are below; a sphere that is refused itself (G at its limit) judges nothing."""
+    short of and at the ellipsoid's need (and short of its own: the sphere's ERR_COVERAGE):
+    ERR_COVERAGE with the sphere's bins only when both are below; a sphere that is refused
+    itself (G at its limit) judges nothing."""
     coef, pivot, expo = genuine[model]
     if refusal == "deviation":
         solved.set(model, with_coef(coef, c0=k3.DEV_LIMIT[0]), pivot, expo)
@@ -535,7 +536,7 @@ def test_a_refused_ellipsoid_is_judged_by_the_sphere(solved, genuine, hamagure_s
         solved.set(model, coef, pivot, expo, refusal)
     s_coef, _, s_expo = genuine[k3.SPHERE]
     need = k3.MIN_DIRECTIONS[model]
-    for missing in (k3.DIRECTIONS - need + 1, k3.DIRECTIONS - need):
+    for missing in (k3.DIRECTIONS - need + 1, k3.DIRECTIONS - need, k3.DIRECTIONS - k3.MIN_DIRECTIONS[k3.SPHERE] + 1):
         st = copy_state(hamagure_state)
         for j, plus, t in thresholds[k3.SPHERE][:missing]:
             (st.hi if plus else st.lo)[j] = t - 1 if plus else t + 1
