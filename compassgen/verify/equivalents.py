@@ -1060,6 +1060,16 @@ def _stores_the_same_on_a_tie(stem: str, function: str, block: str):
     return check
 
 
+def store_tie_equivalent(stem: str, function: str, changes: tuple[str, ...], blocks: tuple[str, ...],
+                         reason: str) -> Equivalent:
+    """A running extreme's comparison made non-strict: listed with _stores_the_same_on_a_tie
+    for each of its mutated `blocks`."""
+    return Equivalent(stem, function, changes, reason,
+                      "symbolic (the mutant's function holds the comparison and its one assignment once)",
+                      lambda original, mutant: any(_stores_the_same_on_a_tie(stem, function, block)(original, mutant)
+                                                   for block in blocks))
+
+
 def _online_shift_difference_within_15(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's text: <prefix>_cal3d_online_at is called only by the blend,
     with `from` one of two shifts masked by `& 15u` and `to` the larger of them, so d = to -
@@ -1568,15 +1578,12 @@ LISTED: tuple[Equivalent, ...] = (
         "the test differs from `< 0` only at v[face] = 0, and it sits inside `top != 0u` with top = |v[face]|",
         "symbolic (the mutant's function: top, its guard, the one sign test of v[face])",
         _online_top_axis_is_not_zero),
-    Equivalent(
+    store_tie_equivalent(
         "cal3d_online", "{p}_cal3d_online_add",
         ("if (raw[i] [< -> <=] state->box_min[i]) {", "if (raw[i] [> -> >=] state->box_max[i]) {"),
-        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        lambda original, mutant: any(_stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_add", block)(
-            original, mutant) for block in (
-                "        if (raw[i] <= state->box_min[i]) {\n            state->box_min[i] = raw[i];\n        }\n",
-                "        if (raw[i] >= state->box_max[i]) {\n            state->box_max[i] = raw[i];\n        }\n"))),
+        ("        if (raw[i] <= state->box_min[i]) {\n            state->box_min[i] = raw[i];\n        }\n",
+         "        if (raw[i] >= state->box_max[i]) {\n            state->box_max[i] = raw[i];\n        }\n"),
+        "decides differently only when the sample equals the box's end, where it stores the value the end holds"),
     *(Equivalent(
         "cal3d_online", function, (f"for ({var} = 0u; {var} [< -> <=] {{P}}_CAL3D_BINS; {var}++) {{",),
         "the extra bin 96 tests bit 0 of filled[3], one past the array: fresh[0], the struct's next member, which "
@@ -1624,17 +1631,14 @@ LISTED: tuple[Equivalent, ...] = (
           ("{p}_cal3d_fit", (
               "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 3]),",
               "gain[i] = {p}_cal_num_md((int64_t)radius * {p}_cal3d_clamp(s, {P}_CAL3D_NS_LIMIT * [2 -> 1]),")))),
-    Equivalent(
+    store_tie_equivalent(
         "cal3d", "{p}_cal3d_add",
         ("if ((state->count == 0u) || (d [< -> <=] state->min[j])) {",
          "if ((state->count == 0u) || (d [> -> >=] state->max[j])) {"),
+        ("            if ((state->count == 0u) || (d <= state->min[j])) {\n                state->min[j] = d;\n",
+         "            if ((state->count == 0u) || (d >= state->max[j])) {\n                state->max[j] = d;\n"),
         "decides differently only when the projection equals the extreme, where it stores the value the extreme "
-        "holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        lambda original, mutant: any(_stores_the_same_on_a_tie("cal3d", "{p}_cal3d_add", block)(
-            original, mutant) for block in (
-                "            if ((state->count == 0u) || (d <= state->min[j])) {\n                state->min[j] = d;\n",
-                "            if ((state->count == 0u) || (d >= state->max[j])) {\n                state->max[j] = d;\n"))),
+        "holds"),
     *(Equivalent(
         "cal3d", function, (change,),
         "det Q is range-tested only after q00 > 0, q00 q11 - q01^2 > 0 and det Q > 0 (Q positive definite), and a "
