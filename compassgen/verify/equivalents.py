@@ -1651,7 +1651,8 @@ LISTED: tuple[Equivalent, ...] = (
       for function, change in (
           ("", "#define {P}_CAL3D_DET_MAX [1125899906842624LL -> 1125899906842625LL]"),
           ("", "#define {P}_CAL3D_DET_MAX [1125899906842624LL -> 1125899906842623LL]"),
-          ("{p}_cal3d_fit", "} else if ((ok == 0u) || (det < {P}_CAL3D_DET_MIN) || (det [> -> >=] {P}_CAL3D_DET_MAX)) {"))),
+          ("{p}_cal3d_fit",
+           "} else if ((ok == 0u) || (det < {P}_CAL3D_DET_MIN) || (det [> -> >=] {P}_CAL3D_DET_MAX)) {"))),
     Equivalent(
         "cal3d", "{p}_cal3d_fit", ("[centre[i] = 0; -> ;]", "centre[i] = [0 -> 1];"),
         "the centre out of range clears ok, and with ok cleared the fit returns ERR_RANGE right after the loop "
@@ -1659,7 +1660,8 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's fit holds the loop's store and `if (ok == 0u)` -> ERR_RANGE right after the loop, "
         "whose else branch and the status == OK block after it are the only reads of centre[])",
         _cal3d_fit_holds("                    centre[i] = -sum;\n",
-                         "                }\n                if (ok == 0u) {\n                    status = {P}_CAL_ERR_RANGE;\n"
+                         "                }\n                if (ok == 0u) {\n"
+                         "                    status = {P}_CAL_ERR_RANGE;\n"
                          "                } else {\n                    /* k = c' Q c - G")),
 )
 

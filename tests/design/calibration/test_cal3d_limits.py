@@ -130,14 +130,15 @@ def build_harness(library_dir: Path, out: Path):
     cdef = [line for k in ("calibration", "calibration3d") for line in manifest["kernels"][k]["c"]["cdef"]
             if line.startswith("typedef") or "lc_cal3d_finish(" in line]
     cdef = [line for line in cdef if "lc_cal_params_t" in line or "lc_cal_wide_t;" in line or "lc_cal3d_" in line]
-    ffi_declaration = "void harness_set(uint32_t size, uint8_t status, const int64_t coef[9], int64_t pivot, int32_t expo);\n"
+    ffi_declaration = ("void harness_set(uint32_t size, uint8_t status, const int64_t coef[9], int64_t pivot, "
+                       "int32_t expo);\n")
     ffi = cffi.FFI()
     ffi.cdef("\n".join(cdef) + "\n" + ffi_declaration)
     name = "_cal3d_fit_harness_" + out.name.replace("-", "_")
     source = out / HARNESS.name
     source.write_text(HARNESS.read_text())
     ffi.set_source(name, '#include "lc_cal3d.h"\n' + ffi_declaration,
-                   sources=[str(source), str(library_dir / "src" / "lc_cal_num.c"), str(library_dir / "src" / "lc_cal.c")],
+                   sources=[str(source)] + [str(library_dir / "src" / f) for f in ("lc_cal_num.c", "lc_cal.c")],
                    include_dirs=[str(library_dir / "include"), str(library_dir / "src")],
                    extra_compile_args=["-std=c99", "-O2"])
     so = ffi.compile(tmpdir=str(out), verbose=False)
@@ -559,8 +560,8 @@ def test_random_coefficients_equal_the_model(solved, genuine, hamagure_state, mo
     """Coefficients drawn about the recording's (deviations up to an eighth (a, b) or a
     sixteenth (d, e, f) of their limits, D, E, F, G and the pivot scaled), on the
     recording's sums with direction extremes far out (every bin reached, the box
-    unchanged): every status and report field, params bit for bit (the adjugate, det Q, the centre, k, Newton-Schulz and the
-    gains of shapes no recording has)."""
+    unchanged): every status and report field, params bit for bit (the adjugate, det Q,
+    the centre, k, Newton-Schulz and the gains of shapes no recording has)."""
     rng = np.random.default_rng(11 + model)
     st = copy_state(hamagure_state)
     for j in range(13):
