@@ -433,19 +433,18 @@ def test_k_at_zero_and_at_its_limit(solved, genuine, hamagure_state, g, want_k):
         solved.finish(hamagure_state, k3.SPHERE)
 
 
-@pytest.mark.parametrize("root", [16776831, 16776832, 16777087, 16777088, (1 << 24) - 1])
-def test_field_at_its_saturation(solved, genuine, hamagure_state, root):
-    """k = root^2 (below 2^48, a multiple of 256 for the even roots; the odd by D): the
-    field (isqrt(k) + 128) >> 8 at 65534, 65535 and 65536 (reported 65535)."""
+@pytest.mark.parametrize("root", [768127, 768128, 16776831, 16776832, 16777087, 16777088, (1 << 24) - 1])
+def test_field_at_its_rounding_and_saturation(solved, genuine, hamagure_state, root):
+    """A sphere about the box centre with isqrt(k) = root (k = -256 G: the multiple of 256
+    at or above root^2): the field (isqrt(k) + 128) >> 8 on both sides of a rounding half
+    (3000, 3001) and at 65534, 65535 and 65536 (reported 65535)."""
     _, pivot, expo = genuine[k3.SPHERE]
-    k = root * root
-    g = -(k >> 8)
-    solved.set(k3.SPHERE, sphere_coef((0, 0, 0), g), pivot, expo)
+    k = -(-root * root // 256) * 256
+    solved.set(k3.SPHERE, sphere_coef((0, 0, 0), -(k // 256)), pivot, expo)
     tr = solved.trace(hamagure_state, k3.SPHERE)
-    solved.finish(hamagure_state, k3.SPHERE)
-    assert tr["k_q16"] == 256 * (k >> 8) and tr["k_q16"] < k3.K_LIMIT
+    assert tr["k_q16"] == k < k3.K_LIMIT and k3.isqrt(k) == root
     status, rep = solved.finish(hamagure_state, k3.SPHERE)
-    assert rep.field == min((k3.isqrt(tr["k_q16"]) + 128) >> 8, 65535)
+    assert rep.field == min((root + 128) >> 8, 65535)
 
 
 def centre_for_offset(box: int, offset_q8: int) -> int:
