@@ -317,6 +317,18 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     status, coef, _, _ = solve(st.moments, (cu, cv), 2, ELLIPSE_BASIS_TERMS, ELLIPSE_FORMATS, tr)
     if status != "OK":
         return status, None
+    box = (st.lo[0], st.hi[0], st.lo[1], st.hi[1], cu, cv)
+    return fit_map_model(coef, box, st.hi[2] - st.lo[2], st, radius, tr)
+
+
+def fit_map_model(coef, box, z_range: int, st: EllipseState, radius: int, trace: dict | None = None):
+    """(status name, CalParams or None) of the C's static lc_cal_fit_map, bit-exact: the
+    conic (A, B, C, D, E) about the box centre mapped to params. box = (x lo, x hi, y lo,
+    y hi, cx, cy), the integer box centre last; z_range = z max - min; of st only sum_z,
+    count and z_offset are read (the vertical field)."""
+    tr = trace if trace is not None else {}
+    n = st.count
+    lo_x, hi_x, lo_y, hi_y, cu, cv = box
     A, B, C, D, E = coef
     tr["conic_q"] = list(coef)
     if B <= 0:
@@ -346,7 +358,6 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     if not f.ok or k >= K_LIMIT:
         return "ERR_RANGE", None
     s = isqrt(det4 << 22)                                      # sqrt(det Q), Q24
-    z_range = st.hi[2] - st.lo[2]
     if f.md(z_range * z_range, s, 256) > k:                    # z range > the horizontal radius
         return "ERR_PLANE", None
     t = isqrt((q1 + B + 2 * s) << 24)                          # sqrt(tr Q + 2 sqrt(det Q)), Q24
@@ -378,8 +389,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     wy = isqrt(md(k, 4 * q1, det4)) * 256
     if not f.ok or shift is None:
         return "ERR_RANGE", None
-    ext = ((st.hi[0] - cu) * (1 << LIN_Q) - u0, (cu - st.lo[0]) * (1 << LIN_Q) + u0,
-           (st.hi[1] - cv) * (1 << LIN_Q) - v0, (cv - st.lo[1]) * (1 << LIN_Q) + v0)
+    ext = ((hi_x - cu) * (1 << LIN_Q) - u0, (cu - lo_x) * (1 << LIN_Q) + u0,
+           (hi_y - cv) * (1 << LIN_Q) - v0, (cv - lo_y) * (1 << LIN_Q) + v0)
     half = (wx, wx, wy, wy)
     tr["extent_q16"], tr["half_extent_q16"] = ext, half
     if any(COVERAGE_DEN * x < COVERAGE_NUM * w for x, w in zip(ext, half)):

@@ -1,0 +1,323 @@
+"""The 2-D calibration fits (libcompass/src/lc_cal_fit.c) at their limits, bit for bit against
+their models (design/calibration/kernel.py: minmax_finish_model, fit_map_model,
+ellipse_finish_model, ellipse_z_mean_model) or the documented rule.
+
+Random turns never sit on a range guard: these set the states directly (a canary after each)
+and call the static conic -> params step lc_cal_fit_map through a harness that includes the
+library under test's lc_cal_fit.c (cal_fit_map_harness.c), with conics built so that the
+centre, k, k + sqrt(det Q) V^2, E, the mean z and the offset sit exactly at each limit and
+one beyond (the mutation run's survivors, docs/mutation.md). Each case asserts that the
+model's status changes between its two inputs, so a limit moved by one is seen."""
+from __future__ import annotations
+
+import ctypes
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from compassgen.design.calibration.intmath import muldiv
+from compassgen.design.calibration.kernel import (COUNTER_MAX, E_LIMIT, K_LIMIT, K_TOTAL_LIMIT, OFFSET_LIMIT,
+                                                  STATUS, CalParams, EllipseState, ellipse_accumulate,
+                                                  ellipse_finish_model, ellipse_z_mean_model, fit_map_model,
+                                                  minmax_finish_model)
+from compassgen.verify.c_struct import StateBuffer
+from compassgen.verify.harness import compile_shared
+from tests.helpers import ctools
+from tests.helpers.calibration_synth import level_turn_clean
+
+pytestmark = pytest.mark.kernel("calibration")
+
+HARNESS = Path(__file__).with_name("cal_fit_map_harness.c")
+Q24 = 1 << 24
+Q30 = 1 << 30
+
+
+def params_of(c) -> CalParams:
+    return CalParams(shift=c.shift, method=c.method, offset=tuple(c.offset), matrix=tuple(c.matrix),
+                     version=c.version, reserved=c.reserved)
+
+
+# --- lc_cal_fit_map through the harness ---------------------------------------------------------
+
+class FitMap:
+    """lc_cal_fit_map of the library under test, and its model."""
+
+    def __init__(self, library_dir: Path):
+        src = library_dir / "src"
+        cc = ctools.require_tool("gcc")
+        self.lib = compile_shared("cal_fit_map", HARNESS, [f"-I{src}"], [src / "lc_cal_num.c", src / "lc_cal.c"],
+                                  library_dir, None, cc)
+        self.lib.lc_test_fit_map.restype = ctypes.c_int
+
+    def c(self, conic, box, zrange, sum_z, count, z_offset, radius):
+        out = (ctypes.c_int64 * 16)()
+        status = self.lib.lc_test_fit_map((ctypes.c_int64 * 5)(*conic), (ctypes.c_int32 * 6)(*box),
+                                          ctypes.c_int64(zrange), ctypes.c_int64(sum_z), ctypes.c_uint32(count),
+                                          ctypes.c_int32(z_offset), ctypes.c_uint32(radius), out)
+        v = list(out)
+        if status != STATUS["OK"]:
+            assert v == [0] * 16, "params written on a refusal"
+            return status, None
+        p = CalParams(shift=v[1], method=v[2], offset=tuple(v[3:6]), matrix=tuple(v[6:15]), version=v[0])
+        assert v[15] == p.checksum
+        return status, p
+
+    @staticmethod
+    def model(conic, box, zrange, sum_z, count, z_offset, radius):
+        st = EllipseState(moments=[], sum_z=sum_z, count=count, z_offset=z_offset)
+        status, p = fit_map_model(conic, box, zrange, st, radius)
+        return STATUS[status], p
+
+    def check(self, case: dict) -> str:
+        """C and model agree on the case; the model's status name."""
+        args = (case["conic"], case["box"], case.get("zrange", 0), case.get("sum_z", 0), case.get("count", 1),
+                case.get("z_offset", 0), case.get("radius", 0))
+        want = self.model(*args)
+        assert self.c(*args) == want, case
+        return next(k for k, v in STATUS.items() if v == want[0])
+
+
+@pytest.fixture(scope="module")
+def fit_map(library_dir):
+    return FitMap(library_dir)
+
+
+def circle_case(u0: int = 0, v0: int = 0, e: int = 0, cx: int = 0, cy: int = 0, **extra) -> dict:
+    """A circle's conic (A = 0, B = 1) whose centre is (u0, v0) (Q16 counts) from the box centre
+    (cx, cy): with A = 0 and B = 2^24 the C's centre is -round(C / 2), -round(D / 2), and
+    k = round(u0^2 / 2^16) + round(v0^2 / 2^16) - 256 E; the box reaches the circle on every side."""
+    k = muldiv(u0, u0, 1 << 16) + muldiv(v0, v0, 1 << 16) - 256 * e
+    reach = 2 + (max(k, 0) >> 16) ** 0.5 + (abs(u0) + abs(v0)) / 65536
+    r = int(reach) + 2
+    return {"conic": (0, Q24, -2 * u0, -2 * v0, e), "box": (cx - r, cx + r, cy - r, cy + r, cx, cy), **extra}
+
+
+def with_k(k: int, u0: int = 1 << 14, v0: int = 0, **extra) -> dict:
+    """A circle case whose k is exactly `k` (u0 moved up from its start until 256 divides
+    round(u0^2 / 2^16) + round(v0^2 / 2^16) - k)."""
+    for du in range(1 << 12):
+        rest = muldiv(u0 + du, u0 + du, 1 << 16) + muldiv(v0, v0, 1 << 16) - k
+        if rest % 256 == 0:
+            return circle_case(u0 + du, v0, rest // 256, **extra)
+    raise AssertionError(k)
+
+
+def k_of(case) -> int:
+    trace: dict = {}
+    fit_map_model(case["conic"], case["box"], case.get("zrange", 0),
+                  EllipseState(moments=[], sum_z=case.get("sum_z", 0), count=case.get("count", 1),
+                               z_offset=case.get("z_offset", 0)), case.get("radius", 0), trace)
+    return trace["k_q16"]
+
+
+def test_the_circle_cases_are_what_they_say(fit_map):
+    """The builder's arithmetic (the model's trace): centre and k as asked."""
+    for u0, v0, k in ((12345, -678, 5 << 32), (-(1 << 20), 1 << 19, 1 << 40), (0, 0, (1 << 46) - 1)):
+        case = with_k(k, u0, v0)
+        trace: dict = {}
+        fit_map_model(case["conic"], case["box"], 0, EllipseState(moments=[], count=1), 0, trace)
+        assert trace["k_q16"] == k and trace["centre_q16"][1] == v0
+        assert fit_map.check(case) == "OK"
+
+
+@pytest.mark.parametrize("axis", ["u0", "v0"])
+@pytest.mark.parametrize("sign", [1, -1])
+def test_centre_at_its_limit(fit_map, axis, sign):
+    """|centre - box centre| < 2^30 (Q16): at 2^30 - 1 the fit goes on, at 2^30 it is ERR_RANGE."""
+    inside = fit_map.check(circle_case(**{axis: sign * (Q30 - 1)}))
+    beyond = fit_map.check(circle_case(**{axis: sign * Q30}))
+    assert (inside, beyond) == ("OK", "ERR_RANGE")
+
+
+@pytest.mark.parametrize("radius", [0, 8192])
+def test_e_at_its_limit(fit_map, radius):
+    """|E| < 2^54: E = 2^54 - 1 passes the guard (k = -256 E <= 0: not an ellipse), 2^54 is
+    ERR_RANGE; on the negative side both are ERR_RANGE (k >= 2^46 then), but C and model agree."""
+    assert fit_map.check(circle_case(e=E_LIMIT - 1, radius=radius)) == "ERR_NOT_ELLIPSE"
+    assert fit_map.check(circle_case(e=E_LIMIT, radius=radius)) == "ERR_RANGE"
+    assert fit_map.check(circle_case(e=-(E_LIMIT - 1), radius=radius)) == "ERR_RANGE"
+    assert fit_map.check(circle_case(e=-E_LIMIT, radius=radius)) == "ERR_RANGE"
+
+
+@pytest.mark.parametrize("radius", [0, 8192])
+def test_k_at_its_limit(fit_map, radius):
+    """k < 2^46 (an x semi-extent below 2^15 counts)."""
+    inside, beyond = with_k(K_LIMIT - 1, radius=radius), with_k(K_LIMIT, radius=radius)
+    assert (k_of(inside), k_of(beyond)) == (K_LIMIT - 1, K_LIMIT)
+    assert (fit_map.check(inside), fit_map.check(beyond)) == ("OK", "ERR_RANGE")
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_k_total_at_its_limit(fit_map, sign):
+    """k + sqrt(det Q) V^2 < 2^48 with a radius: for the circle sqrt(det Q) = 1, so with
+    V = 2^24 - 2^10 (the mean z 2^23, the z offset -(2^23 - 2^10)) k = 2^48 - 1 - V^2 is the
+    last that fits."""
+    v = (1 << 24) - (1 << 10)
+    z = {"sum_z": sign * (1 << 15), "count": 1, "z_offset": -sign * ((1 << 23) - (1 << 10)), "radius": 8192}
+    inside, beyond = with_k(K_TOTAL_LIMIT - 1 - v * v, **z), with_k(K_TOTAL_LIMIT - v * v, **z)
+    assert (fit_map.check(inside), fit_map.check(beyond)) == ("OK", "ERR_RANGE")
+    assert fit_map.check(with_k(K_TOTAL_LIMIT - v * v, **{**z, "radius": 0})) == "OK"   # no radius: no V
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_mean_z_at_the_offset_limit(fit_map, sign):
+    """The mean z (Q8) must lie within +-2^23 (a mean of int16 samples): 2^23 (one sample of
+    2^15) goes on, 2^23 + 1 (256 samples summing to 2^23 + 1) is ERR_RANGE; the z offset
+    keeps V small."""
+    z = {"z_offset": sign * OFFSET_LIMIT, "radius": 8192}
+    at = fit_map.check(circle_case(e=-(1 << 30), sum_z=sign * (1 << 15), count=1, **z))
+    beyond = fit_map.check(circle_case(e=-(1 << 30), sum_z=sign * (OFFSET_LIMIT + 1), count=256, **z))
+    assert (at, beyond) == ("OK", "ERR_RANGE")
+
+
+@pytest.mark.parametrize("axis", ["u0", "v0"])
+@pytest.mark.parametrize("sign", [1, -1])
+def test_offset_at_its_limit(fit_map, axis, sign):
+    """The stored offset box centre * 256 + round(centre / 256) must lie within +-2^23: a box
+    centre of +-2^15 and a centre 0 is the limit, a centre of +-256 (one Q8 LSB) beyond it."""
+    centre = {"cx": sign * (1 << 15)} if axis == "u0" else {"cy": sign * (1 << 15)}
+    at = fit_map.check(circle_case(e=-(1 << 30), **centre))
+    beyond = fit_map.check(circle_case(**{axis: sign * 256}, e=-(1 << 30), **centre))
+    assert (at, beyond) == ("OK", "ERR_RANGE")
+
+
+# --- the public API on states set directly ------------------------------------------------------
+
+class MinMax:
+    def __init__(self, library):
+        self.ffi, self.lib = library.ffi, library.lib
+        self.buffer = StateBuffer(self.ffi, "lc_cal_minmax_t")
+        self.c = self.buffer.pointer
+        self.lib.lc_cal_minmax_init(self.c)
+
+    def load(self, lo, hi, count, z_offset=0):
+        self.c.min, self.c.max = list(lo), list(hi)
+        self.c.count, self.c.z_offset = count, z_offset
+        return self
+
+    def add(self, raw):
+        self.lib.lc_cal_minmax_add(self.c, self.ffi.new("int16_t[3]", list(raw)))
+        assert self.buffer.canary_intact()
+
+    def finish(self, axes, radius):
+        out = self.ffi.new("lc_cal_params_t *")
+        status = self.lib.lc_cal_minmax_finish(self.c, axes, radius, out)
+        assert self.buffer.canary_intact()
+        return status, (params_of(out) if status == STATUS["OK"] else None)
+
+
+def assert_minmax_equals_model(library, lo, hi, count, axes, radius, z_offset) -> str:
+    got = MinMax(library).load(lo, hi, count, z_offset).finish(axes, radius)
+    status, want = minmax_finish_model(lo, hi, count, axes, radius, z_offset)
+    assert got == (STATUS[status], want), (lo, hi, count, axes, radius, z_offset)
+    return status
+
+
+@pytest.mark.parametrize("count", [COUNTER_MAX - 2, COUNTER_MAX - 1, COUNTER_MAX])
+def test_minmax_counter_saturates(library, count):
+    """add counts every sample up to 2^32 - 1 and stays there (uint32, saturating), and
+    tracks the box."""
+    m = MinMax(library).load((-5, -5, -5), (5, 5, 5), count)
+    m.add((7, -9, 0))
+    assert (m.c.count, list(m.c.min), list(m.c.max)) == (min(count + 1, COUNTER_MAX), [-5, -9, -5], [7, 5, 5])
+    m.add((7, -9, 0))
+    assert m.c.count == min(count + 2, COUNTER_MAX)
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+@pytest.mark.parametrize("axes", [2, 3])
+def test_minmax_z_offset_at_its_limit(library, sign, axes):
+    """A z offset within +-2^23 (the int16 range in Q8) is stored; one beyond is ERR_PARAMS."""
+    box = ((-3000, -2000, -100), (3000, 2600, 100))
+    assert assert_minmax_equals_model(library, *box, 40, axes, 8192, sign * OFFSET_LIMIT) == "OK"
+    assert assert_minmax_equals_model(library, *box, 40, axes, 8192, sign * (OFFSET_LIMIT + 1)) == "ERR_PARAMS"
+
+
+@pytest.mark.parametrize("z_offset", [-(1 << 22), -12345, 9999, 1 << 22])
+@pytest.mark.parametrize("z", [(-300, 500), (200, 260), (-900, -700)])
+def test_minmax_vertical_field_with_a_z_offset(library, z_offset, z):
+    """With a radius the horizontal gains follow V = z level - z offset: a z offset and a z
+    level both non-zero (either sign) give the model's gains, which differ from those of
+    z level + z offset."""
+    lo, hi = (-3000, -2000, z[0]), (3100, 2600, z[1])
+    assert assert_minmax_equals_model(library, lo, hi, 40, 2, 8192, z_offset) == "OK"
+    mirrored = minmax_finish_model(lo, hi, 40, 2, 8192, -z_offset - (z[0] + z[1]) * 256)[1]
+    assert mirrored != minmax_finish_model(lo, hi, 40, 2, 8192, z_offset)[1]
+
+
+def ellipse_state(library, samples, z_offset):
+    ffi, lib = library.ffi, library.lib
+    buffer = StateBuffer(ffi, "lc_cal_ellipse_t")
+    lib.lc_cal_ellipse_init(buffer.pointer)
+    for s in samples:
+        assert lib.lc_cal_ellipse_add(buffer.pointer, ffi.new("int16_t[3]", [int(v) for v in s])) == STATUS["OK"]
+    buffer.pointer.z_offset = z_offset
+    return buffer
+
+
+@pytest.mark.parametrize("z_offset", [-(1 << 22), 7777, OFFSET_LIMIT, OFFSET_LIMIT + 1, -OFFSET_LIMIT - 1])
+@pytest.mark.parametrize("z", [-1500, 900])
+def test_ellipse_vertical_field_with_a_z_offset(library, z_offset, z):
+    """The ellipse fit of a turn at z level z with a z offset: the model's status and params
+    (V = mean z - z offset); offsets beyond +-2^23 are ERR_PARAMS."""
+    _, clean = level_turn_clean("table_5_6")
+    samples = np.column_stack([np.round(clean).astype(int), np.full(len(clean), z)])
+    buffer = ellipse_state(library, samples, z_offset)
+    out = library.ffi.new("lc_cal_params_t *")
+    status = library.lib.lc_cal_ellipse_finish(buffer.pointer, 8192, out)
+    assert buffer.canary_intact()
+    st, _ = ellipse_accumulate(samples, z_offset)
+    want_status, want = ellipse_finish_model(st, 8192)
+    assert (status, params_of(out) if want is not None else None) == (STATUS[want_status], want)
+    assert want_status == ("OK" if abs(z_offset) <= OFFSET_LIMIT else "ERR_PARAMS")
+
+
+@pytest.mark.parametrize("sign", [1, -1])
+def test_ellipse_z_mean_at_the_offset_limit(library, sign):
+    """z_mean is the mean z in Q8 when within +-2^23, else 0."""
+    buffer = ellipse_state(library, [], 0)
+    c = buffer.pointer
+    for count, sum_z in ((1, 1 << 15), (256, OFFSET_LIMIT + 1), (256, OFFSET_LIMIT - 1), (3, 98304)):
+        c.count, c.sum_z = count, sign * sum_z
+        want = ellipse_z_mean_model(EllipseState(moments=[], sum_z=sign * sum_z, count=count))
+        assert library.lib.lc_cal_ellipse_z_mean(c) == want
+    assert [ellipse_z_mean_model(EllipseState(moments=[], sum_z=sign * s, count=n))
+            for n, s in ((1, 1 << 15), (256, OFFSET_LIMIT + 1))] == [sign * OFFSET_LIMIT, 0]
+
+
+@pytest.mark.parametrize("spans", [(200, 200), (300, 200), (8, 18), (65535, 40000)])
+@pytest.mark.parametrize("axes", [2, 3])
+def test_minmax_level_check_at_its_threshold(library, spans, axes):
+    """axes 2: a z range with 4 z^2 <= x span * y span is a level turn, one count more is
+    ERR_PLANE (axes 3 calibrates z and has no level check); z ranges at both sides of it."""
+    sx, sy = spans
+    top = int((sx * sy // 4) ** 0.5)
+    while 4 * (top + 1) ** 2 <= sx * sy:
+        top += 1
+    while 4 * top * top > sx * sy:
+        top -= 1
+    lo = (-32768, -32768, -700)
+    for sz, want in ((top - 1, "OK"), (top, "OK"), (top + 1, "ERR_PLANE" if axes == 2 else "OK")):
+        hi = (lo[0] + sx, lo[1] + sy, lo[2] + sz)
+        for radius in (0, 8192):
+            status = assert_minmax_equals_model(library, lo, hi, 40, axes, radius, 1000)
+            assert status == want, (spans, sz, radius)
+
+
+def test_minmax_equals_the_model_on_random_boxes(library):
+    """Seeded boxes of every size, z ranges within the level check, z offsets random or equal
+    to the z level (V = 0), radii 0..16384, both axis counts: C == model."""
+    rng = np.random.default_rng(19)
+    statuses = set()
+    for _ in range(3000):
+        lo = rng.integers(-32768, 32767, 3)
+        hi = np.minimum(lo + rng.integers(2, 65536, 3) // rng.choice([1, 16, 256], 3), 32767)
+        axes, radius = int(rng.choice([2, 3])), int(rng.choice([0, 1, 8192, 16384, rng.integers(1, 16385)]))
+        sz = int(((hi[0] - lo[0]) * (hi[1] - lo[1]) // 4) ** 0.5 * rng.uniform(0, 1))
+        hi[2] = min(int(lo[2]) + sz, 32767)
+        level = (int(hi[2]) + int(lo[2])) * 128
+        z_offset = level if rng.random() < 0.3 else int(rng.integers(-OFFSET_LIMIT, OFFSET_LIMIT + 1))
+        statuses.add(assert_minmax_equals_model(library, [int(v) for v in lo], [int(v) for v in hi],
+                                                int(rng.integers(4, 1000)), axes, radius, z_offset))
+    assert "OK" in statuses, statuses
