@@ -13,6 +13,7 @@ matter, stated in `method`."""
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from functools import partial
@@ -914,18 +915,23 @@ def _online_has_a_flag(original: Library, mutant: Library) -> bool:
     return "        has = 2u;\n" in text and calls == compared + 1 and calls > 1
 
 
+def _muldiv_stores_its_result(library: Library) -> bool:
+    """Symbolic: <prefix>_cal_num_muldiv stores *result (0) at its top level before the test
+    that decides success, and its one return is at the end: every call writes its result."""
+    muldiv = _function_text(library, "cal_num", "{p}_cal_num_muldiv")
+    store, test = muldiv.find("\n    *result = 0;\n"), muldiv.find("\n    if ((c > 0) && (hi < d)) {\n")
+    return 0 <= store < test and muldiv.count("return") == 1 and muldiv.count("*result = ") == 3
+
+
 def _online_ratio_always_written(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's texts: <prefix>_cal_num_muldiv stores *result (0) at its top
     level before the test that decides success (its one return is at the end), and the
     error's ratio is read only after that call returned success; and the refits of
     _online_effects give the same bytes."""
     prefix = mutant.manifest["prefix"]
-    muldiv = _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
     error = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_error")
-    store, test = muldiv.find("\n    *result = 0;\n"), muldiv.find("\n    if ((c > 0) && (hi < d)) {\n")
-    written = 0 <= store < test and muldiv.count("return") == 1 and muldiv.count("*result = ") == 3
     reads = error.count("ratio")
-    return (written and "    int64_t ratio = 1;\n" in error and reads == 4
+    return (_muldiv_stores_its_result(mutant) and "    int64_t ratio = 1;\n" in error and reads == 4
             and f"if (({prefix}_cal_num_muldiv(total, 4294967296LL, " in error
             and "&ratio)\n         != 0u) && (ratio >= 0)) {\n" in error
             and "const uint64_t root = " + f"{prefix}_cal_num_isqrt((uint64_t)ratio);" in error
@@ -999,6 +1005,73 @@ def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, muta
 
     return (layout and clear >= 0 and all(text.count(c) == refit.count(c) > 0 and refit.find(c) > clear for c in calls)
             and _online_effects(original, [every_fresh_bit]) == _online_effects(mutant, [every_fresh_bit]))
+
+
+def _minmax_finishes(library: Library) -> bytes:
+    """<prefix>_cal_minmax_finish on a grid of states set field by field: x and y spans of
+    -2, 0, 1, 2, 3, 17, 1000, 40000, 65535 (negative: a corrupted box), z spans of the same
+    and at the level check's threshold (4 z^2 = x span * y span) -1, 0, +1, 2 and 3 axes,
+    radius 0, 1 and 8192, counts 3 and 4, the z offset 0 or the z level (V = 0): every
+    status and params struct (zeroed before each call), as bytes."""
+    prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
+    finish = getattr(lib, f"{prefix}_cal_minmax_finish")
+    state, params = ffi.new(f"{prefix}_cal_minmax_t *"), ffi.new(f"{prefix}_cal_params_t *")
+    spans = (-2, 0, 1, 2, 3, 17, 1000, 40000, 65535)
+    out = bytearray()
+    for sx, sy in itertools.product(spans, spans):
+        top = math.isqrt(max(sx * sy, 0)) // 2
+        for sz in sorted({*spans, top - 1, top, top + 1}):
+            lo = [-32768 if s >= 0 else 100 for s in (sx, sy, sz)]
+            state.min, state.max = lo, [a + s for a, s in zip(lo, (sx, sy, sz))]
+            for axes, radius, count, level in itertools.product((2, 3), (0, 1, 8192), (3, 4), (False, True)):
+                state.count = count
+                state.z_offset = (2 * lo[2] + sz) * 128 if level else 0
+                ffi.memset(params, 0, ffi.sizeof(params[0]))
+                out += bytes([finish(state, axes, radius, params)]) + bytes(ffi.buffer(params))
+    return bytes(out)
+
+
+def _minmax_finishes_agree(original: Library, mutant: Library) -> bool:
+    return _minmax_finishes(original) == _minmax_finishes(mutant)
+
+
+def _minmax_quantise_writes(original: Library, mutant: Library) -> bool:
+    """Symbolic: <prefix>_cal_num_quantise stores *shift (0) first and entry[0..count-1] where
+    it returns success, the finish reads shift and entry only then; and the finishes agree."""
+    quantise = _function_text(mutant, "cal_num", "{p}_cal_num_quantise")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish")
+    first = quantise.find("{\n    uint8_t found = 0u;\n    uint32_t s;\n    *shift = 0u;\n")
+    success = "            if (fits != 0u) {\n                for (i = 0u; i < count; i++) {\n"
+    return (first >= 0 and quantise.count(success) == 1 and "entry[i] = candidate[i];" in quantise
+            and finish.count("&shift, entry) == 0u) {\n                status = ") == 1
+            and _minmax_finishes_agree(original, mutant))
+
+
+def _minmax_ordered_1_unread(original: Library, mutant: Library) -> bool:
+    """Symbolic: the min/max's upper triangle takes entries 0, 2 and 3 only; and the finishes
+    agree (ordered[1] = 1 in Q24 quantises to 0 at every shift, within int16)."""
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish")
+    return ("const int16_t upper[6] = { entry[0], 0, 0, entry[2], 0, entry[3] };" in finish
+            and "ordered[1] = " not in finish and _minmax_finishes_agree(original, mutant))
+
+
+def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the limit is 2^48 + 1, so it differs only at k_total =
+    2^48, whose root's argument (uint64_t)k_total << 16 is 2^64, i.e. 0: root 0, the scale's
+    muldiv by 0 fails (c > 0 is its test) and clears ok, which makes the status ERR_RANGE
+    with nothing between that could reset ok or the status."""
+    upper = mutant.manifest["prefix"].upper()
+    text = _source(mutant, "cal_fit")
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map").replace(mutant.manifest["prefix"], "{p}")
+    root = fit.find("const uint64_t root = {p}_cal_num_isqrt((uint64_t)k_total << 16U) & 0xFFFFFFFFU;\n")
+    scale = fit.find("scale = {p}_cal_num_md((int64_t)radius * {P}_CAL_FIT_Q24, 65536, (int64_t)root, &ok);\n"
+                     .replace("{P}", upper))
+    refuse = fit.find("if ((ok == 0u) || (fits == 0u)) {\n                    status = {P}_CAL_ERR_RANGE;"
+                      .replace("{P}", upper))
+    return (f"#define {upper}_CAL_FIT_K_TOTAL_LIMIT 281474976710657LL\n" in text
+            and text.count(f"{upper}_CAL_FIT_K_TOTAL_LIMIT") == 2 and 0 <= root < scale < refuse
+            and fit[scale:refuse].count("ok = 1") == 0 and fit[scale:refuse].count("status = ") == 0
+            and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv"))
 
 
 # The function of the compass step that checks the calibration and holds the heading:
@@ -1478,6 +1551,59 @@ LISTED: tuple[Equivalent, ...] = (
         "refits of states with every fresh bit set, bytes compared",
         _online_error_scans_after_the_fresh_bits_are_cleared)
       for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_add",
+        ("if (raw[i] [< -> <=] state->min[i]) {", "if (raw[i] [> -> >=] state->max[i]) {"),
+        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        lambda original, mutant: any(_stores_the_same_on_a_tie("cal_fit", "{p}_cal_minmax_add", block)(
+            original, mutant) for block in (
+                "        if (raw[i] <= state->min[i]) {\n            state->min[i] = raw[i];\n        }\n",
+                "        if (raw[i] >= state->max[i]) {\n            state->max[i] = raw[i];\n        }\n"))),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t widest = [0 -> 1];",),
+        "the widest span is read (num) only on a finish that returns OK, which needs every calibrated span >= 2 "
+        "(else ERR_DEGENERATE): max(1, spans) = max(0, spans) there",
+        "finishes of a grid of states (spans -2 to 65535 on every axis, both axis counts, radii 0, 1, 8192): "
+        "every status and params struct compared", _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("if ((i [< -> <=] (uint32_t)axes) && (span[i] > widest)) {",),
+        "adds span[axes] to the widest: with 3 axes the loop ends first; with 2 it is the z span, and a finish "
+        "that goes on passed the level check 4 z^2 <= x span * y span <= widest^2, so the z span is at most "
+        "half the widest (with a radius num is replaced anyway)",
+        "finishes of the grid, z spans at the level check's threshold -1, 0, +1 and beyond: every status and "
+        "params struct compared", _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t gain[3] = { [0 -> 1] };", "int64_t ratio2 = [0 -> 1];"),
+        "overwritten before any read: muldiv stores its result on every path (gain[i] for i < axes, gain[2] "
+        "for 2 axes, ratio2 before its square root)",
+        "symbolic (muldiv's text: the store precedes its test, one return) and the grid's finishes compared",
+        lambda original, mutant: _muldiv_stores_its_result(mutant) and _minmax_finishes_agree(original, mutant)),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int16_t entry[4] = { [0 -> 1] };", "uint8_t shift = [0u -> 1u];"),
+        "overwritten before any read: quantise stores *shift first and every entry where it succeeds; where it "
+        "fails the finish returns ERR_RANGE and reads neither",
+        "symbolic (quantise's text, the finish's test of its return) and the grid's finishes compared",
+        _minmax_quantise_writes),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t ordered[4] = { [0 -> 1] };",),
+        "ordered[1] (the xy gain, which the min/max has not) becomes 1 in Q24, which quantises to 0 at every "
+        "shift and cannot change the shift; entry[1] is not read (the matrix takes entries 0, 2, 3)",
+        "symbolic (the finish's text: ordered[1] never assigned, upper without entry[1]) and the grid's "
+        "finishes compared", _minmax_ordered_1_unread),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int32_t offset[3] = { [0 -> 1] };",),
+        "overwritten before any read: offset[i] for i < axes, and offset[2] = z_offset for 2 axes",
+        "the grid's finishes (both axis counts, z offsets 0 and the z level): every params struct compared",
+        _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "", ("#define {P}_CAL_FIT_K_TOTAL_LIMIT [281474976710656LL -> 281474976710657LL]",),
+        "differs only at k + sqrt(det Q) V^2 = 2^48 exactly, where the original refuses (ERR_RANGE) and the "
+        "mutant takes the root of (uint64_t)2^48 << 16 = 2^64, which wraps to 0: the scale's division by a root "
+        "of 0 fails and the status is ERR_RANGE as well",
+        "symbolic (the mutant's text: the define's one use, the root's shift, the scale's muldiv by the root, "
+        "the refusal on a cleared ok with nothing between; muldiv fails for c <= 0)",
+        _k_total_limit_at_the_wrap),
 )
 
 

@@ -11,6 +11,7 @@ model's status changes between its two inputs, so a limit moved by one is seen."
 from __future__ import annotations
 
 import ctypes
+import math
 from pathlib import Path
 
 import numpy as np
@@ -305,6 +306,22 @@ def test_minmax_level_check_at_its_threshold(library, spans, axes):
             assert status == want, (spans, sz, radius)
 
 
+@pytest.mark.parametrize("sx, sy, v, radius", [
+    (17181, 15306, 0, 13911), (53900, 17639, 0, 4921), (54152, 35659, 0, 9222),        # V = 0: ratio 2^48
+    (21016, 49783, 6231, 7159), (42843, 28413, 4876, 2657), (40118, 39311, 4299, 12997)])  # ratio m^2 - 1
+def test_minmax_ratio_at_its_square_root_edges(library, sx, sy, v, radius):
+    """The horizontal ratio H^2 / F^2 in Q48 is round(hx hy 2^48 / (hx hy + V^2)); its root
+    (Q24) scales the gains. These boxes (found by a search with the model's arithmetic) put
+    the ratio on an edge of its root: exactly 2^48 (V = 0), or one below a perfect square
+    (asserted), where a Q48 constant one smaller or larger moves the root, and one of the
+    gains sits close enough to an entry's rounding edge that the entries change (C == model)."""
+    hh = (sx * sy) << 14
+    ratio = muldiv(hh, 1 << 48, hh + v * v)
+    assert ratio == 1 << 48 if v == 0 else math.isqrt(ratio + 1) ** 2 == ratio + 1
+    lo = (-32768, -32768, 0)
+    assert assert_minmax_equals_model(library, lo, (lo[0] + sx, lo[1] + sy, 0), 40, 2, radius, -v) == "OK"
+
+
 def test_minmax_equals_the_model_on_random_boxes(library):
     """Seeded boxes of every size, z ranges within the level check, z offsets random or equal
     to the z level (V = 0), radii 0..16384, both axis counts: C == model."""
@@ -321,3 +338,27 @@ def test_minmax_equals_the_model_on_random_boxes(library):
         statuses.add(assert_minmax_equals_model(library, [int(v) for v in lo], [int(v) for v in hi],
                                                 int(rng.integers(4, 1000)), axes, radius, z_offset))
     assert "OK" in statuses, statuses
+
+
+def ellipse_fields(c) -> EllipseState:
+    return EllipseState(moments=[(m.hi << 64) | m.lo for m in c.moment], lo=tuple(c.min), hi=tuple(c.max),
+                        sum_z=c.sum_z, count=c.count, rejected=c.rejected, z_offset=c.z_offset)
+
+
+@pytest.mark.parametrize("fill", [0x00, 0xA5, 0xFF])
+def test_init_gives_the_model_state_whatever_the_memory_held(library, fill):
+    """lc_cal_ellipse_init writes every field: the model's state after no sample
+    (ellipse_accumulate([])); after lc_cal_minmax_init one sample is the whole box (min =
+    max = the sample, also at the int16 ends) and the count is 1."""
+    ffi, lib = library.ffi, library.lib
+    buffer = StateBuffer(ffi, "lc_cal_ellipse_t")
+    ffi.memmove(buffer.raw, bytes([fill]) * buffer.size, buffer.size)
+    lib.lc_cal_ellipse_init(buffer.pointer)
+    assert buffer.canary_intact()
+    assert ellipse_fields(buffer.pointer) == ellipse_accumulate([])[0]
+    for raw in ((32767, -32768, 0), (-32768, 32767, -1), (0, 0, 32767)):
+        m = MinMax(library)
+        ffi.memmove(m.buffer.raw, bytes([fill]) * m.buffer.size, m.buffer.size)
+        lib.lc_cal_minmax_init(m.c)
+        m.add(raw)
+        assert (list(m.c.min), list(m.c.max), m.c.z_offset, m.c.count) == (list(raw), list(raw), 0, 1)
