@@ -1016,6 +1016,7 @@ def _minmax_finishes(library: Library) -> bytes:
     prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
     finish = getattr(lib, f"{prefix}_cal_minmax_finish")
     state, params = ffi.new(f"{prefix}_cal_minmax_t *"), ffi.new(f"{prefix}_cal_params_t *")
+    zero = bytes(ffi.sizeof(params[0]))
     spans = (-2, 0, 1, 2, 3, 17, 1000, 40000, 65535)
     out = bytearray()
     for sx, sy in itertools.product(spans, spans):
@@ -1026,7 +1027,7 @@ def _minmax_finishes(library: Library) -> bytes:
             for axes, radius, count, level in itertools.product((2, 3), (0, 1, 8192), (3, 4), (False, True)):
                 state.count = count
                 state.z_offset = (2 * lo[2] + sz) * 128 if level else 0
-                ffi.memset(params, 0, ffi.sizeof(params[0]))
+                ffi.memmove(params, zero, len(zero))
                 out += bytes([finish(state, axes, radius, params)]) + bytes(ffi.buffer(params))
     return bytes(out)
 
@@ -1047,12 +1048,16 @@ def _minmax_quantise_writes(original: Library, mutant: Library) -> bool:
             and _minmax_finishes_agree(original, mutant))
 
 
-def _minmax_ordered_1_unread(original: Library, mutant: Library) -> bool:
-    """Symbolic: the min/max's upper triangle takes entries 0, 2 and 3 only; and the finishes
-    agree (ordered[1] = 1 in Q24 quantises to 0 at every shift, within int16)."""
-    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish")
-    return ("const int16_t upper[6] = { entry[0], 0, 0, entry[2], 0, entry[3] };" in finish
-            and "ordered[1] = " not in finish and _minmax_finishes_agree(original, mutant))
+def _minmax_ordered_0_assigned(original: Library, mutant: Library) -> bool:
+    """Symbolic: in the min/max finish, ordered[] is read only by the quantise call, and
+    ordered[0] = gain[0] comes after the declaration and before that call; and the finishes
+    agree."""
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish").replace(mutant.manifest["prefix"], "{p}")
+    declared = finish.find("            int64_t ordered[4] = { 1 };\n")
+    assigned = finish.find("            ordered[0] = gain[0];\n")
+    read = finish.find("{p}_cal_num_quantise(ordered, 4u, &shift, entry)")
+    return (0 <= declared < assigned < read and finish.count("ordered") == 5
+            and _minmax_finishes_agree(original, mutant))
 
 
 def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
@@ -1068,9 +1073,12 @@ def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
                      .replace("{P}", upper))
     refuse = fit.find("if ((ok == 0u) || (fits == 0u)) {\n                    status = {P}_CAL_ERR_RANGE;"
                       .replace("{P}", upper))
+    other = fit.find("            } else {\n", scale)         # radius 0: the other branch
+    gains = fit.find(f"            if (status == {upper}_CAL_OK) {{\n                int64_t gain[4];\n", other)
+    between = fit[scale:other] + fit[gains:refuse]
     return (f"#define {upper}_CAL_FIT_K_TOTAL_LIMIT 281474976710657LL\n" in text
-            and text.count(f"{upper}_CAL_FIT_K_TOTAL_LIMIT") == 2 and 0 <= root < scale < refuse
-            and fit[scale:refuse].count("ok = 1") == 0 and fit[scale:refuse].count("status = ") == 0
+            and text.count(f"{upper}_CAL_FIT_K_TOTAL_LIMIT") == 2 and 0 <= root < scale < other < gains < refuse
+            and "ok = 1" not in between and "status = " not in between
             and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv"))
 
 
@@ -1575,25 +1583,25 @@ LISTED: tuple[Equivalent, ...] = (
         "params struct compared", _minmax_finishes_agree),
     Equivalent(
         "cal_fit", "{p}_cal_minmax_finish", ("int64_t gain[3] = { [0 -> 1] };", "int64_t ratio2 = [0 -> 1];"),
-        "overwritten before any read: muldiv stores its result on every path (gain[i] for i < axes, gain[2] "
-        "for 2 axes, ratio2 before its square root)",
+        "the initial value (gain[0], ratio2) is overwritten before any read: muldiv stores its result on every "
+        "path (gain[0] at i = 0, axes being 2 or 3 there; ratio2 before its square root)",
         "symbolic (muldiv's text: the store precedes its test, one return) and the grid's finishes compared",
         lambda original, mutant: _muldiv_stores_its_result(mutant) and _minmax_finishes_agree(original, mutant)),
     Equivalent(
         "cal_fit", "{p}_cal_minmax_finish", ("int16_t entry[4] = { [0 -> 1] };", "uint8_t shift = [0u -> 1u];"),
-        "overwritten before any read: quantise stores *shift first and every entry where it succeeds; where it "
-        "fails the finish returns ERR_RANGE and reads neither",
+        "the initial value (entry[0], shift) is overwritten before any read: quantise stores *shift first and "
+        "entries 0..3 where it succeeds; where it fails the finish returns ERR_RANGE and reads neither",
         "symbolic (quantise's text, the finish's test of its return) and the grid's finishes compared",
         _minmax_quantise_writes),
     Equivalent(
         "cal_fit", "{p}_cal_minmax_finish", ("int64_t ordered[4] = { [0 -> 1] };",),
-        "ordered[1] (the xy gain, which the min/max has not) becomes 1 in Q24, which quantises to 0 at every "
-        "shift and cannot change the shift; entry[1] is not read (the matrix takes entries 0, 2, 3)",
-        "symbolic (the finish's text: ordered[1] never assigned, upper without entry[1]) and the grid's "
-        "finishes compared", _minmax_ordered_1_unread),
+        "the initial value (ordered[0]) is overwritten by gain[0] before quantise, its only reader",
+        "symbolic (the finish's text: every use of ordered, the assignment between the declaration and the "
+        "call) and the grid's finishes compared", _minmax_ordered_0_assigned),
     Equivalent(
         "cal_fit", "{p}_cal_minmax_finish", ("int32_t offset[3] = { [0 -> 1] };",),
-        "overwritten before any read: offset[i] for i < axes, and offset[2] = z_offset for 2 axes",
+        "the initial value (offset[0]) is overwritten before any read: offset[i] is set for i < axes, axes "
+        "being 2 or 3 there",
         "the grid's finishes (both axis counts, z offsets 0 and the z level): every params struct compared",
         _minmax_finishes_agree),
     Equivalent(

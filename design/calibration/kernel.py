@@ -278,24 +278,27 @@ def ellipse_accumulate(samples, z_offset: int = 0) -> tuple[EllipseState, list[s
     """Model of lc_cal_ellipse_init + lc_cal_ellipse_add over (x, y) or (x, y, z) int16
     samples (z = 0 when not given): the state and the status of each add."""
     st = EllipseState(moments=[0] * len(ELLIPSE_MOMENTS), z_offset=z_offset)
-    statuses = []
     arr = np.asarray(samples, dtype=np.int64)
     if arr.ndim == 2 and arr.shape[1] == 2:
         arr = np.column_stack([arr, np.zeros(len(arr), np.int64)])
-    for x, y, z in arr.reshape(-1, 3).tolist():
-        if st.count >= ELLIPSE_MAX_SAMPLES:
-            st.rejected = min(st.rejected + 1, COUNTER_MAX)
-            statuses.append("ERR_RANGE")
-            continue
-        if st.count == 0:
-            st.lo, st.hi = (x, y, z), (x, y, z)
-        accumulate(st.moments, (x, y), 2)
-        st.sum_z = wrap64(st.sum_z + z)
-        st.lo = tuple(min(a, b) for a, b in zip(st.lo, (x, y, z)))
-        st.hi = tuple(max(a, b) for a, b in zip(st.hi, (x, y, z)))
-        st.count += 1
-        statuses.append("OK")
+    statuses = [ellipse_add_model(st, raw) for raw in arr.reshape(-1, 3).tolist()]
     return st, statuses
+
+
+def ellipse_add_model(st: EllipseState, raw) -> str:
+    """lc_cal_ellipse_add of one (x, y, z) sample to st (changed in place): its status."""
+    x, y, z = (int(v) for v in raw)
+    if st.count >= ELLIPSE_MAX_SAMPLES:
+        st.rejected = min(st.rejected + 1, COUNTER_MAX)
+        return "ERR_RANGE"
+    if st.count == 0:
+        st.lo, st.hi = (x, y, z), (x, y, z)
+    accumulate(st.moments, (x, y), 2)
+    st.sum_z = wrap64(st.sum_z + z)
+    st.lo = tuple(min(a, b) for a, b in zip(st.lo, (x, y, z)))
+    st.hi = tuple(max(a, b) for a, b in zip(st.hi, (x, y, z)))
+    st.count += 1
+    return "OK"
 
 
 def ellipse_z_mean_model(st: EllipseState) -> int:

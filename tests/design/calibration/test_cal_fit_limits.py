@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from compassgen.design.calibration.intmath import muldiv
+from compassgen.design.calibration.intmath import muldiv, wrap128
 from compassgen.design.calibration.kernel import (COUNTER_MAX, E_LIMIT, K_LIMIT, K_TOTAL_LIMIT, OFFSET_LIMIT,
-                                                  STATUS, CalParams, EllipseState, ellipse_accumulate,
+                                                  STATUS, CalParams, EllipseState, ellipse_accumulate, ellipse_add_model,
                                                   ellipse_finish_model, ellipse_z_mean_model, fit_map_model,
                                                   minmax_finish_model)
 from compassgen.verify.c_struct import StateBuffer
@@ -341,7 +341,7 @@ def test_minmax_equals_the_model_on_random_boxes(library):
 
 
 def ellipse_fields(c) -> EllipseState:
-    return EllipseState(moments=[(m.hi << 64) | m.lo for m in c.moment], lo=tuple(c.min), hi=tuple(c.max),
+    return EllipseState(moments=[wrap128((m.hi << 64) | m.lo) for m in c.moment], lo=tuple(c.min), hi=tuple(c.max),
                         sum_z=c.sum_z, count=c.count, rejected=c.rejected, z_offset=c.z_offset)
 
 
@@ -362,3 +362,26 @@ def test_init_gives_the_model_state_whatever_the_memory_held(library, fill):
         lib.lc_cal_minmax_init(m.c)
         m.add(raw)
         assert (list(m.c.min), list(m.c.max), m.c.z_offset, m.c.count) == (list(raw), list(raw), 0, 1)
+
+
+def write_ellipse(c, st: EllipseState):
+    for word, m in zip(c.moment, st.moments):
+        word.lo, word.hi = m & (2**64 - 1), (m >> 64) & (2**64 - 1)
+    c.min, c.max = list(st.lo), list(st.hi)
+    c.sum_z, c.count, c.rejected, c.z_offset = st.sum_z, st.count, st.rejected, st.z_offset
+
+
+@pytest.mark.parametrize("count", [COUNTER_MAX - 1, COUNTER_MAX])
+@pytest.mark.parametrize("rejected", [0, COUNTER_MAX - 2, COUNTER_MAX - 1, COUNTER_MAX])
+def test_ellipse_add_at_its_sample_limit(library, count, rejected):
+    """add accepts 2^32 - 1 samples; beyond, it returns ERR_RANGE, changes nothing but the
+    rejected counter, which saturates at 2^32 - 1 (the model, after every add, every field)."""
+    ffi, lib = library.ffi, library.lib
+    st, _ = ellipse_accumulate([(100, -200, 3), (-50, 70, -9), (0, 0, 0)], z_offset=77)
+    st.count, st.rejected = count, rejected
+    buffer = StateBuffer(ffi, "lc_cal_ellipse_t")
+    write_ellipse(buffer.pointer, st)
+    for raw in ((32767, -32768, 5), (-7, 8, 32767), (1, 2, 3)):
+        assert lib.lc_cal_ellipse_add(buffer.pointer, ffi.new("int16_t[3]", raw)) == STATUS[ellipse_add_model(st, raw)]
+        assert ellipse_fields(buffer.pointer) == st and buffer.canary_intact()
+    assert st.count == COUNTER_MAX and st.rejected == min(rejected + 3 - (count < COUNTER_MAX), COUNTER_MAX)
