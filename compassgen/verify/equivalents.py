@@ -958,6 +958,20 @@ def _stores_the_same_on_a_tie(stem: str, function: str, block: str):
     return check
 
 
+def box_tie_equivalent(stem: str, function: str, low: str, high: str, indent: int = 8) -> Equivalent:
+    """A running box's `if (raw[i] < state->low[i]) { state->low[i] = raw[i]; }` (and the
+    high end's `>`) made non-strict."""
+    pad = " " * indent
+    blocks = tuple(f"{pad}if (raw[i] {op} state->{end}[i]) {{\n{pad}    state->{end}[i] = raw[i];\n{pad}}}\n"
+                   for op, end in (("<=", low), (">=", high)))
+    return Equivalent(
+        stem, function, (f"if (raw[i] [< -> <=] state->{low}[i]) {{", f"if (raw[i] [> -> >=] state->{high}[i]) {{"),
+        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
+        "symbolic (the mutant's function holds the comparison and its one assignment once)",
+        lambda original, mutant: any(_stores_the_same_on_a_tie(stem, function, block)(original, mutant)
+                                     for block in blocks))
+
+
 def _online_shift_difference_within_15(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's text: <prefix>_cal3d_online_at is called only by the blend,
     with `from` one of two shifts masked by `& 15u` and `to` the larger of them, so d = to -
@@ -1541,15 +1555,7 @@ LISTED: tuple[Equivalent, ...] = (
         "the test differs from `< 0` only at v[face] = 0, and it sits inside `top != 0u` with top = |v[face]|",
         "symbolic (the mutant's function: top, its guard, the one sign test of v[face])",
         _online_top_axis_is_not_zero),
-    Equivalent(
-        "cal3d_online", "{p}_cal3d_online_add",
-        ("if (raw[i] [< -> <=] state->box_min[i]) {", "if (raw[i] [> -> >=] state->box_max[i]) {"),
-        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        lambda original, mutant: any(_stores_the_same_on_a_tie("cal3d_online", "{p}_cal3d_online_add", block)(
-            original, mutant) for block in (
-                "        if (raw[i] <= state->box_min[i]) {\n            state->box_min[i] = raw[i];\n        }\n",
-                "        if (raw[i] >= state->box_max[i]) {\n            state->box_max[i] = raw[i];\n        }\n"))),
+    box_tie_equivalent("cal3d_online", "{p}_cal3d_online_add", "box_min", "box_max"),
     *(Equivalent(
         "cal3d_online", function, (f"for ({var} = 0u; {var} [< -> <=] {{P}}_CAL3D_BINS; {var}++) {{",),
         "the extra bin 96 tests bit 0 of filled[3], one past the array: fresh[0], the struct's next member, which "
@@ -1559,15 +1565,8 @@ LISTED: tuple[Equivalent, ...] = (
         "refits of states with every fresh bit set, bytes compared",
         _online_error_scans_after_the_fresh_bits_are_cleared)
       for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
-    Equivalent(
-        "cal_fit", "{p}_cal_minmax_add",
-        ("if (raw[i] [< -> <=] state->min[i]) {", "if (raw[i] [> -> >=] state->max[i]) {"),
-        "decides differently only when the sample equals the box's end, where it stores the value the end holds",
-        "symbolic (the mutant's function holds the comparison and its one assignment once)",
-        lambda original, mutant: any(_stores_the_same_on_a_tie("cal_fit", "{p}_cal_minmax_add", block)(
-            original, mutant) for block in (
-                "        if (raw[i] <= state->min[i]) {\n            state->min[i] = raw[i];\n        }\n",
-                "        if (raw[i] >= state->max[i]) {\n            state->max[i] = raw[i];\n        }\n"))),
+    box_tie_equivalent("cal_fit", "{p}_cal_minmax_add", "min", "max"),
+    box_tie_equivalent("cal_fit", "{p}_cal_ellipse_add", "min", "max", indent=12),
     Equivalent(
         "cal_fit", "{p}_cal_minmax_finish", ("int64_t widest = [0 -> 1];",),
         "the widest span is read (num) only on a finish that returns OK, which needs every calibrated span >= 2 "
