@@ -183,6 +183,52 @@ def test_offset_at_its_limit(fit_map, axis, sign):
     assert (at, beyond) == ("OK", "ERR_RANGE")
 
 
+def conic_case(a: int, b: int, c: int = 0, d: int = 0, e: int = -(1 << 30), r: int = 300) -> dict:
+    """A conic about the box centre 0 with a box of half-extent r (E: a radius of 2^11 counts)."""
+    return {"conic": (a, b, c, d, e), "box": (-r, r, -r, r, 0, 0)}
+
+
+def coverage_case(h: int, u0: int = 0, v0: int = 0) -> dict:
+    """A circle of radius 320 h counts (k = (320 h)^2 2^16: the half-extent's root exact) in a
+    box of half-extent h: every side reaches exactly 0.8 of it, 10 h 2^16 = 8 (320 h 2^8)."""
+    case = circle_case(u0, v0, e=-((320 * h) ** 2) // 256)
+    return {**case, "box": (-h, h, -h, h, 0, 0)}
+
+
+GUARDS = {
+    # name: (cases, the model's statuses (or their function of the radius), asserted)
+    "A": ([conic_case(1 << 28, (1 << 30) - 1), conic_case(-(1 << 28), (1 << 30) - 1),
+           conic_case((1 << 28) - 1, (1 << 30) - 1), conic_case(-(1 << 28) + 1, (1 << 30) - 1)],
+          ["ERR_RANGE"] * 4),
+    "B": ([conic_case(0, (1 << 30) - 1), conic_case(0, 1 << 30), conic_case(0, 0), conic_case(0, 1)],
+          ["ERR_COVERAGE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_RANGE"]),
+    "C and D": ([conic_case(0, Q24, c=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)]
+                + [conic_case(0, Q24, d=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)],
+                ["ERR_RANGE"] * 8),
+    "det Q": ([conic_case((1 << 25) + j, Q24) for j in (-1, 0, 1)], ["ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE"]),
+    # B = 1/64: 256 (1 + B)^2 = 4225 * 4B exactly (axis ratio 8)
+    "axis ratio": ([conic_case(0, 1 << 18, r=3000), conic_case(0, (1 << 18) - 1, r=3000)],
+                   ["ERR_COVERAGE", "ERR_RANGE"]),
+    # k = 1 (2^-16 counts^2): with a radius the scale overflows
+    "k": ([with_k(0, u0=0), with_k(1, u0=0)], lambda radius: ["ERR_NOT_ELLIPSE", "ERR_RANGE" if radius else "OK"]),
+    "level": ([{**circle_case(e=-(1000 ** 2 << 16) // 256), "zrange": z} for z in (1000, 1001)], ["OK", "ERR_PLANE"]),
+    "coverage": ([coverage_case(100), coverage_case(100, u0=1), coverage_case(100, u0=-1),
+                  coverage_case(100, v0=1), coverage_case(100, v0=-1)], ["OK"] + ["ERR_COVERAGE"] * 4),
+}
+
+
+@pytest.mark.parametrize("radius", [0, 8192])
+@pytest.mark.parametrize("guard", sorted(GUARDS))
+def test_conic_guards_at_their_bounds(fit_map, guard, radius):
+    """Each guard of lc_cal_fit_map at its bound and one step beyond (A: |A| < 16, B: 0 < B < 64,
+    C, D: |.| < 2^24 counts, det Q > 0, the axis ratio <= 8, k > 0, the level check, each
+    side's coverage): C == model, and the model's statuses as listed (the C and D guards are
+    met by no conic whose centre passes: those give ERR_RANGE on both sides)."""
+    cases, statuses = GUARDS[guard]
+    want = statuses(radius) if callable(statuses) else statuses
+    assert [fit_map.check({**case, "radius": radius}) for case in cases] == want
+
+
 # --- the public API on states set directly ------------------------------------------------------
 
 class MinMax:
