@@ -322,10 +322,10 @@ def test_ellipse_vertical_field_with_a_z_offset(library, z_offset, z):
 
 @pytest.mark.parametrize("sign", [1, -1])
 def test_ellipse_z_mean_at_the_offset_limit(library, sign):
-    """z_mean is the mean z in Q8 when within +-2^23, else 0."""
+    """z_mean is the mean z in Q8 when within +-2^23, else 0 (and 0 without samples)."""
     buffer = ellipse_state(library, [], 0)
     c = buffer.pointer
-    for count, sum_z in ((1, 1 << 15), (256, OFFSET_LIMIT + 1), (256, OFFSET_LIMIT - 1), (3, 98304)):
+    for count, sum_z in ((1, 1 << 15), (256, OFFSET_LIMIT + 1), (256, OFFSET_LIMIT - 1), (3, 98304), (0, 12345)):
         c.count, c.sum_z = count, sign * sum_z
         want = ellipse_z_mean_model(EllipseState(moments=[], sum_z=sign * sum_z, count=count))
         assert library.lib.lc_cal_ellipse_z_mean(c) == want
@@ -431,3 +431,17 @@ def test_ellipse_add_at_its_sample_limit(library, count, rejected):
         assert lib.lc_cal_ellipse_add(buffer.pointer, ffi.new("int16_t[3]", raw)) == STATUS[ellipse_add_model(st, raw)]
         assert ellipse_fields(buffer.pointer) == st and buffer.canary_intact()
     assert st.count == COUNTER_MAX and st.rejected == min(rejected + 3 - (count < COUNTER_MAX), COUNTER_MAX)
+
+
+@pytest.mark.parametrize("samples", [[(100, 200, 300), (150, 250, 350), (120, 260, 310)],
+                                     [(-100, -200, -300), (-150, -250, -350)], [(5, -5, 0)] * 3,
+                                     [(32767, -32768, 32767), (-32768, 32767, -32768)]])
+def test_ellipse_add_from_init_equals_the_model(library, samples):
+    """From init, each add gives the model's state, every field (the box of samples all on
+    one side of 0 too: the first sample sets it)."""
+    buffer = ellipse_state(library, [], 0)
+    st, _ = ellipse_accumulate([])
+    for raw in samples:
+        assert library.lib.lc_cal_ellipse_add(buffer.pointer, library.ffi.new("int16_t[3]", raw)) == \
+            STATUS[ellipse_add_model(st, raw)]
+        assert ellipse_fields(buffer.pointer) == st and buffer.canary_intact()
