@@ -4,13 +4,12 @@ ellipse_finish_model, ellipse_z_mean_model) or the documented rule.
 
 Random turns never sit on a range guard: these set the states directly (a canary after each)
 and call the static conic -> params step lc_cal_fit_map through a harness that includes the
-library under test's lc_cal_fit.c (cal_fit_map_harness.c), with conics built so that the
+library under test's lc_cal_fit.c (compassgen/verify/cal_fit_map.py), with conics built so that the
 centre, k, k + sqrt(det Q) V^2, E, the mean z and the offset sit exactly at each limit and
 one beyond (the mutation run's survivors, docs/mutation.md). Each case asserts that the
 model's status changes between its two inputs, so a limit moved by one is seen."""
 from __future__ import annotations
 
-import ctypes
 import math
 from pathlib import Path
 
@@ -23,13 +22,12 @@ from compassgen.design.calibration.kernel import (COUNTER_MAX, E_LIMIT, K_LIMIT,
                                                   ellipse_finish_model, ellipse_z_mean_model, fit_map_model,
                                                   minmax_finish_model)
 from compassgen.verify.c_struct import StateBuffer
-from compassgen.verify.harness import compile_shared
+from compassgen.verify.cal_fit_map import FitMapHarness
 from tests.helpers import ctools
 from tests.helpers.calibration_synth import level_turn_clean
 
 pytestmark = pytest.mark.kernel("calibration")
 
-HARNESS = Path(__file__).with_name("cal_fit_map_harness.c")
 Q24 = 1 << 24
 Q30 = 1 << 30
 
@@ -42,27 +40,10 @@ def params_of(c) -> CalParams:
 # --- lc_cal_fit_map through the harness ---------------------------------------------------------
 
 class FitMap:
-    """lc_cal_fit_map of the library under test, and its model."""
+    """lc_cal_fit_map of the library under test (compassgen/verify/cal_fit_map.py), and its model."""
 
     def __init__(self, library_dir: Path):
-        src = library_dir / "src"
-        cc = ctools.require_tool("gcc")
-        self.lib = compile_shared("cal_fit_map", HARNESS, [f"-I{src}"], [src / "lc_cal_num.c", src / "lc_cal.c"],
-                                  library_dir, None, cc)
-        self.lib.lc_test_fit_map.restype = ctypes.c_int
-
-    def c(self, conic, box, zrange, sum_z, count, z_offset, radius):
-        out = (ctypes.c_int64 * 16)()
-        status = self.lib.lc_test_fit_map((ctypes.c_int64 * 5)(*conic), (ctypes.c_int32 * 6)(*box),
-                                          ctypes.c_int64(zrange), ctypes.c_int64(sum_z), ctypes.c_uint32(count),
-                                          ctypes.c_int32(z_offset), ctypes.c_uint32(radius), out)
-        v = list(out)
-        if status != STATUS["OK"]:
-            assert v == [0] * 16, "params written on a refusal"
-            return status, None
-        p = CalParams(shift=v[1], method=v[2], offset=tuple(v[3:6]), matrix=tuple(v[6:15]), version=v[0])
-        assert v[15] == p.checksum
-        return status, p
+        self.c = FitMapHarness(library_dir, ctools.require_tool("gcc"))
 
     @staticmethod
     def model(conic, box, zrange, sum_z, count, z_offset, radius):
@@ -200,8 +181,10 @@ GUARDS = {
     "A": ([conic_case(1 << 28, (1 << 30) - 1), conic_case(-(1 << 28), (1 << 30) - 1),
            conic_case((1 << 28) - 1, (1 << 30) - 1), conic_case(-(1 << 28) + 1, (1 << 30) - 1)],
           ["ERR_RANGE"] * 4),
-    "B": ([conic_case(0, (1 << 30) - 1), conic_case(0, 1 << 30), conic_case(0, 0), conic_case(0, 1)],
-          ["ERR_COVERAGE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_RANGE"]),
+    # B = 0 is refused before the range guards: with A or C beyond its range too
+    "B": ([conic_case(0, (1 << 30) - 1), conic_case(0, 1 << 30), conic_case(0, 0), conic_case(0, 1),
+           conic_case(1 << 28, 0), conic_case(0, 0, c=1 << 40)],
+          ["ERR_COVERAGE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE"]),
     "C and D": ([conic_case(0, Q24, c=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)]
                 + [conic_case(0, Q24, d=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)],
                 ["ERR_RANGE"] * 8),

@@ -1,6 +1,6 @@
-/* Test harness: the library under test's lc_cal_fit.c included whole, so that its static
+/* Verification harness: the library under test's lc_cal_fit.c included whole, so that its static
  * lc_cal_fit_map (the conic -> params step of the ellipse fit) can be called with conics
- * no set of int16 samples is steered onto (tests/design/calibration/test_cal_fit_limits.py). */
+ * no set of int16 samples is steered onto (compassgen/verify/cal_fit_map.py). */
 #include "lc_cal_fit.c"
 
 /* out: version, shift, method, offset[3], matrix[9], checksum (16 values). */
