@@ -1096,6 +1096,25 @@ def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
             and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv"))
 
 
+def _fit_map_ok_is_a_flag(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: in <prefix>_cal_fit_map every use of ok is its
+    declaration (= 2u), an assignment of 0u, a comparison with 0u or &ok passed on; in
+    <prefix>_cal_num.c, where those pointers go (md and add, whose parameter is the only
+    uint8_t *ok they take), every store through a *ok is 0u: so 1 and 2 are the same flag."""
+    from .mutate import tokenize
+
+    tokens = [t.text for t in tokenize(_function_text(mutant, "cal_fit", "{p}_cal_fit_map"))]
+    num = _source(mutant, "cal_num")
+    for i, token in enumerate(tokens):
+        if token != "ok":
+            continue
+        after = tokens[i + 1:i + 3]
+        if not (tokens[i - 1] == "&" or after in (["==", "0u"], ["!=", "0u"]) or after == ["=", "0u"]
+                or (tokens[i - 1] == "uint8_t" and after == ["=", "2u"])):
+            return False
+    return num.count("*ok") == num.count("*ok = 0u;") + num.count("uint8_t *ok") and "&" in tokens
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1611,6 +1630,11 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's text: the define's one use, the root's shift, the scale's muldiv by the root, "
         "the refusal on a cleared ok with nothing between; muldiv fails for c <= 0)",
         _k_total_limit_at_the_wrap),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
+        "compares it with 0u or clears it, here or through the pointer md and add get",
+        "symbolic: every use of ok in the mutant's function is its declaration, a store of 0u, a comparison "
+        "with 0u or &ok; every store through *ok in the numeric helpers is 0u", _fit_map_ok_is_a_flag),
 )
 
 
