@@ -178,9 +178,12 @@ def coverage_case(h: int, u0: int = 0, v0: int = 0) -> dict:
 
 GUARDS = {
     # name: (cases, the model's statuses (or their function of the radius), asserted)
+    # |A| = 2^28 - 1 passes; with B = 1 det Q < 0 then, with B just below 2^30 the axis ratio fails
     "A": ([conic_case(1 << 28, (1 << 30) - 1), conic_case(-(1 << 28), (1 << 30) - 1),
-           conic_case((1 << 28) - 1, (1 << 30) - 1), conic_case(-(1 << 28) + 1, (1 << 30) - 1)],
-          ["ERR_RANGE"] * 4),
+           conic_case((1 << 28) - 1, (1 << 30) - 1), conic_case(-(1 << 28) + 1, (1 << 30) - 1),
+           conic_case(1 << 28, Q24), conic_case(-(1 << 28), Q24),
+           conic_case((1 << 28) - 1, Q24), conic_case(-(1 << 28) + 1, Q24)],
+          ["ERR_RANGE"] * 6 + ["ERR_NOT_ELLIPSE"] * 2),
     # B = 0 is refused before the range guards: with A or C beyond its range too
     "B": ([conic_case(0, (1 << 30) - 1), conic_case(0, 1 << 30), conic_case(0, 0), conic_case(0, 1),
            conic_case(1 << 28, 0), conic_case(0, 0, c=1 << 40)],
