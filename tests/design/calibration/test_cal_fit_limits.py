@@ -188,9 +188,10 @@ GUARDS = {
     "B": ([conic_case(0, (1 << 30) - 1), conic_case(0, 1 << 30), conic_case(0, 0), conic_case(0, 1),
            conic_case(1 << 28, 0), conic_case(0, 0, c=1 << 40)],
           ["ERR_COVERAGE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE"]),
-    "C and D": ([conic_case(0, Q24, c=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)]
-                + [conic_case(0, Q24, d=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)],
-                ["ERR_RANGE"] * 8),
+    # with det Q = 0 (A = 2, B = 1) a conic that passes the range guards is not an ellipse
+    "C and D": ([conic_case(1 << 25, Q24, c=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)]
+                + [conic_case(1 << 25, Q24, d=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)],
+                ["ERR_RANGE", "ERR_NOT_ELLIPSE"] * 4),
     "det Q": ([conic_case((1 << 25) + j, Q24) for j in (-1, 0, 1)], ["ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE"]),
     # B = 1/64: 256 (1 + B)^2 = 4225 * 4B exactly (axis ratio 8)
     "axis ratio": ([conic_case(0, 1 << 18, r=3000), conic_case(0, (1 << 18) - 1, r=3000)],
@@ -208,8 +209,7 @@ GUARDS = {
 def test_conic_guards_at_their_bounds(fit_map, guard, radius):
     """Each guard of lc_cal_fit_map at its bound and one step beyond (A: |A| < 16, B: 0 < B < 64,
     C, D: |.| < 2^24 counts, det Q > 0, the axis ratio <= 8, k > 0, the level check, each
-    side's coverage): C == model, and the model's statuses as listed (the C and D guards are
-    met by no conic whose centre passes: those give ERR_RANGE on both sides)."""
+    side's coverage): C == model, and the model's statuses as listed."""
     cases, statuses = GUARDS[guard]
     want = statuses(radius) if callable(statuses) else statuses
     assert [fit_map.check({**case, "radius": radius}) for case in cases] == want
