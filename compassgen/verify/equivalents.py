@@ -1115,6 +1115,42 @@ def _fit_map_ok_is_a_flag(original: Library, mutant: Library) -> bool:
     return num.count("*ok") == num.count("*ok = 0u;") + num.count("uint8_t *ok") and "&" in tokens
 
 
+def _fit_map_runs(library: Library, cases) -> list:
+    """<prefix>_cal_fit_map of the library on each (conic, box, zrange, sum_z, count,
+    z_offset, radius): the status and the params struct's values."""
+    from .cal_fit_map import FitMapHarness
+
+    harness = FitMapHarness(library.directory)
+    return [harness.raw(*case) for case in cases]
+
+
+def _range_guard_cases() -> list:
+    """Conics beyond each range guard of the conic (|A| >= 16, B >= 64, |C|, |D| >= 2^24
+    counts, |E| >= 2^46 counts^2), one at a time and all at once, otherwise a circle of 2^11
+    counts in a box that covers it; radius 0 and 8192."""
+    q24, e = 1 << 24, -(1 << 30)
+    conics = [(a, q24, 0, 0, e) for a in (1 << 28, -(1 << 28), (1 << 28) + 5)]
+    conics += [(0, b, 0, 0, e) for b in (1 << 30, (1 << 30) + 1, (1 << 31))]
+    conics += [(0, q24, c, d, e) for c, d in ((1 << 40, 0), (-(1 << 40), 0), (0, 1 << 40), (0, -(1 << 40)))]
+    conics += [(0, q24, 0, 0, v) for v in (1 << 54, -(1 << 54), (1 << 54) + 3)]
+    conics += [(1 << 28, 1 << 30, 1 << 40, 1 << 40, 1 << 54)]
+    return [(conic, (-3000, 3000, -3000, 3000, 0, 0), 0, 0, 1, 0, radius) for conic in conics for radius in (0, 8192)]
+
+
+def _fit_map_range_refusal_kept(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the deleted store is the range guard's (its block
+    holds only the empty statement then), det4 is initialised 0 and set only in the guard's
+    else branch, and the centre divides by det4 through md, whose muldiv fails for c <= 0; and
+    conics beyond each range guard give the original's statuses and params (the harness)."""
+    upper = mutant.manifest["prefix"].upper()
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    guard = fit.find(f"(e <= -{upper}_CAL_FIT_E_LIMIT)) {{\n        ;\n    }} else {{\n        det4 = (4 * b) - ")
+    return (guard >= 0 and "    int64_t det4 = 0;\n" in fit and fit.count("det4 = ") == 2
+            and fit.find("u0 = ") > guard and fit.count(", det4, &ok)") >= 4
+            and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
+            and _fit_map_runs(original, _range_guard_cases()) == _fit_map_runs(mutant, _range_guard_cases()))
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1635,6 +1671,14 @@ LISTED: tuple[Equivalent, ...] = (
         "compares it with 0u or clears it, here or through the pointer md and add get",
         "symbolic: every use of ok in the mutant's function is its declaration, a store of 0u, a comparison "
         "with 0u or &ok; every store through *ok in the numeric helpers is 0u", _fit_map_ok_is_a_flag),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("[status = {P}_CAL_ERR_RANGE; -> ;]",),
+        "(the range guard's store only) a conic beyond a range guard then keeps det4 = 0, its initial value "
+        "(set only in the guard's else branch), and the centre's first division by det4 fails: ERR_RANGE at the "
+        "centre guard, the same status, nothing written",
+        "symbolic (the mutant's text: the guard's block, det4's two stores, the centre's divisions by det4; "
+        "muldiv fails for c <= 0) and conics beyond each guard through the fit_map harness, outputs compared",
+        _fit_map_range_refusal_kept),
 )
 
 
