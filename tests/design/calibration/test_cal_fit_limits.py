@@ -192,7 +192,9 @@ GUARDS = {
     "C and D": ([conic_case(1 << 25, Q24, c=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)]
                 + [conic_case(1 << 25, Q24, d=sign * ((1 << 40) - j)) for sign in (1, -1) for j in (0, 1)],
                 ["ERR_RANGE", "ERR_NOT_ELLIPSE"] * 4),
-    "det Q": ([conic_case((1 << 25) + j, Q24) for j in (-1, 0, 1)], ["ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE"]),
+    # 4B - round(A^2 / 2^24) = 4 det Q: 4, 0, < 0, and 1 (A = 6477, B = 2^-24: then the axis ratio fails)
+    "det Q": ([conic_case((1 << 25) + j, Q24) for j in (-1, 0, 1)] + [conic_case(6477, 1)],
+              ["ERR_RANGE", "ERR_NOT_ELLIPSE", "ERR_NOT_ELLIPSE", "ERR_RANGE"]),
     # B = 1/64: 256 (1 + B)^2 = 4225 * 4B exactly (axis ratio 8)
     "axis ratio": ([conic_case(0, 1 << 18, r=3000), conic_case(0, (1 << 18) - 1, r=3000)],
                    ["ERR_COVERAGE", "ERR_RANGE"]),
