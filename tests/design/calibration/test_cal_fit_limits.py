@@ -217,6 +217,32 @@ def test_conic_guards_at_their_bounds(fit_map, guard, radius):
     assert [fit_map.check({**case, "radius": radius}) for case in cases] == want
 
 
+def random_conic_case(rng) -> dict:
+    """An ellipse x^2 + A xy + B y^2 + C x + D y + E = 0 about the box centre (integers in the
+    C's formats: A, B Q24, C, D Q16, E Q8) from a shape, a centre up to 2^13 counts away and a
+    size, in a box that covers it with room; a vertical field from a random mean z and z offset."""
+    a, b = rng.uniform(-1.5, 1.5), rng.uniform(0.6, 3.0)
+    u, v, r = rng.uniform(-8000, 8000, 2).tolist() + [rng.uniform(300, 9000)]
+    k = r * r
+    conic = (round(a * Q24), round(b * Q24), round(-(2 * u + a * v) * 65536), round(-(a * u + 2 * b * v) * 65536),
+             round((u * u + a * u * v + b * v * v - k) * 256))
+    half = int(3 * r) + 1
+    cx, cy = (int(c) for c in rng.integers(-20000, 20000, 2))
+    box = (cx + int(u) - half, cx + int(u) + half, cy + int(v) - half, cy + int(v) + half, cx, cy)
+    count = int(rng.integers(6, 5000))
+    return {"conic": conic, "box": box, "zrange": int(rng.integers(0, 200)),
+            "sum_z": int(rng.integers(-32768, 32768)) * count, "count": count,
+            "z_offset": int(rng.integers(-OFFSET_LIMIT, OFFSET_LIMIT + 1)), "radius": int(rng.choice([0, 1, 8192, 16384]))}
+
+
+def test_random_conics_equal_the_model(fit_map):
+    """Seeded ellipses of every shape (axis ratios up to about 4), centres far from the box
+    centre, both scales: C == model; most fit (asserted)."""
+    rng = np.random.default_rng(19)
+    statuses = [fit_map.check(random_conic_case(rng)) for _ in range(600)]
+    assert statuses.count("OK") > 400, sorted(set(statuses))
+
+
 # --- the public API on states set directly ------------------------------------------------------
 
 class MinMax:
