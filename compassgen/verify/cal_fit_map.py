@@ -6,6 +6,7 @@ tests (tests/design/calibration/test_cal_fit_limits.py) and the equivalence chec
 from __future__ import annotations
 
 import ctypes
+import hashlib
 from pathlib import Path
 
 from ..design.calibration.kernel import STATUS, CalParams
@@ -19,7 +20,9 @@ class FitMapHarness:
 
     def __init__(self, library_dir: Path, cc: str = "gcc", build_dir: Path | None = None):
         src = Path(library_dir) / "src"
-        self.lib = compile_shared("cal_fit_map", FIT_MAP_HARNESS, [f"-I{src}"],
+        # the cache key hashes the sources compiled, not the included file: name its content
+        included = hashlib.sha256((src / "lc_cal_fit.c").read_bytes()).hexdigest()[:16]
+        self.lib = compile_shared("cal_fit_map", FIT_MAP_HARNESS, [f"-I{src}", f"-DLC_FIT_SOURCE_{included}"],
                                   [src / "lc_cal_num.c", src / "lc_cal.c"], Path(library_dir), build_dir, cc)
         self.lib.lc_test_fit_map.restype = ctypes.c_int
 

@@ -1074,11 +1074,17 @@ def _minmax_ordered_0_assigned(original: Library, mutant: Library) -> bool:
             and _minmax_finishes_agree(original, mutant))
 
 
-def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
-    """Symbolic, on the mutant's text: the limit is 2^48 + 1, so it differs only at k_total =
-    2^48, whose root's argument (uint64_t)k_total << 16 is 2^64, i.e. 0: root 0, the scale's
-    muldiv by 0 fails (c > 0 is its test) and clears ok, which makes the status ERR_RANGE
-    with nothing between that could reset ok or the status."""
+def k_total_limit_at_the_wrap(limit: str, guard: str):
+    """A check for a K_TOTAL guard that differs from the original's only at k_total = 2^48 (the
+    define `limit`, the guard's comparison `guard`, {P} the prefix). Symbolic, on the mutant's
+    text: the define and the guard as given, the define's one use; at k_total = 2^48 the root's
+    argument (uint64_t)k_total << 16 is 2^64, i.e. 0: root 0, the scale's muldiv by 0 fails
+    (c > 0 is its test) and clears ok, which makes the status ERR_RANGE with nothing between
+    that could reset ok or the status."""
+    return partial(_k_total_wrap_holds, limit, guard)
+
+
+def _k_total_wrap_holds(limit: str, guard: str, original: Library, mutant: Library) -> bool:
     upper = mutant.manifest["prefix"].upper()
     text = _source(mutant, "cal_fit")
     fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map").replace(mutant.manifest["prefix"], "{p}")
@@ -1090,7 +1096,8 @@ def _k_total_limit_at_the_wrap(original: Library, mutant: Library) -> bool:
     other = fit.find("            } else {\n", scale)         # radius 0: the other branch
     gains = fit.find(f"            if (status == {upper}_CAL_OK) {{\n                int64_t gain[4];\n", other)
     between = fit[scale:other] + fit[gains:refuse]
-    return (f"#define {upper}_CAL_FIT_K_TOTAL_LIMIT 281474976710657LL\n" in text
+    return (f"#define {upper}_CAL_FIT_K_TOTAL_LIMIT {limit}\n" in text
+            and f"if ((ok == 0u) || {guard.replace('{P}', upper)}) {{\n" in fit
             and text.count(f"{upper}_CAL_FIT_K_TOTAL_LIMIT") == 2 and 0 <= root < scale < other < gains < refuse
             and "ok = 1" not in between and "status = " not in between
             and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv"))
@@ -1149,6 +1156,33 @@ def _fit_map_range_refusal_kept(original: Library, mutant: Library) -> bool:
             and fit.find("u0 = ") > guard and fit.count(", det4, &ok)") >= 4
             and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
             and _fit_map_runs(original, _range_guard_cases()) == _fit_map_runs(mutant, _range_guard_cases()))
+
+
+def _mean_z_cases() -> list:
+    """A circle of 2^11 counts in a box that covers it, radius 8192, with mean z values at and
+    beyond +-2^23 (Q8), no samples (count 0: no mean), and ordinary ones."""
+    circle = ((0, 1 << 24, 0, 0, -(1 << 30)), (-3000, 3000, -3000, 3000, 0, 0), 0)
+    zs = [(sign * (1 << 15), 1) for sign in (1, -1)] + [(sign * ((1 << 23) + 1), 256) for sign in (1, -1)]
+    zs += [(5, 0), (0, 0), (-12345, 7), (1 << 40, 3)]
+    return [(*circle, sum_z, count, z_offset, 8192) for sum_z, count in zs for z_offset in (0, 1 << 23, -777)]
+
+
+def _fit_map_cases() -> list:
+    return _range_guard_cases() + _mean_z_cases()
+
+
+def _fit_map_agree(original: Library, mutant: Library) -> bool:
+    return _fit_map_runs(original, _fit_map_cases()) == _fit_map_runs(mutant, _fit_map_cases())
+
+
+def _fit_map_mean_refusal_kept(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: k_total is initialised 0 and set only in the branch of
+    a mean within range, and the root of k_total << 16 divides the scale (a root of 0 fails
+    and clears ok); and the fit_map harness's mean cases agree."""
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map").replace(mutant.manifest["prefix"], "{p}")
+    return ("                int64_t k_total = 0;\n" in fit and fit.count("k_total = ") == 2
+            and "(uint64_t)k_total << 16U)" in fit and "65536, (int64_t)root, &ok);" in fit
+            and _fit_map_agree(original, mutant))
 
 
 # The function of the compass step that checks the calibration and holds the heading:
@@ -1665,7 +1699,24 @@ LISTED: tuple[Equivalent, ...] = (
         "of 0 fails and the status is ERR_RANGE as well",
         "symbolic (the mutant's text: the define's one use, the root's shift, the scale's muldiv by the root, "
         "the refusal on a cleared ok with nothing between; muldiv fails for c <= 0)",
-        _k_total_limit_at_the_wrap),
+        k_total_limit_at_the_wrap("281474976710657LL", "(k_total >= {P}_CAL_FIT_K_TOTAL_LIMIT)")),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("if ((ok == 0u) || (k_total [>= -> >] {P}_CAL_FIT_K_TOTAL_LIMIT)) {",),
+        "differs only at k + sqrt(det Q) V^2 = 2^48 exactly: the define's +1 above",
+        "symbolic, as for the define's +1 (the guard's text instead of the define's)",
+        k_total_limit_at_the_wrap("281474976710656LL", "(k_total > {P}_CAL_FIT_K_TOTAL_LIMIT)")),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("int64_t trace2 = [0 -> 1];", "int64_t mean_z = [0 -> 1];"),
+        "overwritten before any read: muldiv stores its result on every path",
+        "symbolic (muldiv's text) and the fit_map harness's range-guard and mean cases, outputs compared",
+        lambda original, mutant: _muldiv_stores_its_result(mutant) and _fit_map_agree(original, mutant)),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("[ok = 0u; -> ;]                       /* no mean of int16 samples */",
+                                       "ok = [0u -> 1u];                       /* no mean of int16 samples */"),
+        "without a mean in range k_total keeps 0, its initial value: the root of 0 << 16 is 0 and the scale's "
+        "division by it fails and clears ok: ERR_RANGE as before, nothing written",
+        "symbolic (the mutant's text: k_total's two stores, the root and the scale's division) and the fit_map "
+        "harness's mean cases (at and beyond +-2^23, no samples), outputs compared", _fit_map_mean_refusal_kept),
     Equivalent(
         "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
         "compares it with 0u or clears it, here or through the pointer md and add get",

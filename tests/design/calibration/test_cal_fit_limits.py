@@ -140,6 +140,8 @@ def test_k_total_at_its_limit(fit_map, sign):
     inside, beyond = with_k(K_TOTAL_LIMIT - 1 - v * v, **z), with_k(K_TOTAL_LIMIT - v * v, **z)
     assert (fit_map.check(inside), fit_map.check(beyond)) == ("OK", "ERR_RANGE")
     assert fit_map.check(with_k(K_TOTAL_LIMIT - v * v, **{**z, "radius": 0})) == "OK"   # no radius: no V
+    # far beyond: the root's argument k_total << 16 would wrap to a non-zero value
+    assert fit_map.check(with_k(K_TOTAL_LIMIT + (1 << 40) - v * v, **z)) == "ERR_RANGE"
 
 
 @pytest.mark.parametrize("sign", [1, -1])
