@@ -1185,6 +1185,43 @@ def _fit_map_mean_refusal_kept(original: Library, mutant: Library) -> bool:
             and _fit_map_agree(original, mutant))
 
 
+def _axis_ratio_8_cases() -> list:
+    """Conics of axis ratio 8 (the limit: 256 (1 + B)^2 = 4225 (4B - A^2)) for A from -4 to 4,
+    both roots B, quantised and moved 0..2 LSB either way, with radius 0 (the thesis scale
+    reads lambda_min): the smallest lambda_min a conic that passes the ratio check has."""
+    q24, cases = 1 << 24, []
+    for a in np.linspace(-4, 4, 33):
+        disc = 16388.0 ** 2 - 1024 * (256 + 4225 * a * a)
+        for root in ((16388 - disc ** 0.5) / 512, (16388 + disc ** 0.5) / 512) if disc >= 0 else ():
+            for db in range(-2, 3):
+                conic = (int(round(a * q24)), int(round(root * q24)) + db, 0, 0, -(1 << 30))
+                cases.append((conic, (-30000, 30000, -30000, 30000, 0, 0), 0, 0, 1, 0, 0))
+    return cases
+
+
+def _fit_map_lambda_never_small(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the change is lambda's own test or store (its block);
+    and the harness's conics of axis ratio 8 give the original's outputs (each passing the ratio
+    check has lambda_min >= 256 tr Q / 16900 >= 2^-6: about 2^18 in Q24)."""
+    upper = mutant.manifest["prefix"].upper()
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    forms = [f"if (lambda {test}) {{\n                    status = {upper}_CAL_ERR_NOT_ELLIPSE;\n"
+             for test in ("< 0", "<= 1")] + ["if (lambda <= 0) {\n                    ;\n"]
+    return (sum(fit.count(form) for form in forms) == 1
+            and _fit_map_runs(original, _axis_ratio_8_cases()) == _fit_map_runs(mutant, _axis_ratio_8_cases()))
+
+
+def _fit_map_quantise_writes(original: Library, mutant: Library) -> bool:
+    """As _minmax_quantise_writes, for the ellipse's map: quantise stores *shift first and the
+    entries where it succeeds; the map reads them only when `fits` is non-zero; and the
+    harness's cases agree."""
+    quantise = _function_text(mutant, "cal_num", "{p}_cal_num_quantise")
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    return ("{\n    uint8_t found = 0u;\n    uint32_t s;\n    *shift = 0u;\n" in quantise
+            and "entry[i] = candidate[i];" in quantise and "if ((ok == 0u) || (fits == 0u)) {" in fit
+            and _fit_map_agree(original, mutant))
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1717,6 +1754,19 @@ LISTED: tuple[Equivalent, ...] = (
         "division by it fails and clears ok: ERR_RANGE as before, nothing written",
         "symbolic (the mutant's text: k_total's two stores, the root and the scale's division) and the fit_map "
         "harness's mean cases (at and beyond +-2^23, no samples), outputs compared", _fit_map_mean_refusal_kept),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("if (lambda [<= -> <] 0) {", "if (lambda <= [0 -> 1]) {",
+                                       "[status = {P}_CAL_ERR_NOT_ELLIPSE; -> ;]"),
+        "(lambda's test and store only) unreachable: a conic that passed the axis-ratio check has lambda_min >= "
+        "det Q / tr Q >= 256 tr Q / 16900 >= 2^-6 (tr Q = 1 + B > 1), about 2^18 in Q24, far above 1",
+        "symbolic (the mutant's text: the change is lambda's block) and the fit_map harness on conics of axis "
+        "ratio 8 (every A from -4 to 4, both B, +-2 LSB), outputs compared", _fit_map_lambda_never_small),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("int16_t entry[4] = { [0 -> 1] };", "uint8_t shift = [0u -> 1u];"),
+        "the initial value (entry[0], shift) is overwritten before any read: quantise stores *shift first and the "
+        "entries where it succeeds; where it fails the map returns ERR_RANGE and reads neither",
+        "symbolic (quantise's text, the map's test of fits) and the fit_map harness's cases compared",
+        _fit_map_quantise_writes),
     Equivalent(
         "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
         "compares it with 0u or clears it, here or through the pointer md and add get",
