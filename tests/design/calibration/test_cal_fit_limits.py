@@ -245,6 +245,15 @@ def test_random_conics_equal_the_model(fit_map):
     assert statuses.count("OK") > 400, sorted(set(statuses))
 
 
+@pytest.mark.parametrize("a, b", [(22607719, 10856417), (23678192, 15089581), (29078569, 36644908),
+                                  (-6250686, 9018159)])
+def test_off_diagonal_gain_at_a_rounding_edge(fit_map, a, b):
+    """The off-diagonal gain F (A / 2) / t: these shapes (found by a search with the model's
+    arithmetic, thesis scale) put entry 1 so close to its rounding edge that A 2^23 one LSB
+    off moves it; C == model, and the conic fits."""
+    assert fit_map.check(conic_case(a, b, r=30000)) == "OK"
+
+
 # --- the public API on states set directly ------------------------------------------------------
 
 class MinMax:
