@@ -1222,6 +1222,68 @@ def _fit_map_quantise_writes(original: Library, mutant: Library) -> bool:
             and _fit_map_agree(original, mutant))
 
 
+# The ellipse fit's basis (lc_cal_ellipse_finish): one term each, x^p y^q with sign +1, and the
+# coefficient's format (xy, y^2, x, y, 1 | x^2).
+ELLIPSE_BASIS_ROWS = (((1, 1), 24), ((0, 2), 24), ((1, 0), 16), ((0, 1), 16), ((0, 0), 8), ((2, 0), 0))
+
+
+def _basis_row_changes(pq: tuple[int, int], fmt: int, last: bool) -> list[str]:
+    """Mutant.describe() of every change to a sign, or to an exponent of the unused terms 2
+    and 3, of one row `{ 1u, { { p, q, 0 }, { 0, 0, 0 }, { 0, 0, 0 } }, { 1, 0, 0 }, format },`
+    (the last row without its comma)."""
+    exponents = [f"{v}u" for v in (*pq, 0, 0, 0, 0, 0, 0, 0)]
+    signs = ["1", "0", "0"]
+
+    def row(e, s):
+        return (f"{{ 1u, {{ {{ {', '.join(e[0:3])} }}, {{ {', '.join(e[3:6])} }}, {{ {', '.join(e[6:9])} }} }}, "
+                f"{{ {', '.join(s)} }}, {fmt}u }}" + ("" if last else ","))
+
+    changes = []
+    for i in range(3, 9):
+        changes.append(row(exponents[:i] + ["[0u -> 1u]"] + exponents[i + 1:], signs))
+    for i, value in enumerate(signs):
+        for new in (int(value) + 1, int(value) - 1):
+            if new >= 0:
+                changes.append(row(exponents, signs[:i] + [f"[{value} -> {new}]"] + signs[i + 1:]))
+    return changes
+
+
+def _ellipse_finishes(library: Library) -> bytes:
+    """lc_cal_ellipse_finish after the samples of three level turns (hard and soft iron, a
+    rotated ellipse), radius 0 and 8192: statuses and params as bytes."""
+    prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
+    out = bytearray()
+    angles = np.linspace(0, 2 * np.pi, 120, endpoint=False)
+    for cx, cy, ax, ay, tilt in ((300, -200, 9000, 7000, 0.3), (-4000, 2500, 5000, 11000, 1.2), (0, 0, 8000, 8000, 0)):
+        x = cx + ax * np.cos(angles) * np.cos(tilt) - ay * np.sin(angles) * np.sin(tilt)
+        y = cy + ax * np.cos(angles) * np.sin(tilt) + ay * np.sin(angles) * np.cos(tilt)
+        state = ffi.new(f"{prefix}_cal_ellipse_t *")
+        getattr(lib, f"{prefix}_cal_ellipse_init")(state)
+        for xi, yi in zip(np.round(x).astype(int), np.round(y).astype(int)):
+            getattr(lib, f"{prefix}_cal_ellipse_add")(state, ffi.new("int16_t[3]", [int(xi), int(yi), 40]))
+        for radius in (0, 8192):
+            params = ffi.new(f"{prefix}_cal_params_t *")
+            out += bytes([getattr(lib, f"{prefix}_cal_ellipse_finish")(state, radius, params)])
+            out += bytes(ffi.buffer(params))
+    return bytes(out)
+
+
+def _unused_basis_fields(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: the basis's exponents and signs are read only by the
+    Gram entry, which takes terms 0..terms-1 (every row of the ellipse's basis has terms = 1u)
+    and a sign only through `sign * sign < 0`; and three turns' finishes agree."""
+    num = _source(mutant, "cal_num")
+    gram = _function_text(mutant, "cal_num", "{p}_cal_num_gram_entry")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_ellipse_finish")
+    rows = [line.strip() for line in finish.splitlines() if line.strip().startswith("{ ") and "u, { {" in line]
+    return (num.count("->exponent[") == gram.count("->exponent[") == 6
+            and num.count("->sign[") == gram.count("->sign[") == 2
+            and "for (s = 0u; s < (uint32_t)a->terms; s++) {" in gram and "t < (uint32_t)b->terms; t++) {" in gram
+            and "if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) < 0) {" in gram
+            and len(rows) == 6 and all(row.startswith("{ 1u, ") for row in rows)
+            and _ellipse_finishes(original) == _ellipse_finishes(mutant))
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1767,6 +1829,15 @@ LISTED: tuple[Equivalent, ...] = (
         "entries where it succeeds; where it fails the map returns ERR_RANGE and reads neither",
         "symbolic (quantise's text, the map's test of fits) and the fit_map harness's cases compared",
         _fit_map_quantise_writes),
+    Equivalent(
+        "cal_fit", "{p}_cal_ellipse_finish",
+        tuple(change for i, (pq, fmt) in enumerate(ELLIPSE_BASIS_ROWS)
+              for change in _basis_row_changes(pq, fmt, i == len(ELLIPSE_BASIS_ROWS) - 1)),
+        "an exponent of a term beyond the row's one term (terms = 1u), or a sign (0, 1 and 2 are all >= 0): the "
+        "Gram entry reads exponents of terms 0..terms-1 only, and a sign only through sign * sign < 0",
+        "symbolic (the numeric helpers' text: the one reader of exponents and signs, its loops and its sign "
+        "test; every basis row has one term) and the finishes of three level turns, outputs compared",
+        _unused_basis_fields),
     Equivalent(
         "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
         "compares it with 0u or clears it, here or through the pointer md and add get",

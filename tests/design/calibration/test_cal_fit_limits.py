@@ -328,7 +328,7 @@ def ellipse_state(library, samples, z_offset):
     return buffer
 
 
-@pytest.mark.parametrize("z_offset", [-(1 << 22), 7777, OFFSET_LIMIT, OFFSET_LIMIT + 1, -OFFSET_LIMIT - 1])
+@pytest.mark.parametrize("z_offset", [-(1 << 22), 7777, OFFSET_LIMIT, -OFFSET_LIMIT, OFFSET_LIMIT + 1, -OFFSET_LIMIT - 1])
 @pytest.mark.parametrize("z", [-1500, 900])
 def test_ellipse_vertical_field_with_a_z_offset(library, z_offset, z):
     """The ellipse fit of a turn at z level z with a z offset: the model's status and params
