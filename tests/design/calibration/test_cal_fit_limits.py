@@ -4,9 +4,9 @@ ellipse_finish_model, ellipse_z_mean_model) or the documented rule.
 
 Random turns never sit on a range guard: these set the states directly (a canary after each)
 and call the static conic -> params step lc_cal_fit_map through a harness that includes the
-library under test's lc_cal_fit.c (compassgen/verify/cal_fit_map.py), with conics built so that the
-centre, k, k + sqrt(det Q) V^2, E, the mean z and the offset sit exactly at each limit and
-one beyond (the mutation run's survivors, docs/mutation.md). Each case asserts that the
+library under test's lc_cal_fit.c (compassgen/verify/cal_fit_map.py), with conics built so
+that the centre, k, k + sqrt(det Q) V^2, E, the mean z and the offset sit exactly at each
+limit and one beyond (the mutation run's survivors, docs/mutation.md). Each case asserts that the
 model's status changes between its two inputs, so a limit moved by one is seen."""
 from __future__ import annotations
 
@@ -18,9 +18,9 @@ import pytest
 
 from compassgen.design.calibration.intmath import muldiv, wrap128
 from compassgen.design.calibration.kernel import (COUNTER_MAX, E_LIMIT, K_LIMIT, K_TOTAL_LIMIT, OFFSET_LIMIT,
-                                                  STATUS, CalParams, EllipseState, ellipse_accumulate, ellipse_add_model,
-                                                  ellipse_finish_model, ellipse_z_mean_model, fit_map_model,
-                                                  minmax_finish_model)
+                                                  STATUS, CalParams, EllipseState, ellipse_accumulate,
+                                                  ellipse_add_model, ellipse_finish_model, ellipse_z_mean_model,
+                                                  fit_map_model, minmax_finish_model)
 from compassgen.verify.c_struct import StateBuffer
 from compassgen.verify.cal_fit_map import FitMapHarness
 from tests.helpers import ctools
@@ -234,7 +234,8 @@ def random_conic_case(rng) -> dict:
     count = int(rng.integers(6, 5000))
     return {"conic": conic, "box": box, "zrange": int(rng.integers(0, 200)),
             "sum_z": int(rng.integers(-32768, 32768)) * count, "count": count,
-            "z_offset": int(rng.integers(-OFFSET_LIMIT, OFFSET_LIMIT + 1)), "radius": int(rng.choice([0, 1, 8192, 16384]))}
+            "z_offset": int(rng.integers(-OFFSET_LIMIT, OFFSET_LIMIT + 1)),
+            "radius": int(rng.choice([0, 1, 8192, 16384]))}
 
 
 def test_random_conics_equal_the_model(fit_map):
@@ -328,7 +329,8 @@ def ellipse_state(library, samples, z_offset):
     return buffer
 
 
-@pytest.mark.parametrize("z_offset", [-(1 << 22), 7777, OFFSET_LIMIT, -OFFSET_LIMIT, OFFSET_LIMIT + 1, -OFFSET_LIMIT - 1])
+@pytest.mark.parametrize("z_offset", [-(1 << 22), 7777, OFFSET_LIMIT, -OFFSET_LIMIT, OFFSET_LIMIT + 1,
+                                      -OFFSET_LIMIT - 1])
 @pytest.mark.parametrize("z", [-1500, 900])
 def test_ellipse_vertical_field_with_a_z_offset(library, z_offset, z):
     """The ellipse fit of a turn at z level z with a z offset: the model's status and params
