@@ -13,6 +13,7 @@ matter, stated in `method`."""
 from __future__ import annotations
 
 import itertools
+import math
 import re
 from dataclasses import dataclass
 from functools import partial
@@ -1022,18 +1023,23 @@ def _online_has_a_flag(original: Library, mutant: Library) -> bool:
     return "        has = 2u;\n" in text and calls == compared + 1 and calls > 1
 
 
+def _muldiv_stores_its_result(library: Library) -> bool:
+    """Symbolic: <prefix>_cal_num_muldiv stores *result (0) at its top level before the test
+    that decides success, and its one return is at the end: every call writes its result."""
+    muldiv = _function_text(library, "cal_num", "{p}_cal_num_muldiv")
+    store, test = muldiv.find("\n    *result = 0;\n"), muldiv.find("\n    if ((c > 0) && (hi < d)) {\n")
+    return 0 <= store < test and muldiv.count("return") == 1 and muldiv.count("*result = ") == 3
+
+
 def _online_ratio_always_written(original: Library, mutant: Library) -> bool:
     """Symbolic, on the mutant's texts: <prefix>_cal_num_muldiv stores *result (0) at its top
     level before the test that decides success (its one return is at the end), and the
     error's ratio is read only after that call returned success; and the refits of
     _online_effects give the same bytes."""
     prefix = mutant.manifest["prefix"]
-    muldiv = _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
     error = _function_text(mutant, "cal3d_online", "{p}_cal3d_online_error")
-    store, test = muldiv.find("\n    *result = 0;\n"), muldiv.find("\n    if ((c > 0) && (hi < d)) {\n")
-    written = 0 <= store < test and muldiv.count("return") == 1 and muldiv.count("*result = ") == 3
     reads = error.count("ratio")
-    return (written and "    int64_t ratio = 1;\n" in error and reads == 4
+    return (_muldiv_stores_its_result(mutant) and "    int64_t ratio = 1;\n" in error and reads == 4
             and f"if (({prefix}_cal_num_muldiv(total, 4294967296LL, " in error
             and "&ratio)\n         != 0u) && (ratio >= 0)) {\n" in error
             and "const uint64_t root = " + f"{prefix}_cal_num_isqrt((uint64_t)ratio);" in error
@@ -1068,6 +1074,18 @@ def store_tie_equivalent(stem: str, function: str, changes: tuple[str, ...], blo
                       "symbolic (the mutant's function holds the comparison and its one assignment once)",
                       lambda original, mutant: any(_stores_the_same_on_a_tie(stem, function, block)(original, mutant)
                                                    for block in blocks))
+
+
+def box_tie_equivalent(stem: str, function: str, low: str, high: str, indent: int = 8) -> Equivalent:
+    """A running box's `if (raw[i] < state->low[i]) { state->low[i] = raw[i]; }` (and the
+    high end's `>`) made non-strict: a store_tie_equivalent."""
+    pad = " " * indent
+    blocks = tuple(f"{pad}if (raw[i] {op} state->{end}[i]) {{\n{pad}    state->{end}[i] = raw[i];\n{pad}}}\n"
+                   for op, end in (("<=", low), (">=", high)))
+    return store_tie_equivalent(
+        stem, function, (f"if (raw[i] [< -> <=] state->{low}[i]) {{", f"if (raw[i] [> -> >=] state->{high}[i]) {{"),
+        blocks,
+        "decides differently only when the sample equals the box's end, where it stores the value the end holds")
 
 
 def _online_shift_difference_within_15(original: Library, mutant: Library) -> bool:
@@ -1117,6 +1135,269 @@ def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, muta
 
     return (layout and clear >= 0 and all(text.count(c) == refit.count(c) > 0 and refit.find(c) > clear for c in calls)
             and _online_effects(original, [every_fresh_bit]) == _online_effects(mutant, [every_fresh_bit]))
+
+
+def _minmax_finishes(library: Library) -> bytes:
+    """<prefix>_cal_minmax_finish on a grid of states set field by field: x and y spans of
+    -2, 0, 1, 2, 3, 17, 1000, 40000, 65535 (negative: a corrupted box), z spans of the same
+    and at the level check's threshold (4 z^2 = x span * y span) -1, 0, +1, 2 and 3 axes,
+    radius 0, 1 and 8192, counts 3 and 4, the z offset 0 or the z level (V = 0): every
+    status and params struct (zeroed before each call), as bytes."""
+    prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
+    finish = getattr(lib, f"{prefix}_cal_minmax_finish")
+    state, params = ffi.new(f"{prefix}_cal_minmax_t *"), ffi.new(f"{prefix}_cal_params_t *")
+    zero = bytes(ffi.sizeof(params[0]))
+    spans = (-2, 0, 1, 2, 3, 17, 1000, 40000, 65535)
+    out = bytearray()
+    for sx, sy in itertools.product(spans, spans):
+        top = math.isqrt(max(sx * sy, 0)) // 2
+        for sz in sorted({*spans, top - 1, top, top + 1}):
+            lo = [-32768 if s >= 0 else 100 for s in (sx, sy, sz)]
+            state.min, state.max = lo, [a + s for a, s in zip(lo, (sx, sy, sz))]
+            for axes, radius, count, level in itertools.product((2, 3), (0, 1, 8192), (3, 4), (False, True)):
+                state.count = count
+                state.z_offset = (2 * lo[2] + sz) * 128 if level else 0
+                ffi.memmove(params, zero, len(zero))
+                out += bytes([finish(state, axes, radius, params)]) + bytes(ffi.buffer(params))
+    return bytes(out)
+
+
+def _minmax_finishes_agree(original: Library, mutant: Library) -> bool:
+    return _minmax_finishes(original) == _minmax_finishes(mutant)
+
+
+def _minmax_quantise_writes(original: Library, mutant: Library) -> bool:
+    """Symbolic: <prefix>_cal_num_quantise stores *shift (0) first and entry[0..count-1] where
+    it returns success, the finish reads shift and entry only then; and the finishes agree."""
+    quantise = _function_text(mutant, "cal_num", "{p}_cal_num_quantise")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish")
+    first = quantise.find("{\n    uint8_t found = 0u;\n    uint32_t s;\n    *shift = 0u;\n")
+    success = "            if (fits != 0u) {\n                for (i = 0u; i < count; i++) {\n"
+    return (first >= 0 and quantise.count(success) == 1 and "entry[i] = candidate[i];" in quantise
+            and finish.count("&shift, entry) == 0u) {\n                status = ") == 1
+            and _minmax_finishes_agree(original, mutant))
+
+
+def _minmax_ordered_0_assigned(original: Library, mutant: Library) -> bool:
+    """Symbolic: in the min/max finish, ordered[] is read only by the quantise call, and
+    ordered[0] = gain[0] comes after the declaration and before that call; and the finishes
+    agree."""
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_minmax_finish").replace(mutant.manifest["prefix"], "{p}")
+    declared = finish.find("            int64_t ordered[4] = { 1 };\n")
+    assigned = finish.find("            ordered[0] = gain[0];\n")
+    read = finish.find("{p}_cal_num_quantise(ordered, 4u, &shift, entry)")
+    return (0 <= declared < assigned < read and finish.count("ordered") == 5
+            and _minmax_finishes_agree(original, mutant))
+
+
+def k_total_limit_at_the_wrap(limit: str, guard: str):
+    """A check for a K_TOTAL guard that differs from the original's only at k_total = 2^48 (the
+    define `limit`, the guard's comparison `guard`, {P} the prefix). Symbolic, on the mutant's
+    text: the define and the guard as given, the define's one use; at k_total = 2^48 the root's
+    argument (uint64_t)k_total << 16 is 2^64, i.e. 0: root 0, the scale's muldiv by 0 fails
+    (c > 0 is its test) and clears ok, which makes the status ERR_RANGE with nothing between
+    that could reset ok or the status."""
+    return partial(_k_total_wrap_holds, limit, guard)
+
+
+def _k_total_wrap_holds(limit: str, guard: str, original: Library, mutant: Library) -> bool:
+    upper = mutant.manifest["prefix"].upper()
+    text = _source(mutant, "cal_fit")
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map").replace(mutant.manifest["prefix"], "{p}")
+    root = fit.find("const uint64_t root = {p}_cal_num_isqrt((uint64_t)k_total << 16U) & 0xFFFFFFFFU;\n")
+    scale = fit.find("scale = {p}_cal_num_md((int64_t)radius * {P}_CAL_FIT_Q24, 65536, (int64_t)root, &ok);\n"
+                     .replace("{P}", upper))
+    refuse = fit.find("if ((ok == 0u) || (fits == 0u)) {\n                    status = {P}_CAL_ERR_RANGE;"
+                      .replace("{P}", upper))
+    other = fit.find("            } else {\n", scale)         # radius 0: the other branch
+    gains = fit.find(f"            if (status == {upper}_CAL_OK) {{\n                int64_t gain[4];\n", other)
+    between = fit[scale:other] + fit[gains:refuse]
+    return (f"#define {upper}_CAL_FIT_K_TOTAL_LIMIT {limit}\n" in text
+            and f"if ((ok == 0u) || {guard.replace('{P}', upper)}) {{\n" in fit
+            and text.count(f"{upper}_CAL_FIT_K_TOTAL_LIMIT") == 2 and 0 <= root < scale < other < gains < refuse
+            and "ok = 1" not in between and "status = " not in between
+            and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv"))
+
+
+def _fit_map_ok_is_a_flag(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: in <prefix>_cal_fit_map every use of ok is its
+    declaration (= 2u), an assignment of 0u, a comparison with 0u or &ok passed on; in
+    <prefix>_cal_num.c, where those pointers go (md and add, whose parameter is the only
+    uint8_t *ok they take), every store through a *ok is 0u: so 1 and 2 are the same flag."""
+    from .mutate import tokenize
+
+    tokens = [t.text for t in tokenize(_function_text(mutant, "cal_fit", "{p}_cal_fit_map"))]
+    num = _source(mutant, "cal_num")
+    for i, token in enumerate(tokens):
+        if token != "ok":
+            continue
+        after = tokens[i + 1:i + 3]
+        if not (tokens[i - 1] == "&" or after in (["==", "0u"], ["!=", "0u"]) or after == ["=", "0u"]
+                or (tokens[i - 1] == "uint8_t" and after == ["=", "2u"])):
+            return False
+    return num.count("*ok") == num.count("*ok = 0u;") + num.count("uint8_t *ok") and "&" in tokens
+
+
+def _fit_map_runs(library: Library, cases) -> list:
+    """<prefix>_cal_fit_map of the library on each (conic, box, zrange, sum_z, count,
+    z_offset, radius): the status and the params struct's values."""
+    from .cal_fit_map import FitMapHarness
+
+    harness = FitMapHarness(library.directory)
+    return [harness.raw(*case) for case in cases]
+
+
+def _range_guard_cases() -> list:
+    """Conics beyond each range guard of the conic (|A| >= 16, B >= 64, |C|, |D| >= 2^24
+    counts, |E| >= 2^46 counts^2), one at a time and all at once, otherwise a circle of 2^11
+    counts in a box that covers it; radius 0 and 8192."""
+    q24, e = 1 << 24, -(1 << 30)
+    conics = [(a, q24, 0, 0, e) for a in (1 << 28, -(1 << 28), (1 << 28) + 5)]
+    conics += [(0, b, 0, 0, e) for b in (1 << 30, (1 << 30) + 1, (1 << 31))]
+    conics += [(0, q24, c, d, e) for c, d in ((1 << 40, 0), (-(1 << 40), 0), (0, 1 << 40), (0, -(1 << 40)))]
+    conics += [(0, q24, 0, 0, v) for v in (1 << 54, -(1 << 54), (1 << 54) + 3)]
+    conics += [(1 << 28, 1 << 30, 1 << 40, 1 << 40, 1 << 54)]
+    return [(conic, (-3000, 3000, -3000, 3000, 0, 0), 0, 0, 1, 0, radius) for conic in conics for radius in (0, 8192)]
+
+
+def _fit_map_range_refusal_kept(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the deleted store is the range guard's (its block
+    holds only the empty statement then), det4 is initialised 0 and set only in the guard's
+    else branch, and the centre divides by det4 through md, whose muldiv fails for c <= 0; and
+    conics beyond each range guard give the original's statuses and params (the harness)."""
+    upper = mutant.manifest["prefix"].upper()
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    guard = fit.find(f"(e <= -{upper}_CAL_FIT_E_LIMIT)) {{\n        ;\n    }} else {{\n        det4 = (4 * b) - ")
+    return (guard >= 0 and "    int64_t det4 = 0;\n" in fit and fit.count("det4 = ") == 2
+            and fit.find("u0 = ") > guard and fit.count(", det4, &ok)") >= 4
+            and "    if ((c > 0) && (hi < d)) {\n" in _function_text(mutant, "cal_num", "{p}_cal_num_muldiv")
+            and _fit_map_runs(original, _range_guard_cases()) == _fit_map_runs(mutant, _range_guard_cases()))
+
+
+def _mean_z_cases() -> list:
+    """A circle of 2^11 counts in a box that covers it, radius 8192, with mean z values at and
+    beyond +-2^23 (Q8), no samples (count 0: no mean), and ordinary ones."""
+    circle = ((0, 1 << 24, 0, 0, -(1 << 30)), (-3000, 3000, -3000, 3000, 0, 0), 0)
+    zs = [(sign * (1 << 15), 1) for sign in (1, -1)] + [(sign * ((1 << 23) + 1), 256) for sign in (1, -1)]
+    zs += [(5, 0), (0, 0), (-12345, 7), (1 << 40, 3)]
+    return [(*circle, sum_z, count, z_offset, 8192) for sum_z, count in zs for z_offset in (0, 1 << 23, -777)]
+
+
+def _fit_map_cases() -> list:
+    return _range_guard_cases() + _mean_z_cases()
+
+
+def _fit_map_agree(original: Library, mutant: Library) -> bool:
+    return _fit_map_runs(original, _fit_map_cases()) == _fit_map_runs(mutant, _fit_map_cases())
+
+
+def _fit_map_mean_refusal_kept(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: k_total is initialised 0 and set only in the branch of
+    a mean within range, and the root of k_total << 16 divides the scale (a root of 0 fails
+    and clears ok); and the fit_map harness's mean cases agree."""
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map").replace(mutant.manifest["prefix"], "{p}")
+    return ("                int64_t k_total = 0;\n" in fit and fit.count("k_total = ") == 2
+            and "(uint64_t)k_total << 16U)" in fit and "65536, (int64_t)root, &ok);" in fit
+            and _fit_map_agree(original, mutant))
+
+
+def _axis_ratio_8_cases() -> list:
+    """Conics of axis ratio 8 (the limit: 256 (1 + B)^2 = 4225 (4B - A^2)) for A from -4 to 4,
+    both roots B, quantised and moved 0..2 LSB either way, with radius 0 (the thesis scale
+    reads lambda_min): the smallest lambda_min a conic that passes the ratio check has."""
+    q24, cases = 1 << 24, []
+    for a in np.linspace(-4, 4, 33):
+        disc = 16388.0 ** 2 - 1024 * (256 + 4225 * a * a)
+        for root in ((16388 - disc ** 0.5) / 512, (16388 + disc ** 0.5) / 512) if disc >= 0 else ():
+            for db in range(-2, 3):
+                conic = (int(round(a * q24)), int(round(root * q24)) + db, 0, 0, -(1 << 30))
+                cases.append((conic, (-30000, 30000, -30000, 30000, 0, 0), 0, 0, 1, 0, 0))
+    return cases
+
+
+def _fit_map_lambda_never_small(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's text: the change is lambda's own test or store (its block);
+    and the harness's conics of axis ratio 8 give the original's outputs (each passing the ratio
+    check has lambda_min >= 256 tr Q / 16900 >= 2^-6: about 2^18 in Q24)."""
+    upper = mutant.manifest["prefix"].upper()
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    forms = [f"if (lambda {test}) {{\n                    status = {upper}_CAL_ERR_NOT_ELLIPSE;\n"
+             for test in ("< 0", "<= 1")] + ["if (lambda <= 0) {\n                    ;\n"]
+    return (sum(fit.count(form) for form in forms) == 1
+            and _fit_map_runs(original, _axis_ratio_8_cases()) == _fit_map_runs(mutant, _axis_ratio_8_cases()))
+
+
+def _fit_map_quantise_writes(original: Library, mutant: Library) -> bool:
+    """As _minmax_quantise_writes, for the ellipse's map: quantise stores *shift first and the
+    entries where it succeeds; the map reads them only when `fits` is non-zero; and the
+    harness's cases agree."""
+    quantise = _function_text(mutant, "cal_num", "{p}_cal_num_quantise")
+    fit = _function_text(mutant, "cal_fit", "{p}_cal_fit_map")
+    return ("{\n    uint8_t found = 0u;\n    uint32_t s;\n    *shift = 0u;\n" in quantise
+            and "entry[i] = candidate[i];" in quantise and "if ((ok == 0u) || (fits == 0u)) {" in fit
+            and _fit_map_agree(original, mutant))
+
+
+# The ellipse fit's basis (lc_cal_ellipse_finish): one term each, x^p y^q with sign +1, and the
+# coefficient's format (xy, y^2, x, y, 1 | x^2).
+ELLIPSE_BASIS_ROWS = (((1, 1), 24), ((0, 2), 24), ((1, 0), 16), ((0, 1), 16), ((0, 0), 8), ((2, 0), 0))
+
+
+def _basis_row_changes(pq: tuple[int, int], fmt: int, last: bool) -> list[str]:
+    """Mutant.describe() of every change to a sign, or to an exponent of the unused terms 2
+    and 3, of one row `{ 1u, { { p, q, 0 }, { 0, 0, 0 }, { 0, 0, 0 } }, { 1, 0, 0 }, format },`
+    (the last row without its comma)."""
+    exponents = [f"{v}u" for v in (*pq, 0, 0, 0, 0, 0, 0, 0)]
+    signs = ["1", "0", "0"]
+
+    def row(e, s):
+        return (f"{{ 1u, {{ {{ {', '.join(e[0:3])} }}, {{ {', '.join(e[3:6])} }}, {{ {', '.join(e[6:9])} }} }}, "
+                f"{{ {', '.join(s)} }}, {fmt}u }}" + ("" if last else ","))
+
+    changes = []
+    for i in range(3, 9):
+        changes.append(row(exponents[:i] + ["[0u -> 1u]"] + exponents[i + 1:], signs))
+    for i, value in enumerate(signs):
+        for new in (int(value) + 1, int(value) - 1):
+            if new >= 0:
+                changes.append(row(exponents, signs[:i] + [f"[{value} -> {new}]"] + signs[i + 1:]))
+    return changes
+
+
+def _ellipse_finishes(library: Library) -> bytes:
+    """lc_cal_ellipse_finish after the samples of three level turns (hard and soft iron, a
+    rotated ellipse), radius 0 and 8192: statuses and params as bytes."""
+    prefix, ffi, lib = library.manifest["prefix"], library.ffi, library.lib
+    out = bytearray()
+    angles = np.linspace(0, 2 * np.pi, 120, endpoint=False)
+    for cx, cy, ax, ay, tilt in ((300, -200, 9000, 7000, 0.3), (-4000, 2500, 5000, 11000, 1.2), (0, 0, 8000, 8000, 0)):
+        x = cx + ax * np.cos(angles) * np.cos(tilt) - ay * np.sin(angles) * np.sin(tilt)
+        y = cy + ax * np.cos(angles) * np.sin(tilt) + ay * np.sin(angles) * np.cos(tilt)
+        state = ffi.new(f"{prefix}_cal_ellipse_t *")
+        getattr(lib, f"{prefix}_cal_ellipse_init")(state)
+        for xi, yi in zip(np.round(x).astype(int), np.round(y).astype(int)):
+            getattr(lib, f"{prefix}_cal_ellipse_add")(state, ffi.new("int16_t[3]", [int(xi), int(yi), 40]))
+        for radius in (0, 8192):
+            params = ffi.new(f"{prefix}_cal_params_t *")
+            out += bytes([getattr(lib, f"{prefix}_cal_ellipse_finish")(state, radius, params)])
+            out += bytes(ffi.buffer(params))
+    return bytes(out)
+
+
+def _unused_basis_fields(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: the basis's exponents and signs are read only by the
+    Gram entry, which takes terms 0..terms-1 (every row of the ellipse's basis has terms = 1u)
+    and a sign only through `sign * sign < 0`; and three turns' finishes agree."""
+    num = _source(mutant, "cal_num")
+    gram = _function_text(mutant, "cal_num", "{p}_cal_num_gram_entry")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_ellipse_finish")
+    rows = [line.strip() for line in finish.splitlines() if line.strip().startswith("{ ") and "u, { {" in line]
+    return (num.count("->exponent[") == gram.count("->exponent[") == 6
+            and num.count("->sign[") == gram.count("->sign[") == 2
+            and "for (s = 0u; s < (uint32_t)a->terms; s++) {" in gram and "t < (uint32_t)b->terms; t++) {" in gram
+            and "if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) < 0) {" in gram
+            and len(rows) == 6 and all(row.startswith("{ 1u, ") for row in rows)
+            and _ellipse_finishes(original) == _ellipse_finishes(mutant))
 
 
 # The function of the compass step that checks the calibration and holds the heading:
@@ -1647,12 +1928,7 @@ LISTED: tuple[Equivalent, ...] = (
         "the test differs from `< 0` only at v[face] = 0, and it sits inside `top != 0u` with top = |v[face]|",
         "symbolic (the mutant's function: top, its guard, the one sign test of v[face])",
         _online_top_axis_is_not_zero),
-    store_tie_equivalent(
-        "cal3d_online", "{p}_cal3d_online_add",
-        ("if (raw[i] [< -> <=] state->box_min[i]) {", "if (raw[i] [> -> >=] state->box_max[i]) {"),
-        ("        if (raw[i] <= state->box_min[i]) {\n            state->box_min[i] = raw[i];\n        }\n",
-         "        if (raw[i] >= state->box_max[i]) {\n            state->box_max[i] = raw[i];\n        }\n"),
-        "decides differently only when the sample equals the box's end, where it stores the value the end holds"),
+    box_tie_equivalent("cal3d_online", "{p}_cal3d_online_add", "box_min", "box_max"),
     *(Equivalent(
         "cal3d_online", function, (f"for ({var} = 0u; {var} [< -> <=] {{P}}_CAL3D_BINS; {var}++) {{",),
         "the extra bin 96 tests bit 0 of filled[3], one past the array: fresh[0], the struct's next member, which "
@@ -1775,6 +2051,104 @@ LISTED: tuple[Equivalent, ...] = (
                          "                }\n                if (ok == 0u) {\n"
                          "                    status = {P}_CAL_ERR_RANGE;\n"
                          "                } else {\n                    /* k = c' Q c - G")),
+    box_tie_equivalent("cal_fit", "{p}_cal_minmax_add", "min", "max"),
+    box_tie_equivalent("cal_fit", "{p}_cal_ellipse_add", "min", "max", indent=12),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t widest = [0 -> 1];",),
+        "the widest span is read (num) only on a finish that returns OK, which needs every calibrated span >= 2 "
+        "(else ERR_DEGENERATE): max(1, spans) = max(0, spans) there",
+        "finishes of a grid of states (spans -2 to 65535 on every axis, both axis counts, radii 0, 1, 8192): "
+        "every status and params struct compared", _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("if ((i [< -> <=] (uint32_t)axes) && (span[i] > widest)) {",),
+        "adds span[axes] to the widest: with 3 axes the loop ends first; with 2 it is the z span, and a finish "
+        "that goes on passed the level check 4 z^2 <= x span * y span <= widest^2, so the z span is at most "
+        "half the widest (with a radius num is replaced anyway)",
+        "finishes of the grid, z spans at the level check's threshold -1, 0, +1 and beyond: every status and "
+        "params struct compared", _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t gain[3] = { [0 -> 1] };", "int64_t ratio2 = [0 -> 1];"),
+        "the initial value (gain[0], ratio2) is overwritten before any read: muldiv stores its result on every "
+        "path (gain[0] at i = 0, axes being 2 or 3 there; ratio2 before its square root)",
+        "symbolic (muldiv's text: the store precedes its test, one return) and the grid's finishes compared",
+        lambda original, mutant: _muldiv_stores_its_result(mutant) and _minmax_finishes_agree(original, mutant)),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int16_t entry[4] = { [0 -> 1] };", "uint8_t shift = [0u -> 1u];"),
+        "the initial value (entry[0], shift) is overwritten before any read: quantise stores *shift first and "
+        "entries 0..3 where it succeeds; where it fails the finish returns ERR_RANGE and reads neither",
+        "symbolic (quantise's text, the finish's test of its return) and the grid's finishes compared",
+        _minmax_quantise_writes),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int64_t ordered[4] = { [0 -> 1] };",),
+        "the initial value (ordered[0]) is overwritten by gain[0] before quantise, its only reader",
+        "symbolic (the finish's text: every use of ordered, the assignment between the declaration and the "
+        "call) and the grid's finishes compared", _minmax_ordered_0_assigned),
+    Equivalent(
+        "cal_fit", "{p}_cal_minmax_finish", ("int32_t offset[3] = { [0 -> 1] };",),
+        "the initial value (offset[0]) is overwritten before any read: offset[i] is set for i < axes, axes "
+        "being 2 or 3 there",
+        "the grid's finishes (both axis counts, z offsets 0 and the z level): every params struct compared",
+        _minmax_finishes_agree),
+    Equivalent(
+        "cal_fit", "", ("#define {P}_CAL_FIT_K_TOTAL_LIMIT [281474976710656LL -> 281474976710657LL]",),
+        "differs only at k + sqrt(det Q) V^2 = 2^48 exactly, where the original refuses (ERR_RANGE) and the "
+        "mutant takes the root of (uint64_t)2^48 << 16 = 2^64, which wraps to 0: the scale's division by a root "
+        "of 0 fails and the status is ERR_RANGE as well",
+        "symbolic (the mutant's text: the define's one use, the root's shift, the scale's muldiv by the root, "
+        "the refusal on a cleared ok with nothing between; muldiv fails for c <= 0)",
+        k_total_limit_at_the_wrap("281474976710657LL", "(k_total >= {P}_CAL_FIT_K_TOTAL_LIMIT)")),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("if ((ok == 0u) || (k_total [>= -> >] {P}_CAL_FIT_K_TOTAL_LIMIT)) {",),
+        "differs only at k + sqrt(det Q) V^2 = 2^48 exactly: the define's +1 above",
+        "symbolic, as for the define's +1 (the guard's text instead of the define's)",
+        k_total_limit_at_the_wrap("281474976710656LL", "(k_total > {P}_CAL_FIT_K_TOTAL_LIMIT)")),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("int64_t trace2 = [0 -> 1];", "int64_t mean_z = [0 -> 1];"),
+        "overwritten before any read: muldiv stores its result on every path",
+        "symbolic (muldiv's text) and the fit_map harness's range-guard and mean cases, outputs compared",
+        lambda original, mutant: _muldiv_stores_its_result(mutant) and _fit_map_agree(original, mutant)),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("[ok = 0u; -> ;]                       /* no mean of int16 samples */",
+                                       "ok = [0u -> 1u];                       /* no mean of int16 samples */"),
+        "without a mean in range k_total keeps 0, its initial value: the root of 0 << 16 is 0 and the scale's "
+        "division by it fails and clears ok: ERR_RANGE as before, nothing written",
+        "symbolic (the mutant's text: k_total's two stores, the root and the scale's division) and the fit_map "
+        "harness's mean cases (at and beyond +-2^23, no samples), outputs compared", _fit_map_mean_refusal_kept),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("if (lambda [<= -> <] 0) {", "if (lambda <= [0 -> 1]) {",
+                                       "[status = {P}_CAL_ERR_NOT_ELLIPSE; -> ;]"),
+        "(lambda's test and store only) unreachable: a conic that passed the axis-ratio check has lambda_min >= "
+        "det Q / tr Q >= 256 tr Q / 16900 >= 2^-6 (tr Q = 1 + B > 1), about 2^18 in Q24, far above 1",
+        "symbolic (the mutant's text: the change is lambda's block) and the fit_map harness on conics of axis "
+        "ratio 8 (every A from -4 to 4, both B, +-2 LSB), outputs compared", _fit_map_lambda_never_small),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("int16_t entry[4] = { [0 -> 1] };", "uint8_t shift = [0u -> 1u];"),
+        "the initial value (entry[0], shift) is overwritten before any read: quantise stores *shift first and the "
+        "entries where it succeeds; where it fails the map returns ERR_RANGE and reads neither",
+        "symbolic (quantise's text, the map's test of fits) and the fit_map harness's cases compared",
+        _fit_map_quantise_writes),
+    Equivalent(
+        "cal_fit", "{p}_cal_ellipse_finish",
+        tuple(change for i, (pq, fmt) in enumerate(ELLIPSE_BASIS_ROWS)
+              for change in _basis_row_changes(pq, fmt, i == len(ELLIPSE_BASIS_ROWS) - 1)),
+        "an exponent of a term beyond the row's one term (terms = 1u), or a sign (0, 1 and 2 are all >= 0): the "
+        "Gram entry reads exponents of terms 0..terms-1 only, and a sign only through sign * sign < 0",
+        "symbolic (the numeric helpers' text: the one reader of exponents and signs, its loops and its sign "
+        "test; every basis row has one term) and the finishes of three level turns, outputs compared",
+        _unused_basis_fields),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
+        "compares it with 0u or clears it, here or through the pointer md and add get",
+        "symbolic: every use of ok in the mutant's function is its declaration, a store of 0u, a comparison "
+        "with 0u or &ok; every store through *ok in the numeric helpers is 0u", _fit_map_ok_is_a_flag),
+    Equivalent(
+        "cal_fit", "{p}_cal_fit_map", ("[status = {P}_CAL_ERR_RANGE; -> ;]",),
+        "(the range guard's store only) a conic beyond a range guard then keeps det4 = 0, its initial value "
+        "(set only in the guard's else branch), and the centre's first division by det4 fails: ERR_RANGE at the "
+        "centre guard, the same status, nothing written",
+        "symbolic (the mutant's text: the guard's block, det4's two stores, the centre's divisions by det4; "
+        "muldiv fails for c <= 0) and conics beyond each guard through the fit_map harness, outputs compared",
+        _fit_map_range_refusal_kept),
 )
 
 

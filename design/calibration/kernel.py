@@ -278,24 +278,27 @@ def ellipse_accumulate(samples, z_offset: int = 0) -> tuple[EllipseState, list[s
     """Model of lc_cal_ellipse_init + lc_cal_ellipse_add over (x, y) or (x, y, z) int16
     samples (z = 0 when not given): the state and the status of each add."""
     st = EllipseState(moments=[0] * len(ELLIPSE_MOMENTS), z_offset=z_offset)
-    statuses = []
     arr = np.asarray(samples, dtype=np.int64)
     if arr.ndim == 2 and arr.shape[1] == 2:
         arr = np.column_stack([arr, np.zeros(len(arr), np.int64)])
-    for x, y, z in arr.reshape(-1, 3).tolist():
-        if st.count >= ELLIPSE_MAX_SAMPLES:
-            st.rejected = min(st.rejected + 1, COUNTER_MAX)
-            statuses.append("ERR_RANGE")
-            continue
-        if st.count == 0:
-            st.lo, st.hi = (x, y, z), (x, y, z)
-        accumulate(st.moments, (x, y), 2)
-        st.sum_z = wrap64(st.sum_z + z)
-        st.lo = tuple(min(a, b) for a, b in zip(st.lo, (x, y, z)))
-        st.hi = tuple(max(a, b) for a, b in zip(st.hi, (x, y, z)))
-        st.count += 1
-        statuses.append("OK")
+    statuses = [ellipse_add_model(st, raw) for raw in arr.reshape(-1, 3).tolist()]
     return st, statuses
+
+
+def ellipse_add_model(st: EllipseState, raw) -> str:
+    """lc_cal_ellipse_add of one (x, y, z) sample to st (changed in place): its status."""
+    x, y, z = (int(v) for v in raw)
+    if st.count >= ELLIPSE_MAX_SAMPLES:
+        st.rejected = min(st.rejected + 1, COUNTER_MAX)
+        return "ERR_RANGE"
+    if st.count == 0:
+        st.lo, st.hi = (x, y, z), (x, y, z)
+    accumulate(st.moments, (x, y), 2)
+    st.sum_z = wrap64(st.sum_z + z)
+    st.lo = tuple(min(a, b) for a, b in zip(st.lo, (x, y, z)))
+    st.hi = tuple(max(a, b) for a, b in zip(st.hi, (x, y, z)))
+    st.count += 1
+    return "OK"
 
 
 def ellipse_z_mean_model(st: EllipseState) -> int:
@@ -317,6 +320,18 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     status, coef, _, _ = solve(st.moments, (cu, cv), 2, ELLIPSE_BASIS_TERMS, ELLIPSE_FORMATS, tr)
     if status != "OK":
         return status, None
+    box = (st.lo[0], st.hi[0], st.lo[1], st.hi[1], cu, cv)
+    return fit_map_model(coef, box, st.hi[2] - st.lo[2], st, radius, tr)
+
+
+def fit_map_model(coef, box, z_range: int, st: EllipseState, radius: int, trace: dict | None = None):
+    """(status name, CalParams or None) of the C's static lc_cal_fit_map, bit-exact: the
+    conic (A, B, C, D, E) about the box centre mapped to params. box = (x lo, x hi, y lo,
+    y hi, cx, cy), the integer box centre last; z_range = z max - min; of st only sum_z,
+    count and z_offset are read (the vertical field)."""
+    tr = trace if trace is not None else {}
+    n = st.count
+    lo_x, hi_x, lo_y, hi_y, cu, cv = box
     A, B, C, D, E = coef
     tr["conic_q"] = list(coef)
     if B <= 0:
@@ -346,7 +361,6 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     if not f.ok or k >= K_LIMIT:
         return "ERR_RANGE", None
     s = isqrt(det4 << 22)                                      # sqrt(det Q), Q24
-    z_range = st.hi[2] - st.lo[2]
     if f.md(z_range * z_range, s, 256) > k:                    # z range > the horizontal radius
         return "ERR_PLANE", None
     t = isqrt((q1 + B + 2 * s) << 24)                          # sqrt(tr Q + 2 sqrt(det Q)), Q24
@@ -378,8 +392,8 @@ def ellipse_finish_model(st: EllipseState, radius: int, trace: dict | None = Non
     wy = isqrt(md(k, 4 * q1, det4)) * 256
     if not f.ok or shift is None:
         return "ERR_RANGE", None
-    ext = ((st.hi[0] - cu) * (1 << LIN_Q) - u0, (cu - st.lo[0]) * (1 << LIN_Q) + u0,
-           (st.hi[1] - cv) * (1 << LIN_Q) - v0, (cv - st.lo[1]) * (1 << LIN_Q) + v0)
+    ext = ((hi_x - cu) * (1 << LIN_Q) - u0, (cu - lo_x) * (1 << LIN_Q) + u0,
+           (hi_y - cv) * (1 << LIN_Q) - v0, (cv - lo_y) * (1 << LIN_Q) + v0)
     half = (wx, wx, wy, wy)
     tr["extent_q16"], tr["half_extent_q16"] = ext, half
     if any(COVERAGE_DEN * x < COVERAGE_NUM * w for x, w in zip(ext, half)):
