@@ -205,20 +205,22 @@ def gram(centred: dict, basis) -> list[list[int]]:
     return K
 
 
-def wide_scale(v: int, e: int) -> int | None:
+def wide_scale(v: int, e: int, limit: int = GRAM_LIMIT) -> int | None:
     """round(v 2^-e) of a signed 128-bit value (round half up, the addition of the half
-    modulo 2^128 as in the C), None when the result's magnitude exceeds 2^30."""
+    modulo 2^128 as in the C), None when the result's magnitude exceeds limit (0..2^63 - 1;
+    the Gram matrix's: 2^30). A left shift (e <= 0) is exact only for |v| <= 2^31 and
+    e > -32; beyond that any v but 0 is refused."""
     if e >= 128:
         return None
     if e > 0:
         r = wrap128(v + (1 << (e - 1))) >> e
+    elif v == 0:
+        r = 0
+    elif -e >= 32 or abs(v) > (1 << 31):
+        return None
     else:
-        s = -e
-        if s >= 32 or abs(v) > (1 << 31):
-            r = 0 if v == 0 else GRAM_LIMIT + 1
-        else:
-            r = v << s
-    return r if abs(r) <= GRAM_LIMIT else None
+        r = v << -e
+    return r if abs(r) <= limit else None
 
 
 def equilibrate(K):
