@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 from compassgen.design import fixedpoint as fx
 from compassgen.design.calibration import intmath, kernel3d
 from compassgen.design.calibration.kernel import ELLIPSE_BASIS_TERMS, ELLIPSE_FORMATS, CalParams
-from compassgen.verify.harness import compile_shared
+from compassgen.verify.harness import compile_shared, manifest
 from tests.helpers import ctools
 
 pytestmark = pytest.mark.kernel("calibration")
@@ -141,8 +141,8 @@ class CalNum:
 
 
 @pytest.fixture(scope="module")
-def num(library, library_dir, tmp_path_factory) -> CalNum:
-    return CalNum(library_dir, library.manifest["prefix"], tmp_path_factory.mktemp("cal_num"))
+def num(library_dir, tmp_path_factory) -> CalNum:
+    return CalNum(library_dir, manifest(library_dir)["prefix"], tmp_path_factory.mktemp("cal_num"))
 
 
 # --- 128-bit words -------------------------------------------------------------------------
@@ -518,10 +518,11 @@ def sample_set(rng: random.Random, nvar: int) -> list:
               for _ in range(3)]
     axes = [scale * rng.uniform(0.4, 1.0) for _ in range(3)]
     noise = rng.choice((0.0, 0.5, 2.0))
+    cloud = rng.random() < 0.3          # points inside: no quadric through them
     out = []
     for _ in range(rng.randrange(4, 48)):
         u = [rng.gauss(0, 1) for _ in range(3)]
-        n = math.sqrt(sum(x * x for x in u)) or 1.0
+        n = (math.sqrt(sum(x * x for x in u)) or 1.0) * (rng.uniform(1.0, 3.0) if cloud else 1.0)
         p = [centre[k] + axes[k] * u[k] / n + rng.gauss(0, noise) for k in range(3)]
         if nvar == 2:
             p[2] = 0
@@ -565,12 +566,14 @@ def test_solve_on_real_sample_sets(num):
             centre[rng.randrange(nvar)] = rng.choice((32768, 32769, -32768, -32769))
         if nvar == 2:
             centre[2] = rng.choice((0, 1 << 40, -(1 << 40)))
-        if case % 4 == 0:
+        kind = case // 2 % 4
+        if kind == 0:
             functions, formats = (ELLIPSE_BASIS_TERMS, ELLIPSE_FORMATS) if nvar == 2 else \
                 (kernel3d.basis(m := rng.choice(MODELS_3D)), kernel3d.formats(m))
         else:
-            functions = monomial_basis(nvar, rng) if case % 4 == 1 else random_basis(nvar, rng)
-            formats = [rng.choice((0, 8, 16, 24, 30, 40, rng.randrange(256))) for _ in functions[:-1]]
+            functions = monomial_basis(nvar, rng) if kind == 1 else random_basis(nvar, rng)
+            wide_formats = (0, 8, 16, 24, 30, 40, rng.randrange(256)) if kind != 1 else (0, 8, 16, 24)
+            formats = [rng.choice(wide_formats) for _ in functions[:-1]]
         seen.add(check_solve(num, moments, centre, nvar, functions, formats))
     assert seen == {0, 5, 6}, seen
 
