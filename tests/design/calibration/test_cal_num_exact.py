@@ -602,3 +602,111 @@ def test_solve_on_arbitrary_sums(num):
         formats = [rng.randrange(256) for _ in functions[:-1]]
         seen.add(check_solve(num, moments, centre, nvar, functions, formats))
     assert {5, 6} <= seen, seen
+
+
+# --- solve at the limits of Cholesky and back substitution -------------------------------------
+# Hand-made Gram matrices on nvar = 2 sums about the centre 0 (the sums are the Gram entries):
+# the basis 1, x (, then y) with the diagonal sums in [2^28, 2^30) is equilibrated with every
+# exponent 0, so K^ = K and each limit of the C can be met exactly.
+
+def gram_sums(k: dict) -> list[int]:
+    """Moment sums (nvar 2) holding Gram entries k[(a, b)] of the basis 1, x, y: K_00 = S_00,
+    K_01 = S_10, K_11 = S_20, K_02 = S_01, K_12 = S_11, K_22 = S_02; the rest 0."""
+    at = {(0, 0): (0, 0), (0, 1): (1, 0), (1, 1): (2, 0), (0, 2): (0, 1), (1, 2): (1, 1), (2, 2): (0, 2)}
+    order = [(p, q) for p, q, _ in intmath.monomials(2)]
+    sums = [0] * len(order)
+    for key, v in k.items():
+        sums[order.index(at[key])] = v
+    return sums
+
+
+BASIS_1X = ((((0, 0, 0), 1),), (((1, 0, 0), 1),))
+BASIS_1XY = BASIS_1X + ((((0, 1, 0), 1),),)
+Q30 = 1 << 30
+
+
+def off_diagonal_sum(target: int, k00: int) -> int | None:
+    """K_01 with round(K_01 2^30 / L_00) = target (L_00 = isqrt(K_00 2^30)), if one exists."""
+    l00 = math.isqrt(k00 * Q30)
+    k01 = round(target * l00 / Q30)
+    for c in (k01 - 1, k01, k01 + 1):
+        if intmath.muldiv(c * Q30, 1, l00) == target and abs(c) <= Q30:
+            return c
+    return None
+
+
+def test_solve_at_the_cholesky_entry_limit(num):
+    """L_10 exactly +-(2^30 + 2^27) (kept) and one beyond (ERR_DEGENERATE), and one inside."""
+    limit = intmath.CHOL_LIMIT
+    for target in (limit - 1, limit, limit + 1, -limit + 1, -limit, -limit - 1):
+        k00 = next(k for k in range(1 << 28, 1 << 30, 4099) if off_diagonal_sum(target, k) is not None)
+        sums = gram_sums({(0, 0): k00, (0, 1): off_diagonal_sum(target, k00), (1, 1): 1 << 28})
+        want = "OK" if abs(target) <= limit else "ERR_DEGENERATE"
+        assert intmath.solve(sums, (0, 0, 0), 2, BASIS_1X, (26,))[0] == want
+        assert check_solve(num, sums, [0, 0, 0], 2, BASIS_1X, (26,)) == STATUS[want]
+
+
+def pivot_case(k11_extra: int | None, l10: int = 1 << 29) -> dict:
+    """K_00 near 2^30 (L_00 near 2^30), K_01 with L_10 = l10 and K_11 such that the second
+    pivot's square K_11 2^30 - L_10^2 is 2^40 + k11_extra 2^30 (l10^2 a multiple of 2^30), or
+    2^40 - 1 for l10 = 2^29 + 1 (l10^2 = 1 mod 2^30) and k11_extra = None."""
+    k00 = next(k for k in range(Q30 - 1, 1 << 29, -1) if off_diagonal_sum(l10, k) is not None)
+    square = (1 << 40) - 1 if k11_extra is None else (1 << 40) + (k11_extra << 30)
+    assert (square + l10 * l10) % Q30 == 0
+    return {(0, 0): k00, (0, 1): off_diagonal_sum(l10, k00), (1, 1): (square + l10 * l10) // Q30}
+
+
+def test_solve_at_the_pivot_minimum(num):
+    """The second of three pivots' square exactly 2^40 (kept), 2^40 - 1 and 2^40 - 2^30
+    (ERR_DEGENERATE), and 2^40 + 2^30: a near-dependence built on purpose."""
+    cases = {"2^40": pivot_case(0), "2^40 + 2^30": pivot_case(1), "2^40 - 2^30": pivot_case(-1),
+             "2^40 - 1": pivot_case(None, (1 << 29) + 1)}
+    for name, k in cases.items():
+        k.update({(2, 2): 1 << 28})
+        sums = gram_sums(k)
+        want = "ERR_DEGENERATE" if name.startswith("2^40 -") else "OK"
+        trace: dict = {}
+        assert intmath.solve(sums, (0, 0, 0), 2, BASIS_1XY, (26, 26), trace)[0] == want, name
+        assert check_solve(num, sums, [0, 0, 0], 2, BASIS_1XY, (26, 26)) == STATUS[want], name
+
+
+def test_solve_at_the_unknowns_limit(num):
+    """y_1 = -round(L_21 2^26 / L_11) exactly +-(2^30 - 1) (kept) and +-2^30 (ERR_DEGENERATE), with
+    L_11 near 2^26 (the pivot cases above with a larger second pivot) and L_21 from K_21."""
+    found = set()
+    start = (1 << 22) - (1 << 10)           # L_11 near 2^26: y_1 steps by about 1 with L_21
+    for extra in range(start, start + 512):
+        if len(found) == 4:
+            break
+        k = {**pivot_case(extra), (2, 2): 1 << 28}
+        trace: dict = {}
+        intmath.solve(gram_sums({**k, (1, 2): 1 << 14}), (0, 0, 0), 2, BASIS_1XY, (26, 26), trace)
+        l11 = trace["pivots"][1]
+        for target in ((1 << 30) - 1, 1 << 30, -(1 << 30) + 1, -(1 << 30)):
+            if target in found:
+                continue
+            # L_21 = round(K_21 2^30 / L_11) (L_20 = 0), y_1 = round(-L_21 2^26 / L_11)
+            for l21 in range(-target * l11 // (1 << 26) - 2, -target * l11 // (1 << 26) + 3):
+                if intmath.muldiv(-(l21 << 26), 1, l11) != target:
+                    continue
+                k21 = off_diagonal_sum_for(l21, l11)
+                if k21 is None:
+                    continue
+                sums = gram_sums({**k, (1, 2): k21})
+                want = "OK" if abs(target) < intmath.Y_LIMIT else "ERR_DEGENERATE"
+                tr: dict = {}
+                status = intmath.solve(sums, (0, 0, 0), 2, BASIS_1XY, (26, 26), tr)[0]
+                if status == want and (want != "OK" or tr["y"][1] == target):
+                    assert check_solve(num, sums, [0, 0, 0], 2, BASIS_1XY, (26, 26)) == STATUS[want]
+                    found.add(target)
+                    break
+    assert len(found) == 4, found
+
+
+def off_diagonal_sum_for(l21: int, l11: int) -> int | None:
+    """K_21 with round(K_21 2^30 / L_11) = l21 (L_20 = 0)."""
+    k = round(l21 * l11 / Q30)
+    for c in (k - 1, k, k + 1):
+        if intmath.muldiv(c * Q30, 1, l11) == l21:
+            return c
+    return None
