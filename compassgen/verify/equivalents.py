@@ -13,6 +13,8 @@ matter, stated in `method`."""
 from __future__ import annotations
 
 import itertools
+import math
+import os
 import re
 from dataclasses import dataclass
 from functools import partial
@@ -1001,6 +1003,246 @@ def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, muta
             and _online_effects(original, [every_fresh_bit]) == _online_effects(mutant, [every_fresh_bit]))
 
 
+# --- <prefix>_cal_num.c -------------------------------------------------------------------
+
+def _one_form(stem: str, function: str, changes: tuple[tuple[str, str], ...]):
+    """A check that the mutant's `function` is the original's with exactly one of `changes`
+    (each an (old, new) text pair found once in the original's function) made (symbolic)."""
+    def check(original: Library, mutant: Library) -> bool:
+        body = _function_text(original, stem, function)
+        forms = [body.replace(a, b) for a, b in changes if body.count(a) == 1]
+        return len(forms) == len(changes) and _function_text(mutant, stem, function) in forms
+    return check
+
+
+def _changed_span(original: str, mutant: str) -> tuple[int, int]:
+    """The span of the original's text the mutant replaced (common prefix and suffix cut off)."""
+    start = len(os.path.commonprefix([original, mutant]))
+    tail = len(os.path.commonprefix([original[start:][::-1], mutant[start:][::-1]]))
+    return start, len(original) - tail
+
+
+def _change_inside(original: Library, mutant: Library, stem: str, block: str) -> str | None:
+    """The mutant's text of `block` when the one change the mutant made to <prefix>_<stem>.c
+    lies inside `block` (found once in the original), else None."""
+    text, changed = _source(original, stem), _source(mutant, stem)
+    at = text.find(block)
+    start, end = _changed_span(text, changed)
+    if text.count(block) != 1 or not at <= start <= end <= at + len(block):
+        return None
+    return changed[at:len(changed) - (len(text) - at - len(block))]
+
+
+NUM_CENTRE_CLAMP = ("        if (c > 32768) {            /* the caller checked it; stated for analysers */\n"
+                    "            c = 32768;\n        } else if (c < -32768) {\n            c = -32768;\n        }")
+_CLAMP_FORM = re.compile(r"if \(c (>=?) (\d+)\) \{[^\n]*\n\s*(?:c = (-?\d+))?;\n\s*\} else if \(c (<=?) -(\d+)\) "
+                         r"\{\n\s*(?:c = -(\d+))?;\n\s*\}")
+
+
+def _clamp_keeps_every_checked_centre(block: str) -> bool:
+    """Evaluates the (mutated) clamp for every centre solve lets through, -32768..32768: each
+    must come out unchanged."""
+    form = _CLAMP_FORM.fullmatch(block.strip())
+    if form is None:
+        return False
+    op_hi, k_hi, v_hi, op_lo, k_lo, v_lo = form.groups()
+    for c in range(-32768, 32769):
+        out = c
+        if (c >= int(k_hi)) if op_hi == ">=" else (c > int(k_hi)):
+            out = int(v_hi) if v_hi is not None else c
+        elif (c <= -int(k_lo)) if op_lo == "<=" else (c < -int(k_lo)):
+            out = -int(v_lo) if v_lo is not None else c
+        if out != c:
+            return False
+    return True
+
+
+def _num_centre_clamp_is_a_no_op(original: Library, mutant: Library) -> bool:
+    """Symbolic and exhaustive: the mutant's one change lies in the re-centring's clamp of
+    the centre; <prefix>_cal_num_recentre is called once, by solve, only after solve's
+    range check (ERR_RANGE for any |centre| > 32768); and the mutated clamp, evaluated for
+    every centre from -32768 to 32768, leaves each unchanged."""
+    prefix = mutant.manifest["prefix"]
+    block = _change_inside(original, mutant, "cal_num", NUM_CENTRE_CLAMP)
+    solve = _function_text(mutant, "cal_num", "{p}_cal_num_solve")
+    guard = ("        if ((centre[i] > 32768) || (centre[i] < -32768)) {\n"
+             "            status = LC_CAL_ERR_RANGE;\n".replace("LC_", f"{prefix.upper()}_"))
+    call = f"    if (status == {prefix.upper()}_CAL_OK) {{\n        {prefix}_cal_num_recentre(centred, nvar, centre);\n"
+    return (block is not None and _source(mutant, "cal_num").count(f"{prefix}_cal_num_recentre(") == 2
+            and 0 <= solve.find(guard) < solve.find(call) and _clamp_keeps_every_checked_centre(block))
+
+
+NUM_BINOMIAL = re.compile(r"binomial\[5\]\[5\] = \{(.*?)\};", re.S)
+
+
+def _num_binomial_entry_never_read(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant changes one entry of the re-centring's binomial table, at row e =
+    0 or at column i >= e, and the table's one read is binomial[e][i] inside the loops e = 4
+    .. 1 and i = 0 .. e - 1."""
+    tables = [NUM_BINOMIAL.search(_source(lib, "cal_num")) for lib in (original, mutant)]
+    if None in tables:
+        return False
+    entries = [[int(v) for v in re.findall(r"(\d+)u", t.group(1))] for t in tables]
+    differ = [k for k, (a, b) in enumerate(zip(*entries)) if a != b]
+    recentre = _function_text(mutant, "cal_num", "{p}_cal_num_recentre")
+    loops = ("        for (e = 4u; e >= 1u; e--) {" in recentre and "for (i = 0u; i < e; i++) {" in recentre
+             and recentre.find("for (i = 0u; i < e; i++) {") < recentre.find("binomial[e][i]"))
+    same_elsewhere = (_source(original, "cal_num").replace(tables[0].group(0), "")
+                      == _source(mutant, "cal_num").replace(tables[1].group(0), ""))
+    return (len(entries[0]) == len(entries[1]) == 25 and len(differ) == 1 and same_elsewhere and loops
+            and recentre.count("binomial[") == 2 and (differ[0] // 5 == 0 or differ[0] % 5 >= differ[0] // 5))
+
+
+def _num_library(library: Library):
+    """The library's <prefix>_cal_num.c (with <prefix>_cal.c) as a shared object (ctypes),
+    built beside the library."""
+    import ctypes
+    import shutil
+
+    from .harness import compile_shared
+
+    prefix, src = library.manifest["prefix"], library.directory / "src"
+    lib = compile_shared("cal_num", src / f"{prefix}_cal_num.c", [], [src / f"{prefix}_cal.c"], library.directory,
+                         library.directory.parent / "equivalence-cal-num", shutil.which("gcc") or "gcc")
+    lib_muldiv = getattr(lib, f"{prefix}_cal_num_muldiv")
+    lib_muldiv.restype = ctypes.c_uint8
+    lib_muldiv.argtypes = [ctypes.c_int64] * 3 + [ctypes.POINTER(ctypes.c_int64)]
+    lib_store = getattr(lib, f"{prefix}_cal_num_store")
+    lib_store.restype = None
+    lib_store.argtypes = [ctypes.c_void_p, ctypes.c_uint8, ctypes.c_uint8, ctypes.POINTER(ctypes.c_int32),
+                          ctypes.POINTER(ctypes.c_int16)]
+    return lib_muldiv, lib_store
+
+
+NUM_MULDIV_CASES = 40_000
+
+
+def _num_muldiv_outputs(library: Library) -> list[tuple[int, int]]:
+    """muldiv on NUM_MULDIV_CASES seeded draws: quotients with every pattern of 32-bit
+    digits (0, 1, 2^32 - 2, 2^32 - 1, random) over divisors with every normalisation shift,
+    top digit (2^31, 2^31 + 1, 2^32 - 1, random) and low digit, the products split into
+    factors; returns (ok, result) of each."""
+    import ctypes
+    import random
+
+    muldiv, _ = _num_library(library)
+    rng = random.Random(19)
+    digits = (0, 1, 2**32 - 2, 2**32 - 1)
+    out = []
+    result = ctypes.c_int64()
+    for _ in range(NUM_MULDIV_CASES):
+        top = rng.choice((2**31, 2**31 + 1, 2**32 - 1, rng.randrange(2**31, 2**32)))
+        low = rng.choice((0, 1, 2**32 - 1, rng.getrandbits(32)))
+        c = max(1, ((top << 32) | low) >> rng.randrange(1, 64))
+        q = [rng.choice(digits) if rng.random() < 0.5 else rng.getrandbits(32) for _ in range(2)]
+        n = ((q[0] << 32) | q[1]) * c + rng.randrange(c)
+        a = rng.randrange(2**62, 2**63)
+        ok = muldiv(a, min(n // a, 2**63 - 1), c, ctypes.byref(result))
+        out.append((ok, result.value))
+    return out
+
+
+def _num_digit_third_correction(original: Library, mutant: Library) -> bool:
+    """Symbolic (the mutant's digit is the original's with `k < 3u`) and a run: muldiv on
+    both libraries over _num_muldiv_outputs' draws gives the same (ok, result)."""
+    form = _one_form("cal_num", "{p}_cal_num_digit", (("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k < 3u; k++) {"),))
+    return form(original, mutant) and _num_muldiv_outputs(original) == _num_muldiv_outputs(mutant)
+
+
+def _num_divisor_normalised(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's one change is an initial value in digit (q = 1U, rhat = 1U) or
+    its guard `vn1 != 1U`, or divide's q = 1U; divide is called only by muldiv, inside `c > 0`
+    with d = c, so v > 0, bits != 0 and vn = v << (64 - bits) has its top bit set: digit's
+    vn1 = vn >> 32 >= 2^31 (neither 0 nor 1), its guarded block assigns q and rhat before any
+    read, and divide's block assigns q before the return."""
+    prefix = mutant.manifest["prefix"]
+    digit = _one_form("cal_num", "{p}_cal_num_digit", (
+        ("    uint64_t q = 0U;\n", "    uint64_t q = 1U;\n"), ("    uint64_t rhat = 0U;\n", "    uint64_t rhat = 1U;\n"),
+        ("    if (vn1 != 0U) {", "    if (vn1 != 1U) {")))
+    divide = _one_form("cal_num", "{p}_cal_num_divide", (("    uint64_t q = 0U;\n", "    uint64_t q = 1U;\n"),))
+    text = _function_text(original, "cal_num", "{p}_cal_num_divide")
+    muldiv = _function_text(original, "cal_num", "{p}_cal_num_muldiv")
+    normalised = all(s in text for s in ("    const uint32_t bits = lc_bit_length64(v);\n".replace("lc_", f"{prefix}_"),
+                                         "    if (bits != 0U) {\n", "        const uint32_t s = 64U - bits;",
+                                         "        const uint64_t vn = v << s;\n",
+                                         "        q = ((q1 & 0xFFFFFFFFU) << 32U) | (q0 & 0xFFFFFFFFU);\n"))
+    calls = _source(original, "cal_num").count(f"{prefix}_cal_num_divide(") == 2 and (
+        "    const uint64_t d = (uint64_t)c;\n" in muldiv
+        and f"    if ((c > 0) && (hi < d)) {{\n        const uint64_t quo = {prefix}_cal_num_divide(hi, lo, d);" in muldiv)
+    return (digit(original, mutant) or divide(original, mutant)) and normalised and calls
+
+
+def _num_store_same_bytes(original: Library, mutant: Library) -> bool:
+    """A run: <prefix>_cal_num_store on memory of 0xA5 bytes (the struct and 16 bytes after
+    it) with distinct method, shift, offsets and six distinct upper entries gives the same
+    bytes on both libraries. store's writes do not depend on the values (straight-line
+    code, indices from its tables), so one run with distinct values shows every one."""
+    import ctypes
+
+    def run(library):
+        _, store = _num_library(library)
+        memory = ctypes.create_string_buffer(b"\xa5" * (40 + 16), 56)
+        store(ctypes.cast(memory, ctypes.c_void_p), 5, 3, (ctypes.c_int32 * 3)(-70000, 12345, 2**23),
+              (ctypes.c_int16 * 6)(1001, -2002, 3003, -4004, 5005, -6006))
+        return memory.raw
+    return run(original) == run(mutant)
+
+
+def _num_quantise_candidates_written_first(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's quantise is the original's with candidate[]'s initial value 1;
+    the entries are copied from candidate[0..count - 1] only when fits is still set, which
+    only a pass that wrote every one of them leaves (each i either writes candidate[i] or
+    clears fits)."""
+    body = _function_text(original, "cal_num", "{p}_cal_num_quantise")
+    form = _one_form("cal_num", "{p}_cal_num_quantise", (("int16_t candidate[6] = { 0 };", "int16_t candidate[6] = { 1 };"),))
+    written = ("                if ((q > 32767) || (q < -32768)) {\n                    fits = 0u;\n"
+               "                } else {\n                    candidate[i] = (int16_t)q;\n                }\n") in body
+    return form(original, mutant) and written and "            if (fits != 0u) {\n" in body
+
+
+def _num_triangle_larger(original: Library, mutant: Library) -> bool:
+    """Symbolic: the triangle's size is used once, as the size of solve's local array l[],
+    which the mutant only makes longer (56): its first 55 entries are all that tri(i, j),
+    i, j < LC_CAL_NUM_MAX_BASIS = 10 reach."""
+    upper = mutant.manifest["prefix"].upper()
+    text = _source(mutant, "cal_num")
+    return (f"#define {upper}_CAL_NUM_TRIANGLE 56u" in text and text.count(f"{upper}_CAL_NUM_TRIANGLE") == 2
+            and f"    int64_t l[{upper}_CAL_NUM_TRIANGLE];\n" in text)
+
+
+NUM_CLAMP_CHANGES = (
+    "if (c [> -> >=] 32768) {            /* the caller checked it; stated for analysers */",
+    "if (c > [32768 -> 32769]) {            /* the caller checked it; stated for analysers */",
+    "if (c > [32768 -> 32767]) {            /* the caller checked it; stated for analysers */",
+    "[c = 32768; -> ;]", "c = [32768 -> 32769];", "c = [32768 -> 32767];",
+    "} else if (c [< -> <=] -32768) {", "} else if (c < -[32768 -> 32769]) {", "} else if (c < -[32768 -> 32767]) {",
+    "[c = -32768; -> ;]", "c = -[32768 -> 32769];", "c = -[32768 -> 32767];")
+
+
+def _binomial_unread_changes() -> tuple[str, ...]:
+    """The describe() lines of every constant mutant of an unread binomial entry (row 0, or
+    column >= row), as the table's two lines of text write them."""
+    rows = [[math.comb(e, i) for i in range(5)] for e in range(5)]
+    lines = ((0, 1, 2), (3, 4))
+    out = []
+    for e, i in itertools.product(range(5), range(5)):
+        if e != 0 and i < e:
+            continue
+        for new in (rows[e][i] + 1, rows[e][i] - 1):
+            if new < 0:
+                continue
+            line = next(group for group in lines if e in group)
+            cells = []
+            for r in line:
+                values = [f"{v}u" if (r, k) != (e, i) else f"[{v}u -> {new}u]" for k, v in enumerate(rows[r])]
+                cells.append("{ " + ", ".join(values) + " }")
+            out.append(", ".join(cells) + ("," if line[-1] != 4 else ""))
+    return tuple(out)
+
+
+NUM_BINOMIAL_UNREAD = _binomial_unread_changes()
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1478,6 +1720,107 @@ LISTED: tuple[Equivalent, ...] = (
         "refits of states with every fresh bit set, bytes compared",
         _online_error_scans_after_the_fresh_bits_are_cleared)
       for function, var in (("{p}_cal3d_online_error", "b"), ("{p}_cal3d_online_change", "bin"))),
+    *(Equivalent(
+        "cal_num", "{p}_cal_num_recentre", (change,),
+        "solve, the re-centring's only caller, refuses every centre beyond +-32768 (ERR_RANGE) before it calls it, "
+        "so the clamp (stated for analysers) never changes c: each of these makes it store at most the value c "
+        "already holds (at c = +-32768) or changes only what it does beyond +-32768",
+        "symbolic (recentre called once, after solve's range check; the change inside the clamp) and exhaustive "
+        "(the mutated clamp evaluated for every centre -32768..32768 leaves each unchanged)",
+        _num_centre_clamp_is_a_no_op) for change in NUM_CLAMP_CHANGES),
+    Equivalent(
+        "cal_num", "{p}_cal_num_recentre", NUM_BINOMIAL_UNREAD,
+        "the binomial table is read only as binomial[e][i] with 1 <= e <= 4 and i < e: row 0 and the entries on "
+        "and above the diagonal are never read",
+        "symbolic (one entry changed, at row 0 or column >= row; the one read inside the two loops)",
+        _num_binomial_entry_never_read),
+    Equivalent(
+        "cal_num", "{p}_cal_num_recentre", ("static const {P}_ROM uint8_t binomial[5][[5 -> 6]] = {",),
+        "each row of the initialiser is braced: a row one longer holds the same five values and a zero, and the "
+        "reads binomial[e][i] (e, i <= 4) see the same values",
+        "symbolic (the mutant's recentre is the original's with the row length 6)",
+        _one_form("cal_num", "{p}_cal_num_recentre", (("binomial[5][5] = {", "binomial[5][6] = {"),))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_recentre", ("exponent[k] = (uint32_t)exponent2[m % [15u -> 16u]][k];",),
+        "the 2-variable table is read only when nvar = 2, where m < sums = 15: m % 16 = m % 15 = m",
+        "symbolic (the mutant's recentre is the original's with `m % 16u`)",
+        _one_form("cal_num", "{p}_cal_num_recentre", (("exponent2[m % 15u]", "exponent2[m % 16u]"),))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_muldiv",
+        ("if ((a [< -> <=] 0) != (b < 0)) {", "if ((a < [0 -> 1]) != (b < 0)) {", "if ((a < 0) != (b [< -> <=] 0)) {",
+         "if ((a < 0) != (b < [0 -> 1])) {", "if ((c [> -> >=] 0) && (hi < d)) {"),
+        "the sign test differs only when a or b is 0, where the product is 0 and the quotient floor((c / 2) / c) is "
+        "0, and -(int64_t)0 = 0; `c >= 0` differs only at c = 0, where d = 0 and the unsigned hi < d is false",
+        "symbolic (the mutant's muldiv is the original's with exactly one of these changes)",
+        _one_form("cal_num", "{p}_cal_num_muldiv", (
+            ("if ((a < 0) != (b < 0))", "if ((a <= 0) != (b < 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 1) != (b < 0))"),
+            ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b <= 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b < 1))"),
+            ("if ((c > 0) && (hi < d))", "if ((c >= 0) && (hi < d))")))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_sqrt", ("if (value [> -> >=] 0) {",),
+        "differs only at value = 0, where the root is isqrt(0) = 0, the value result already holds",
+        "symbolic (the mutant's sqrt is the original's with `value >= 0`)",
+        _one_form("cal_num", "{p}_cal_num_sqrt", (("if (value > 0) {", "if (value >= 0) {"),))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_digit",
+        ("uint64_t q = [0U -> 1U];", "uint64_t rhat = [0U -> 1U];",
+         "if (vn1 != [0U -> 1U]) {                 /* always: vn is normalised; stated for analysers */"),
+        "digit is called only by divide, with vn = v << (64 - bitlen(v)) for v = c > 0 (muldiv's guard): vn's top "
+        "bit is set, so vn1 >= 2^31 is neither 0 nor 1, the guarded block always runs, and q and rhat are assigned "
+        "there before any read",
+        "symbolic (the mutant's digit is the original's with one of these changes; divide's normalisation; divide's "
+        "one call inside muldiv's `c > 0`)", _num_divisor_normalised),
+    Equivalent(
+        "cal_num", "{p}_cal_num_divide", ("uint64_t q = [0U -> 1U];",),
+        "divide is called only by muldiv inside `c > 0`, with v = c: bits != 0, and q is assigned in that block "
+        "before the return",
+        "symbolic (as digit's: the mutant's divide is the original's with q = 1U; the one call inside `c > 0`)",
+        _num_divisor_normalised),
+    Equivalent(
+        "cal_num", "{p}_cal_num_digit", ("for (k = 0u; k < [2u -> 3u]; k++) {",),
+        "Knuth's estimate is at most 2 too large (TAOCP 4.3.1, Theorem B) and the loop's test is exact (with rhat < "
+        "2^32, q vn0 > rhat 2^32 + next says q vn > un 2^32 + next): after two rounds q is the digit, and a third "
+        "round's test is false",
+        f"symbolic (the mutant's digit is the original's with `k < 3u`) and a run: muldiv on {NUM_MULDIV_CASES} "
+        "draws (every digit pattern of the quotient, every normalisation and top digit of the divisor) on both "
+        "libraries, (ok, result) compared", _num_digit_third_correction),
+    Equivalent(
+        "cal_num", "{p}_cal_num_store",
+        ("static const {P}_ROM uint8_t at[6] = { [0u -> 1u], 1u, 2u, 4u, 5u, 8u };",
+         "static const {P}_ROM uint8_t mirror[6] = { [0u -> 1u], 3u, 6u, 4u, 7u, 8u };",
+         "static const {P}_ROM uint8_t at[6] = { 0u, 1u, 2u, [4u -> 5u], 5u, 8u };",
+         "static const {P}_ROM uint8_t mirror[6] = { 0u, 3u, 6u, [4u -> 5u], 7u, 8u };"),
+        "a diagonal entry (m00, m11) is stored twice, through at[] and through mirror[]; the changed one of the two "
+        "now writes matrix[1] (matrix[5]), which the next entry, m01 (m12), overwrites: the same matrix",
+        "a run: store on memory of 0xA5 bytes (struct and 16 bytes after it) with distinct values, bytes compared "
+        "(store's writes do not depend on the values, so one run shows every one)", _num_store_same_bytes),
+    Equivalent(
+        "cal_num", "{p}_cal_num_quantise", ("int16_t candidate[6] = { [0 -> 1] };",),
+        "the entries are copied from candidate[0..count - 1] only when fits is still set, and a pass leaves it set "
+        "only when it wrote every one of them: the initial values are never read",
+        "symbolic (the mutant's quantise is the original's with the initial value 1; each i writes candidate[i] or "
+        "clears fits)", _num_quantise_candidates_written_first),
+    local_flag_equivalent("cal_num", "{p}_cal_num_quantise", "fits", "uint8_t fits = [1u -> 2u];"),
+    Equivalent(
+        "cal_num", "", ("#define {P}_CAL_NUM_TRIANGLE [55u -> 56u]",),
+        "the size of solve's local l[] only: one entry longer, never read (tri(i, j) < 55 for i, j < 10)",
+        "symbolic (the macro's one use is l[]'s size)", _num_triangle_larger),
+    Equivalent(
+        "cal_num", "{p}_cal_num_product",
+        ("if ((a [< -> <=] 0) != (b < 0)) {", "if ((a < [0 -> 1]) != (b < 0)) {", "if ((a < 0) != (b [< -> <=] 0)) {",
+         "if ((a < 0) != (b < [0 -> 1])) {"),
+        "the sign test differs only when a or b is 0, where the product is 0 and its negation modulo 2^128 is 0 "
+        "(negate: lo = 0, hi = ~0 + 1 = 0)",
+        "symbolic (the mutant's product is the original's with exactly one of these changes)",
+        _one_form("cal_num", "{p}_cal_num_product", (
+            ("if ((a < 0) != (b < 0))", "if ((a <= 0) != (b < 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 1) != (b < 0))"),
+            ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b <= 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b < 1))")))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_wide_times", ("if (factor [< -> <=] 0) {", "if (factor < [0 -> 1]) {"),
+        "differs only at factor = 0, where the product is 0 and its negation modulo 2^128 is 0",
+        "symbolic (the mutant's wide_times is the original's with `factor <= 0` or `factor < 1`)",
+        _one_form("cal_num", "{p}_cal_num_wide_times", (("if (factor < 0) {", "if (factor <= 0) {"),
+                                                        ("if (factor < 0) {", "if (factor < 1) {")))),
 )
 
 
