@@ -1015,6 +1015,13 @@ def _one_form(stem: str, function: str, changes: tuple[tuple[str, str], ...]):
     return check
 
 
+def _num_one_form(function: str, reason: str, sites: tuple[tuple[str, str, str], ...]) -> Equivalent:
+    """A listing of <prefix>_cal_num.c sites (describe() text, old, new), checked by _one_form."""
+    return Equivalent("cal_num", function, tuple(site[0] for site in sites), reason,
+                      "symbolic (the mutant's function is the original's with exactly one of these changes)",
+                      _one_form("cal_num", function, tuple(site[1:] for site in sites)))
+
+
 def _changed_span(original: str, mutant: str) -> tuple[int, int]:
     """The span of the original's text the mutant replaced (common prefix and suffix cut off)."""
     start = len(os.path.commonprefix([original, mutant]))
@@ -1241,6 +1248,14 @@ def _binomial_unread_changes() -> tuple[str, ...]:
 
 
 NUM_BINOMIAL_UNREAD = _binomial_unread_changes()
+
+
+# (describe() text, old, new) of the sign tests `(a < 0) != (b < 0)` made true at a or b = 0
+NUM_ZERO_SIGN_SITES = tuple(
+    (f"if ({a}) != ({b})) {{", "if ((a < 0) != (b < 0))", f"if ({a.replace('[< -> <=]', '<=').replace('[0 -> 1]', '1')}) "
+     f"!= ({b.replace('[< -> <=]', '<=').replace('[0 -> 1]', '1')}))")
+    for a, b in (("(a [< -> <=] 0", "b < 0"), ("(a < [0 -> 1]", "b < 0"), ("(a < 0", "b [< -> <=] 0"),
+                 ("(a < 0", "b < [0 -> 1]")))
 
 
 # The function of the compass step that checks the calibration and holds the heading:
@@ -1734,33 +1749,21 @@ LISTED: tuple[Equivalent, ...] = (
         "and above the diagonal are never read",
         "symbolic (one entry changed, at row 0 or column >= row; the one read inside the two loops)",
         _num_binomial_entry_never_read),
-    Equivalent(
-        "cal_num", "{p}_cal_num_recentre", ("static const {P}_ROM uint8_t binomial[5][[5 -> 6]] = {",),
-        "each row of the initialiser is braced: a row one longer holds the same five values and a zero, and the "
-        "reads binomial[e][i] (e, i <= 4) see the same values",
-        "symbolic (the mutant's recentre is the original's with the row length 6)",
-        _one_form("cal_num", "{p}_cal_num_recentre", (("binomial[5][5] = {", "binomial[5][6] = {"),))),
-    Equivalent(
-        "cal_num", "{p}_cal_num_recentre", ("exponent[k] = (uint32_t)exponent2[m % [15u -> 16u]][k];",),
-        "the 2-variable table is read only when nvar = 2, where m < sums = 15: m % 16 = m % 15 = m",
-        "symbolic (the mutant's recentre is the original's with `m % 16u`)",
-        _one_form("cal_num", "{p}_cal_num_recentre", (("exponent2[m % 15u]", "exponent2[m % 16u]"),))),
-    Equivalent(
-        "cal_num", "{p}_cal_num_muldiv",
-        ("if ((a [< -> <=] 0) != (b < 0)) {", "if ((a < [0 -> 1]) != (b < 0)) {", "if ((a < 0) != (b [< -> <=] 0)) {",
-         "if ((a < 0) != (b < [0 -> 1])) {", "if ((c [> -> >=] 0) && (hi < d)) {"),
-        "the sign test differs only when a or b is 0, where the product is 0 and the quotient floor((c / 2) / c) is "
-        "0, and -(int64_t)0 = 0; `c >= 0` differs only at c = 0, where d = 0 and the unsigned hi < d is false",
-        "symbolic (the mutant's muldiv is the original's with exactly one of these changes)",
-        _one_form("cal_num", "{p}_cal_num_muldiv", (
-            ("if ((a < 0) != (b < 0))", "if ((a <= 0) != (b < 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 1) != (b < 0))"),
-            ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b <= 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b < 1))"),
-            ("if ((c > 0) && (hi < d))", "if ((c >= 0) && (hi < d))")))),
-    Equivalent(
-        "cal_num", "{p}_cal_num_sqrt", ("if (value [> -> >=] 0) {",),
-        "differs only at value = 0, where the root is isqrt(0) = 0, the value result already holds",
-        "symbolic (the mutant's sqrt is the original's with `value >= 0`)",
-        _one_form("cal_num", "{p}_cal_num_sqrt", (("if (value > 0) {", "if (value >= 0) {"),))),
+    _num_one_form(
+        "{p}_cal_num_recentre", "each row of the initialiser is braced: a row one longer holds the same five values "
+        "and a zero, and the reads binomial[e][i] (e, i <= 4) see the same values",
+        (("static const {P}_ROM uint8_t binomial[5][[5 -> 6]] = {", "binomial[5][5] = {", "binomial[5][6] = {"),)),
+    _num_one_form(
+        "{p}_cal_num_recentre", "the 2-variable table is read only when nvar = 2, where m < sums = 15: m % 16 = m",
+        (("exponent[k] = (uint32_t)exponent2[m % [15u -> 16u]][k];", "exponent2[m % 15u]", "exponent2[m % 16u]"),)),
+    _num_one_form(
+        "{p}_cal_num_muldiv", "the sign test differs only when a or b is 0, where the product is 0 and the quotient "
+        "floor((c / 2) / c) is 0, and -(int64_t)0 = 0; `c >= 0` differs only at c = 0, where d = 0 and the unsigned "
+        "hi < d is false", NUM_ZERO_SIGN_SITES + (
+            ("if ((c [> -> >=] 0) && (hi < d)) {", "if ((c > 0) && (hi < d))", "if ((c >= 0) && (hi < d))"),)),
+    _num_one_form(
+        "{p}_cal_num_sqrt", "differs only at value = 0, where the root is isqrt(0) = 0, the value result already holds",
+        (("if (value [> -> >=] 0) {", "if (value > 0) {", "if (value >= 0) {"),)),
     Equivalent(
         "cal_num", "{p}_cal_num_digit",
         ("uint64_t q = [0U -> 1U];", "uint64_t rhat = [0U -> 1U];",
@@ -1805,22 +1808,13 @@ LISTED: tuple[Equivalent, ...] = (
         "cal_num", "", ("#define {P}_CAL_NUM_TRIANGLE [55u -> 56u]",),
         "the size of solve's local l[] only: one entry longer, never read (tri(i, j) < 55 for i, j < 10)",
         "symbolic (the macro's one use is l[]'s size)", _num_triangle_larger),
-    Equivalent(
-        "cal_num", "{p}_cal_num_product",
-        ("if ((a [< -> <=] 0) != (b < 0)) {", "if ((a < [0 -> 1]) != (b < 0)) {", "if ((a < 0) != (b [< -> <=] 0)) {",
-         "if ((a < 0) != (b < [0 -> 1])) {"),
-        "the sign test differs only when a or b is 0, where the product is 0 and its negation modulo 2^128 is 0 "
-        "(negate: lo = 0, hi = ~0 + 1 = 0)",
-        "symbolic (the mutant's product is the original's with exactly one of these changes)",
-        _one_form("cal_num", "{p}_cal_num_product", (
-            ("if ((a < 0) != (b < 0))", "if ((a <= 0) != (b < 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 1) != (b < 0))"),
-            ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b <= 0))"), ("if ((a < 0) != (b < 0))", "if ((a < 0) != (b < 1))")))),
-    Equivalent(
-        "cal_num", "{p}_cal_num_wide_times", ("if (factor [< -> <=] 0) {", "if (factor < [0 -> 1]) {"),
-        "differs only at factor = 0, where the product is 0 and its negation modulo 2^128 is 0",
-        "symbolic (the mutant's wide_times is the original's with `factor <= 0` or `factor < 1`)",
-        _one_form("cal_num", "{p}_cal_num_wide_times", (("if (factor < 0) {", "if (factor <= 0) {"),
-                                                        ("if (factor < 0) {", "if (factor < 1) {")))),
+    _num_one_form(
+        "{p}_cal_num_product", "the sign test differs only when a or b is 0, where the product is 0 and its negation "
+        "modulo 2^128 is 0 (negate: lo = 0, hi = ~0 + 1 = 0)", NUM_ZERO_SIGN_SITES),
+    _num_one_form(
+        "{p}_cal_num_wide_times", "differs only at factor = 0, where the product is 0 and its negation modulo 2^128 "
+        "is 0", (("if (factor [< -> <=] 0) {", "if (factor < 0) {", "if (factor <= 0) {"),
+                 ("if (factor < [0 -> 1]) {", "if (factor < 0) {", "if (factor < 1) {"))),
 )
 
 
