@@ -1815,6 +1815,16 @@ LISTED: tuple[Equivalent, ...] = (
         "{p}_cal_num_wide_times", "differs only at factor = 0, where the product is 0 and its negation modulo 2^128 "
         "is 0", (("if (factor [< -> <=] 0) {", "if (factor < 0) {", "if (factor <= 0) {"),
                  ("if (factor < [0 -> 1]) {", "if (factor < 0) {", "if (factor < 1) {"))),
+    _num_one_form(
+        "{p}_cal_num_wide_scale", "e = 1 takes the first branch (0 < e < 128): the else-if sees only e <= 0 and "
+        "e >= 128, where `e <= 1` and `e <= 0` agree",
+        (("} else if (e <= [0 -> 1]) {", "} else if (e <= 0) {", "} else if (e <= 1) {"),)),
+    _num_one_form(
+        "{p}_cal_num_wide_scale", "sign is compared with hi only in a conjunction with -2^31 <= v <= 2^31 (v = "
+        "(int64_t)lo), where bits 62 and 63 of lo agree and both shifts give the same word; where they differ |v| "
+        ">= 2^62 and the conjunction is false either way; the next branch does not read sign",
+        (("const uint64_t sign = {p}_cal_num_sar(value->lo, [63U -> 62U]);", "_cal_num_sar(value->lo, 63U);",
+          "_cal_num_sar(value->lo, 62U);"),)),
 )
 
 
