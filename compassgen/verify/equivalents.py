@@ -1007,10 +1007,13 @@ def _online_error_scans_after_the_fresh_bits_are_cleared(original: Library, muta
 
 def _one_form(stem: str, function: str, changes: tuple[tuple[str, str], ...]):
     """A check that the mutant's `function` is the original's with exactly one of `changes`
-    (each an (old, new) text pair found once in the original's function) made (symbolic)."""
+    (each an (old, new) text pair, {p} / {P} the prefix, found once in the original's
+    function) made (symbolic)."""
     def check(original: Library, mutant: Library) -> bool:
+        prefix = original.manifest["prefix"]
         body = _function_text(original, stem, function)
-        forms = [body.replace(a, b) for a, b in changes if body.count(a) == 1]
+        pairs = [tuple(s.replace("{p}", prefix).replace("{P}", prefix.upper()) for s in pair) for pair in changes]
+        forms = [body.replace(a, b) for a, b in pairs if body.count(a) == 1]
         return len(forms) == len(changes) and _function_text(mutant, stem, function) in forms
     return check
 
@@ -1825,6 +1828,21 @@ LISTED: tuple[Equivalent, ...] = (
         ">= 2^62 and the conjunction is false either way; the next branch does not read sign",
         (("const uint64_t sign = {p}_cal_num_sar(value->lo, [63U -> 62U]);", "_cal_num_sar(value->lo, 63U);",
           "_cal_num_sar(value->lo, 62U);"),)),
+    _num_one_form(
+        "{p}_cal_num_solve", "expo[a] (a < size) is written by the Gram matrix and y[i] (i < last) by back "
+        "substitution before any read, and both are read only after those succeeded; the centred sums below `sums` "
+        "are overwritten by the copy that follows, those from `sums` on are never read (the re-centring and the "
+        "Gram entries index only sums of degree <= 4 in nvar variables); a longer y[] is never read beyond 9",
+        (("int64_t y[{P}_CAL_NUM_MAX_BASIS [- -> +] 1u];", "y[{P}_CAL_NUM_MAX_BASIS - 1u];",
+          "y[{P}_CAL_NUM_MAX_BASIS + 1u];"),
+         ("for (i = [0u -> 1u]; i < {P}_CAL_NUM_MAX_BASIS; i++) {", "for (i = 0u; i < {P}_CAL_NUM_MAX_BASIS; i++) {",
+          "for (i = 1u; i < {P}_CAL_NUM_MAX_BASIS; i++) {"),
+         ("[expo[i] = 0; -> ;]", "expo[i] = 0;", ";"), ("expo[i] = [0 -> 1];", "expo[i] = 0;", "expo[i] = 1;"),
+         ("[y[i] = 0; -> ;]", "y[i] = 0;", ";"), ("y[i] = [0 -> 1];", "y[i] = 0;", "y[i] = 1;"),
+         ("if (i < ({P}_CAL_NUM_MAX_BASIS - [1u -> 2u])) {", "_CAL_NUM_MAX_BASIS - 1u)) {",
+          "_CAL_NUM_MAX_BASIS - 2u)) {"),
+         *((f"[centred[i].{w} = 0U; -> ;]", f"centred[i].{w} = 0U;", ";") for w in ("lo", "hi")),
+         *((f"centred[i].{w} = [0U -> 1U];", f"centred[i].{w} = 0U;", f"centred[i].{w} = 1U;") for w in ("lo", "hi")))),
 )
 
 
