@@ -20,6 +20,7 @@ from __future__ import annotations
 import ctypes
 import itertools
 import math
+import mmap
 import random
 
 import pytest
@@ -127,12 +128,17 @@ SIGNATURES = {
 }
 
 
+# Undefined behaviour (an index past an array, a shift by 64 or more, a signed overflow) ends
+# the process: a changed line that is harmless only because the host hides it fails here.
+UBSAN = ["-fsanitize=undefined", "-fno-sanitize-recover=all"]
+
+
 class CalNum:
     """The public functions of <prefix>_cal_num.c, each as `self.<name>`."""
 
     def __init__(self, library_dir, prefix: str, build_dir):
         src = library_dir / "src"
-        lib = compile_shared("cal_num", src / f"{prefix}_cal_num.c", [], [src / f"{prefix}_cal.c"], library_dir,
+        lib = compile_shared("cal_num", src / f"{prefix}_cal_num.c", UBSAN, [src / f"{prefix}_cal.c"], library_dir,
                              build_dir, ctools.require_tool("gcc"))
         for name, (restype, argtypes) in SIGNATURES.items():
             function = getattr(lib, f"{prefix}_cal_num_{name}")
@@ -483,9 +489,30 @@ def expected_solve(moments, centre, nvar, functions, formats):
     return STATUS[status], list(coef), pivot, expo
 
 
+PAGE = mmap.PAGESIZE
+_GUARDED: dict[int, ctypes.Array] = {}
+
+
+def guarded_sums(count: int) -> ctypes.Array:
+    """A Wide[count] that ends where an inaccessible page begins: a read of one sum past the
+    nvar variables' 15 or 35 is a crash, not a stray value (one buffer per count, kept)."""
+    if count not in _GUARDED:
+        size = ctypes.sizeof(Wide) * count
+        pages = -(-size // PAGE) + 1
+        memory = mmap.mmap(-1, pages * PAGE)
+        base = ctypes.addressof(ctypes.c_char.from_buffer(memory))
+        guard = base + (pages - 1) * PAGE
+        assert ctypes.CDLL(None).mprotect(ctypes.c_void_p(guard), ctypes.c_size_t(PAGE), 0) == 0   # PROT_NONE
+        _GUARDED[count] = (Wide * count).from_address(guard - size)
+        _GUARDED[count]._memory = memory
+    return _GUARDED[count]
+
+
 def check_solve(num, moments, centre, nvar, functions, formats):
     """The C's outputs equal the model's; the sums and the basis are read only."""
-    sums = (Wide * 35)(*[wide(v) for v in list(moments) + [0x77] * (35 - len(moments))])
+    sums = guarded_sums(len(moments))
+    for i, v in enumerate(moments):
+        sums[i] = wide(v)
     before = bytes(sums)
     basis = c_basis(functions, formats)
     basis_before = bytes(basis)
