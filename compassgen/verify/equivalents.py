@@ -1152,11 +1152,14 @@ def _num_muldiv_outputs(library: Library) -> list[tuple[int, int]]:
     return out
 
 
-def _num_digit_third_correction(original: Library, mutant: Library) -> bool:
-    """Symbolic (the mutant's digit is the original's with `k < 3u`) and a run: muldiv on
-    both libraries over _num_muldiv_outputs' draws gives the same (ok, result)."""
-    form = _one_form("cal_num", "{p}_cal_num_digit", (("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k < 3u; k++) {"),))
-    return form(original, mutant) and _num_muldiv_outputs(original) == _num_muldiv_outputs(mutant)
+def _num_digit_by_run(changes: tuple[tuple[str, str], ...]):
+    """Symbolic (the mutant's digit is the original's with one of `changes`) and a run:
+    muldiv on both libraries over _num_muldiv_outputs' draws gives the same (ok, result)."""
+    form = _one_form("cal_num", "{p}_cal_num_digit", changes)
+
+    def check(original: Library, mutant: Library) -> bool:
+        return form(original, mutant) and _num_muldiv_outputs(original) == _num_muldiv_outputs(mutant)
+    return check
 
 
 def _num_divisor_normalised(original: Library, mutant: Library) -> bool:
@@ -1783,13 +1786,27 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (as digit's: the mutant's divide is the original's with q = 1U; the one call inside `c > 0`)",
         _num_divisor_normalised),
     Equivalent(
-        "cal_num", "{p}_cal_num_digit", ("for (k = 0u; k < [2u -> 3u]; k++) {",),
-        "Knuth's estimate is at most 2 too large (TAOCP 4.3.1, Theorem B) and the loop's test is exact (with rhat < "
-        "2^32, q vn0 > rhat 2^32 + next says q vn > un 2^32 + next): after two rounds q is the digit, and a third "
-        "round's test is false",
-        f"symbolic (the mutant's digit is the original's with `k < 3u`) and a run: muldiv on {NUM_MULDIV_CASES} "
-        "draws (every digit pattern of the quotient, every normalisation and top digit of the divisor) on both "
-        "libraries, (ok, result) compared", _num_digit_third_correction),
+        "cal_num", "{p}_cal_num_digit",
+        ("for (k = 0u; k < [2u -> 3u]; k++) {", "for (k = 0u; k [< -> <=] 2u; k++) {",
+         "if ((rhat [<= -> <] 0xFFFFFFFFU) && ((q > 0xFFFFFFFFU) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "if ((rhat <= [0xFFFFFFFFU -> 0xFFFFFFFEU]) && ((q > 0xFFFFFFFFU) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "if ((rhat <= 0xFFFFFFFFU) && ((q > [0xFFFFFFFFU -> 0x100000000U]) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "const uint64_t vn0 = vn & [0xFFFFFFFFU -> 0xFFFFFFFEU];"),
+        "Knuth's estimate is at most 2 too large (TAOCP 4.3.1, Theorem B) and the test is exact (with rhat < 2^32, "
+        "q vn0 > rhat 2^32 + next says q vn > un 2^32 + next): after two rounds q is the digit and a third round's "
+        "test is false; at rhat = 2^32 - 1, q <= 2^32 - 1 (q >= 2^32 leaves rhat < vn1), where q vn0 <= (2^32 - "
+        "1)^2 < rhat 2^32, so the test is false either way; at q = 2^32 (always too large) the exact test is true "
+        "too; vn = c << s with c < 2^63, so s >= 1 and vn0 is even",
+        f"symbolic (the mutant's digit is the original's with one of these changes) and a run: muldiv on "
+        f"{NUM_MULDIV_CASES} draws (every digit pattern of the quotient, every normalisation and top digit of the "
+        "divisor) on both libraries, (ok, result) compared",
+        _num_digit_by_run((
+            ("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k < 3u; k++) {"),
+            ("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k <= 2u; k++) {"),
+            ("if ((rhat <= 0xFFFFFFFFU) &&", "if ((rhat < 0xFFFFFFFFU) &&"),
+            ("if ((rhat <= 0xFFFFFFFFU) &&", "if ((rhat <= 0xFFFFFFFEU) &&"),
+            ("((q > 0xFFFFFFFFU) ||", "((q > 0x100000000U) ||"),
+            ("const uint64_t vn0 = vn & 0xFFFFFFFFU;", "const uint64_t vn0 = vn & 0xFFFFFFFEU;")))),
     Equivalent(
         "cal_num", "{p}_cal_num_store",
         ("static const {P}_ROM uint8_t at[6] = { [0u -> 1u], 1u, 2u, 4u, 5u, 8u };",
@@ -1843,6 +1860,13 @@ LISTED: tuple[Equivalent, ...] = (
           "_CAL_NUM_MAX_BASIS - 2u)) {"),
          *((f"[centred[i].{w} = 0U; -> ;]", f"centred[i].{w} = 0U;", ";") for w in ("lo", "hi")),
          *((f"centred[i].{w} = [0U -> 1U];", f"centred[i].{w} = 0U;", f"centred[i].{w} = 1U;") for w in ("lo", "hi")))),
+    _num_one_form(
+        "{p}_cal_num_solve", "solve's `sums` decides only `i < sums` for i < 35: for nvar = 3 any value >= 35 (36, "
+        "or 15 - 20 wrapped) copies all 35, and for nvar = 2 both give 15",
+        (("const uint32_t sums = 15u + ([20u -> 21u] * (nvar - 2u));", "15u + (20u * (nvar - 2u));",
+          "15u + (21u * (nvar - 2u));"),
+         ("const uint32_t sums = 15u [+ -> -] (20u * (nvar - 2u));", "15u + (20u * (nvar - 2u));",
+          "15u - (20u * (nvar - 2u));"))),
 )
 
 
