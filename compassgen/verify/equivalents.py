@@ -1867,6 +1867,16 @@ LISTED: tuple[Equivalent, ...] = (
           "15u + (21u * (nvar - 2u));"),
          ("const uint32_t sums = 15u [+ -> -] (20u * (nvar - 2u));", "15u + (20u * (nvar - 2u));",
           "15u - (20u * (nvar - 2u));"))),
+    _num_one_form(
+        "{p}_cal_num_back", "y[i] is stored by muldiv (*result, 0 first) whenever the sums succeeded; otherwise "
+        "the status is ERR_DEGENERATE and y is read only by sums whose result no longer matters (the flag is "
+        "cleared) and never by solve; the inner loop from j = i adds L_ii y_i with y_i = 0 just stored, to an "
+        "operand below 2^57 (never refused)",
+        (("[y[i] = 0; -> ;]", "        y[i] = 0;\n        for (j", "        ;\n        for (j"),
+         ("y[i] = [0 -> 1];", "        y[i] = 0;\n        for (j", "        y[i] = 1;\n        for (j"),
+         ("[y[i] = 0; -> ;]", "                y[i] = 0;\n            }", "                ;\n            }"),
+         ("y[i] = [0 -> 1];", "                y[i] = 0;\n            }", "                y[i] = 1;\n            }"),
+         ("for (j = i + [1u -> 0u]; j < last; j++) {", "for (j = i + 1u; j < last; j++)", "for (j = i + 0u; j < last; j++)"))),
 )
 
 
