@@ -1264,6 +1264,37 @@ NUM_ZERO_SIGN_SITES = tuple(
                  ("(a < 0", "b < [0 -> 1]")))
 
 
+def _num_flag_cleared_only(function: str):
+    """A check for `uint8_t ok = 1u` made 2u in a function of <prefix>_cal_num.c: every use of
+    ok in the mutant's function is its declaration, an assignment of 0u, a comparison with
+    0u, or `&ok` as the last argument of add or chol_entry, whose only store through it is
+    `*ok = 0u;` (symbolic): 1 and 2 are the same flag."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        prefix = mutant.manifest["prefix"]
+        callees = [_function_text(mutant, "cal_num", f"{{p}}_cal_num_{name}") for name in ("add", "chol_entry")]
+        if not all(text.count("*ok = ") == text.count("*ok = 0u;") == 1 for text in callees):
+            return False
+        body = _function_text(mutant, "cal_num", function)
+        passed = len(re.findall(rf"{prefix}_cal_num_(?:add|chol_entry)\([^;]*, &ok\)", body))
+        tokens = [tok.text for tok in tokenize(body)]
+        uses = compared = 0
+        for i, token in enumerate(tokens):
+            if token != "ok":
+                continue
+            uses += 1
+            if tokens[i - 1] == "&" and tokens[i + 1] == ")":
+                passed -= 1
+            elif tokens[i + 1:i + 3] in (["==", "0u"], ["!=", "0u"]):
+                compared += 1
+            elif not (tokens[i - 1:i + 3] == ["uint8_t", "ok", "=", "2u"]
+                      or (tokens[i + 1:i + 3] == ["=", "0u"] and tokens[i - 1] in (";", "{", "}"))):
+                return False
+        return passed == 0 and compared > 0 and uses > compared
+    return check
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1877,6 +1908,12 @@ LISTED: tuple[Equivalent, ...] = (
          ("[y[i] = 0; -> ;]", "                y[i] = 0;\n            }", "                ;\n            }"),
          ("y[i] = [0 -> 1];", "                y[i] = 0;\n            }", "                y[i] = 1;\n            }"),
          ("for (j = i + [1u -> 0u]; j < last; j++) {", "for (j = i + 1u; j < last; j++)", "for (j = i + 0u; j < last; j++)"))),
+    *(Equivalent(
+        "cal_num", function, ("uint8_t ok = [1u -> 2u];",),
+        "ok is a local flag: compared only with 0u, cleared by add and chol_entry (which only store 0u through it)",
+        "symbolic: every use of ok in the mutant's function is its declaration, an assignment of 0u, a comparison "
+        "with 0u or `&ok` passed to add / chol_entry, whose one store through it is `*ok = 0u;`",
+        _num_flag_cleared_only(function)) for function in ("{p}_cal_num_cholesky", "{p}_cal_num_back")),
 )
 
 
