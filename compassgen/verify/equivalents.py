@@ -1914,6 +1914,24 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic: every use of ok in the mutant's function is its declaration, an assignment of 0u, a comparison "
         "with 0u or `&ok` passed to add / chol_entry, whose one store through it is `*ok = 0u;`",
         _num_flag_cleared_only(function)) for function in ("{p}_cal_num_cholesky", "{p}_cal_num_back")),
+    _num_one_form(
+        "{p}_cal_num_cholesky", "the column loop runs only while ok is set and j < size - 1, so the pivot check has "
+        "passed: acc >= 2^40 and L_jj = isqrt(acc) >= 2^20; with an int64 num, |num / L_jj| < 2^43 and muldiv "
+        "never fails there (its refusal's `ok = 0u` is unreachable), and muldiv stores *result (0 first) on every "
+        "path, so entry's initial value is never read",
+        (("[ok = 0u; -> ;]", "&entry) == 0u) {\n                        ok = 0u;", "&entry) == 0u) {\n                        ;"),
+         ("ok = [0u -> 1u];", "&entry) == 0u) {\n                        ok = 0u;",
+          "&entry) == 0u) {\n                        ok = 1u;"),
+         ("int64_t entry = [0 -> 1];", "int64_t entry = 0;", "int64_t entry = 1;"))),
+    _num_one_form(
+        "{p}_cal_num_chol_entry", "the result of a refused entry goes only into l[] after ok is cleared: the status "
+        "is then ERR_DEGENERATE, after which solve reads nothing of l (pivot, back substitution) and the Cholesky "
+        "loop computes nothing that reaches an output",
+        (("int64_t result = [0 -> 1];", "int64_t result = 0;", "int64_t result = 1;"),)),
+    _num_one_form(
+        "{p}_cal_num_gram", "g is overwritten by wide_scale (*result, 0 first, on every path) while the status is OK; "
+        "once it is not, the matrix is not read (solve skips Cholesky and everything after)",
+        (("int64_t g = [0 -> 1];", "int64_t g = 0;", "int64_t g = 1;"),)),
 )
 
 
