@@ -1295,6 +1295,24 @@ def _num_flag_cleared_only(function: str):
     return check
 
 
+_BASIS_ROW = re.compile(r"\{ (\d)u, \{ \{[^{}]*\}, \{[^{}]*\}, \{[^{}]*\} \}, \{ (-?\d+), (-?\d+), (-?\d+) \}, \d+u \}")
+
+
+def _num_term_signs_are_units(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's gram_entry is the original's with the sign test `<= 0` or `< 1`,
+    and in every source of the library that calls solve, each basis row's used terms (the
+    first `terms` signs) have sign +1 or -1, so the product of two is never 0."""
+    prefix = mutant.manifest["prefix"]
+    form = _one_form("cal_num", "{p}_cal_num_gram_entry", (
+        ("(int32_t)b->sign[t]) < 0) {", "(int32_t)b->sign[t]) <= 0) {"),
+        ("(int32_t)b->sign[t]) < 0) {", "(int32_t)b->sign[t]) < 1) {")))
+    callers = [path.read_text() for path in sorted((mutant.directory / "src").glob("*.c"))
+               if f"{prefix}_cal_num_solve(" in path.read_text() and not path.name.endswith("_cal_num.c")]
+    rows = [row.groups() for text in callers for row in _BASIS_ROW.finditer(text)]
+    units = all(int(s) in (1, -1) for terms, *signs in rows for s in signs[:int(terms)])
+    return form(original, mutant) and bool(callers) and all(_BASIS_ROW.search(text) for text in callers) and units
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1932,6 +1950,22 @@ LISTED: tuple[Equivalent, ...] = (
         "{p}_cal_num_gram", "g is overwritten by wide_scale (*result, 0 first, on every path) while the status is OK; "
         "once it is not, the matrix is not read (solve skips Cholesky and everything after)",
         (("int64_t g = [0 -> 1];", "int64_t g = 0;", "int64_t g = 1;"),)),
+    _num_one_form(
+        "{p}_cal_num_gram", "the exponent's two branches agree at bits = 29: (29 - 29) / 2 = 0 = -((30 - 29) / 2); "
+        "and expo[a] is assigned in the branch that goes on, while a refused diagonal makes the status "
+        "ERR_DEGENERATE, after which expo is not read (no Gram entry, no Cholesky, no exponent out)",
+        (("if (bits [>= -> >] 29) {", "if (bits >= 29) {", "if (bits > 29) {"),
+         ("if (bits >= [29 -> 30]) {", "if (bits >= 29) {", "if (bits >= 30) {"),
+         ("[expo[a] = 0; -> ;]", "        expo[a] = 0;\n        if (((diagonal", "        ;\n        if (((diagonal"),
+         ("expo[a] = [0 -> 1];", "        expo[a] = 0;\n        if (((diagonal", "        expo[a] = 1;\n        if (((diagonal"))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_gram_entry",
+        ("if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) [< -> <=] 0) {",
+         "if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) < [0 -> 1]) {"),
+        "the loops run over the used terms (s < a->terms, t < b->terms), whose signs are +-1 (the header's basis "
+        "contract; every caller's basis table): the product is +-1, never 0",
+        "symbolic (the mutant's gram_entry is the original's with `<= 0` or `< 1`; every basis row of the "
+        "library's callers of solve has signs +-1 on its used terms)", _num_term_signs_are_units),
 )
 
 
