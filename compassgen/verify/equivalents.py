@@ -1313,6 +1313,18 @@ def _num_term_signs_are_units(original: Library, mutant: Library) -> bool:
     return form(original, mutant) and bool(callers) and all(_BASIS_ROW.search(text) for text in callers) and units
 
 
+def _num_scale_values_below_2_62(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's scale is the original's with the right shift's bound `s > 63u`,
+    and every call of scale in the library passes y[i] (solve, after back substitution's
+    |y| < 2^30) or the pivot (lc_cal3d.c's fit error: solve's last Cholesky entry, <= 2^30
+    + 2^27): for |value| < 2^62, round_shift64(value, 63) = 0, the value the original stores."""
+    prefix = mutant.manifest["prefix"]
+    form = _one_form("cal_num", "{p}_cal_num_scale", (("if (s > 62u) {", "if (s > 63u) {"),))
+    calls = [m.group(1) for path in sorted((mutant.directory / "src").glob("*.c"))
+             for m in re.finditer(rf"{prefix}_cal_num_scale\((\w+(?:\[i\])?), ", path.read_text())]
+    return form(original, mutant) and bool(calls) and set(calls) <= {"y[i]", "pivot"}
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -1966,6 +1978,23 @@ LISTED: tuple[Equivalent, ...] = (
         "contract; every caller's basis table): the product is +-1, never 0",
         "symbolic (the mutant's gram_entry is the original's with `<= 0` or `< 1`; every basis row of the "
         "library's callers of solve has signs +-1 on its used terms)", _num_term_signs_are_units),
+    _num_one_form(
+        "{p}_cal_num_divide", "rest is stored by the first digit call (its last statement, `*rest = ...`) before the "
+        "second reads it; un10 = u0 << s with s = 64 - bitlen(c) >= 1 (c < 2^63), so its bit 0 is 0",
+        (("uint64_t rest = [0U -> 1U];", "uint64_t rest = 0U;", "uint64_t rest = 1U;"),
+         ("q0 = {p}_cal_num_digit(rest, un10 & [0xFFFFFFFFU -> 0xFFFFFFFEU], vn, &rest);", "un10 & 0xFFFFFFFFU, vn",
+          "un10 & 0xFFFFFFFEU, vn"))),
+    _num_one_form(
+        "{p}_cal_num_scale", "they differ only at s = 62, where the doublings refuse every nonzero value (after "
+        "61 doublings |scaled| >= 2^61) and leave 0 at 0: ok = (value == 0) and result 0, as the original",
+        (("if (s [>= -> >] 62u) {", "if (s >= 62u) {", "if (s > 62u) {"),
+         ("if (s >= [62u -> 63u]) {", "if (s >= 62u) {", "if (s >= 63u) {"))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_scale", ("if (s > [62u -> 63u]) {",),
+        "differs only at s = 63, where round_shift64(value, 63) is 0 for |value| < 2^62, and every call passes less: "
+        "solve's y (|y| < 2^30) and lc_cal3d.c's pivot (<= 2^30 + 2^27)",
+        "symbolic (the mutant's scale is the original's with `s > 63u`; every call of scale in the library passes "
+        "y[i] or pivot)", _num_scale_values_below_2_62),
 )
 
 
