@@ -13,8 +13,11 @@ helpers (the 128-bit product, the long division, the re-centring, the Gram matri
 Cholesky, back substitution) are reached through muldiv, product and solve; solve is fed
 moment sums of real sample sets (ellipses, ellipsoids, tiny and full-scale ones), bases of
 every monomial of degree <= 2 (so every re-centred sum reaches the Gram matrix), random
-bases and formats, and arbitrary sums (its refusals), comparing status, every coefficient,
-the pivot and the exponent."""
+bases and formats, arbitrary sums (its refusals) and Gram matrices built to meet its
+Cholesky, pivot and unknowns' limits exactly, comparing status, every coefficient, the pivot
+and the exponent. The shared object is built with UBSan (no recovery) and solve's sums end
+at an inaccessible page, so a changed line whose only effect is undefined behaviour the
+host hides (an index past an array, a shift by 64) or a read past the sums fails too."""
 from __future__ import annotations
 
 import ctypes
