@@ -1995,6 +1995,10 @@ LISTED: tuple[Equivalent, ...] = (
         "solve's y (|y| < 2^30) and lc_cal3d.c's pivot (<= 2^30 + 2^27)",
         "symbolic (the mutant's scale is the original's with `s > 63u`; every call of scale in the library passes "
         "y[i] or pivot)", _num_scale_values_below_2_62),
+    _num_one_form(
+        "{p}_cal_num_recentre", "power[0] is never read: the terms take power[e - i] with i < e, so e - i >= 1",
+        (("[power[0] = 1; -> ;]", "power[0] = 1;", ";"), ("power[0] = [1 -> 2];", "power[0] = 1;", "power[0] = 2;"),
+         ("power[0] = [1 -> 0];", "power[0] = 1;", "power[0] = 0;"))),
 )
 
 
