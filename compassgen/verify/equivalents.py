@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import os
 import re
 from dataclasses import dataclass
 from functools import partial
@@ -1400,6 +1401,328 @@ def _unused_basis_fields(original: Library, mutant: Library) -> bool:
             and _ellipse_finishes(original) == _ellipse_finishes(mutant))
 
 
+# --- <prefix>_cal_num.c -------------------------------------------------------------------
+
+def _one_form(stem: str, function: str, changes: tuple[tuple[str, str], ...]):
+    """A check that the mutant's `function` is the original's with exactly one of `changes`
+    (each an (old, new) text pair, {p} / {P} the prefix, found once in the original's
+    function) made (symbolic)."""
+    def check(original: Library, mutant: Library) -> bool:
+        prefix = original.manifest["prefix"]
+        body = _function_text(original, stem, function)
+        pairs = [tuple(s.replace("{p}", prefix).replace("{P}", prefix.upper()) for s in pair) for pair in changes]
+        forms = [body.replace(a, b) for a, b in pairs if body.count(a) == 1]
+        return len(forms) == len(changes) and _function_text(mutant, stem, function) in forms
+    return check
+
+
+def _num_one_form(function: str, reason: str, sites: tuple[tuple[str, str, str], ...]) -> Equivalent:
+    """A listing of <prefix>_cal_num.c sites (describe() text, old, new), checked by _one_form."""
+    return Equivalent("cal_num", function, tuple(site[0] for site in sites), reason,
+                      "symbolic (the mutant's function is the original's with exactly one of these changes)",
+                      _one_form("cal_num", function, tuple(site[1:] for site in sites)))
+
+
+def _changed_span(original: str, mutant: str) -> tuple[int, int]:
+    """The span of the original's text the mutant replaced (common prefix and suffix cut off)."""
+    start = len(os.path.commonprefix([original, mutant]))
+    tail = len(os.path.commonprefix([original[start:][::-1], mutant[start:][::-1]]))
+    return start, len(original) - tail
+
+
+def _change_inside(original: Library, mutant: Library, stem: str, block: str) -> str | None:
+    """The mutant's text of `block` when the one change the mutant made to <prefix>_<stem>.c
+    lies inside `block` (found once in the original), else None."""
+    text, changed = _source(original, stem), _source(mutant, stem)
+    at = text.find(block)
+    start, end = _changed_span(text, changed)
+    if text.count(block) != 1 or not at <= start <= end <= at + len(block):
+        return None
+    return changed[at:len(changed) - (len(text) - at - len(block))]
+
+
+NUM_CENTRE_CLAMP = ("        if (c > 32768) {            /* the caller checked it; stated for analysers */\n"
+                    "            c = 32768;\n        } else if (c < -32768) {\n            c = -32768;\n        }")
+_CLAMP_FORM = re.compile(r"if \(c (>=?) (\d+)\) \{[^\n]*\n\s*(?:c = (-?\d+))?;\n\s*\} else if \(c (<=?) -(\d+)\) "
+                         r"\{\n\s*(?:c = -(\d+))?;\n\s*\}")
+
+
+def _clamp_keeps_every_checked_centre(block: str) -> bool:
+    """Evaluates the (mutated) clamp for every centre solve lets through, -32768..32768: each
+    must come out unchanged."""
+    form = _CLAMP_FORM.fullmatch(block.strip())
+    if form is None:
+        return False
+    op_hi, k_hi, v_hi, op_lo, k_lo, v_lo = form.groups()
+    for c in range(-32768, 32769):
+        out = c
+        if (c >= int(k_hi)) if op_hi == ">=" else (c > int(k_hi)):
+            out = int(v_hi) if v_hi is not None else c
+        elif (c <= -int(k_lo)) if op_lo == "<=" else (c < -int(k_lo)):
+            out = -int(v_lo) if v_lo is not None else c
+        if out != c:
+            return False
+    return True
+
+
+def _num_centre_clamp_is_a_no_op(original: Library, mutant: Library) -> bool:
+    """Symbolic and exhaustive: the mutant's one change lies in the re-centring's clamp of
+    the centre; <prefix>_cal_num_recentre is called once, by solve, only after solve's
+    range check (ERR_RANGE for any |centre| > 32768); and the mutated clamp, evaluated for
+    every centre from -32768 to 32768, leaves each unchanged."""
+    prefix = mutant.manifest["prefix"]
+    block = _change_inside(original, mutant, "cal_num", NUM_CENTRE_CLAMP)
+    solve = _function_text(mutant, "cal_num", "{p}_cal_num_solve")
+    guard = ("        if ((centre[i] > 32768) || (centre[i] < -32768)) {\n"
+             "            status = LC_CAL_ERR_RANGE;\n".replace("LC_", f"{prefix.upper()}_"))
+    call = f"    if (status == {prefix.upper()}_CAL_OK) {{\n        {prefix}_cal_num_recentre(centred, nvar, centre);\n"
+    return (block is not None and _source(mutant, "cal_num").count(f"{prefix}_cal_num_recentre(") == 2
+            and 0 <= solve.find(guard) < solve.find(call) and _clamp_keeps_every_checked_centre(block))
+
+
+NUM_BINOMIAL = re.compile(r"binomial\[5\]\[5\] = \{(.*?)\};", re.S)
+
+
+def _num_binomial_entry_never_read(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant changes one entry of the re-centring's binomial table, at row e =
+    0 or at column i >= e, and the table's one read is binomial[e][i] inside the loops e = 4
+    .. 1 and i = 0 .. e - 1."""
+    tables = [NUM_BINOMIAL.search(_source(lib, "cal_num")) for lib in (original, mutant)]
+    if None in tables:
+        return False
+    entries = [[int(v) for v in re.findall(r"(\d+)u", t.group(1))] for t in tables]
+    differ = [k for k, (a, b) in enumerate(zip(*entries)) if a != b]
+    recentre = _function_text(mutant, "cal_num", "{p}_cal_num_recentre")
+    loops = ("        for (e = 4u; e >= 1u; e--) {" in recentre and "for (i = 0u; i < e; i++) {" in recentre
+             and recentre.find("for (i = 0u; i < e; i++) {") < recentre.find("binomial[e][i]"))
+    same_elsewhere = (_source(original, "cal_num").replace(tables[0].group(0), "")
+                      == _source(mutant, "cal_num").replace(tables[1].group(0), ""))
+    return (len(entries[0]) == len(entries[1]) == 25 and len(differ) == 1 and same_elsewhere and loops
+            and recentre.count("binomial[") == 2 and (differ[0] // 5 == 0 or differ[0] % 5 >= differ[0] // 5))
+
+
+def _num_library(library: Library):
+    """The library's <prefix>_cal_num.c (with <prefix>_cal.c) as a shared object (ctypes),
+    built beside the library."""
+    import ctypes
+    import shutil
+
+    from .harness import compile_shared
+
+    prefix, src = library.manifest["prefix"], library.directory / "src"
+    lib = compile_shared("cal_num", src / f"{prefix}_cal_num.c", [], [src / f"{prefix}_cal.c"], library.directory,
+                         library.directory.parent / "equivalence-cal-num", shutil.which("gcc") or "gcc")
+    lib_muldiv = getattr(lib, f"{prefix}_cal_num_muldiv")
+    lib_muldiv.restype = ctypes.c_uint8
+    lib_muldiv.argtypes = [ctypes.c_int64] * 3 + [ctypes.POINTER(ctypes.c_int64)]
+    lib_store = getattr(lib, f"{prefix}_cal_num_store")
+    lib_store.restype = None
+    lib_store.argtypes = [ctypes.c_void_p, ctypes.c_uint8, ctypes.c_uint8, ctypes.POINTER(ctypes.c_int32),
+                          ctypes.POINTER(ctypes.c_int16)]
+    return lib_muldiv, lib_store
+
+
+NUM_MULDIV_CASES = 40_000
+
+
+def _num_muldiv_outputs(library: Library) -> list[tuple[int, int]]:
+    """muldiv on NUM_MULDIV_CASES seeded draws: quotients with every pattern of 32-bit
+    digits (0, 1, 2^32 - 2, 2^32 - 1, random) over divisors with every normalisation shift,
+    top digit (2^31, 2^31 + 1, 2^32 - 1, random) and low digit, the products split into
+    factors; returns (ok, result) of each."""
+    import ctypes
+    import random
+
+    muldiv, _ = _num_library(library)
+    rng = random.Random(19)
+    digits = (0, 1, 2**32 - 2, 2**32 - 1)
+    out = []
+    result = ctypes.c_int64()
+    for _ in range(NUM_MULDIV_CASES):
+        top = rng.choice((2**31, 2**31 + 1, 2**32 - 1, rng.randrange(2**31, 2**32)))
+        low = rng.choice((0, 1, 2**32 - 1, rng.getrandbits(32)))
+        c = max(1, ((top << 32) | low) >> rng.randrange(1, 64))
+        q = [rng.choice(digits) if rng.random() < 0.5 else rng.getrandbits(32) for _ in range(2)]
+        n = ((q[0] << 32) | q[1]) * c + rng.randrange(c)
+        a = rng.randrange(2**62, 2**63)
+        ok = muldiv(a, min(n // a, 2**63 - 1), c, ctypes.byref(result))
+        out.append((ok, result.value))
+    return out
+
+
+def _num_digit_by_run(changes: tuple[tuple[str, str], ...]):
+    """Symbolic (the mutant's digit is the original's with one of `changes`) and a run:
+    muldiv on both libraries over _num_muldiv_outputs' draws gives the same (ok, result)."""
+    form = _one_form("cal_num", "{p}_cal_num_digit", changes)
+
+    def check(original: Library, mutant: Library) -> bool:
+        return form(original, mutant) and _num_muldiv_outputs(original) == _num_muldiv_outputs(mutant)
+    return check
+
+
+def _num_divisor_normalised(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's one change is an initial value in digit (q = 1U, rhat = 1U) or
+    its guard `vn1 != 1U`, or divide's q = 1U; divide is called only by muldiv, inside `c > 0`
+    with d = c, so v > 0, bits != 0 and vn = v << (64 - bits) has its top bit set: digit's
+    vn1 = vn >> 32 >= 2^31 (neither 0 nor 1), its guarded block assigns q and rhat before any
+    read, and divide's block assigns q before the return."""
+    prefix = mutant.manifest["prefix"]
+    digit = _one_form("cal_num", "{p}_cal_num_digit", (
+        ("    uint64_t q = 0U;\n", "    uint64_t q = 1U;\n"), ("    uint64_t rhat = 0U;\n", "    uint64_t rhat = 1U;\n"),
+        ("    if (vn1 != 0U) {", "    if (vn1 != 1U) {")))
+    divide = _one_form("cal_num", "{p}_cal_num_divide", (("    uint64_t q = 0U;\n", "    uint64_t q = 1U;\n"),))
+    text = _function_text(original, "cal_num", "{p}_cal_num_divide")
+    muldiv = _function_text(original, "cal_num", "{p}_cal_num_muldiv")
+    normalised = all(s in text for s in ("    const uint32_t bits = lc_bit_length64(v);\n".replace("lc_", f"{prefix}_"),
+                                         "    if (bits != 0U) {\n", "        const uint32_t s = 64U - bits;",
+                                         "        const uint64_t vn = v << s;\n",
+                                         "        q = ((q1 & 0xFFFFFFFFU) << 32U) | (q0 & 0xFFFFFFFFU);\n"))
+    calls = _source(original, "cal_num").count(f"{prefix}_cal_num_divide(") == 2 and (
+        "    const uint64_t d = (uint64_t)c;\n" in muldiv
+        and f"    if ((c > 0) && (hi < d)) {{\n        const uint64_t quo = {prefix}_cal_num_divide(hi, lo, d);" in muldiv)
+    return (digit(original, mutant) or divide(original, mutant)) and normalised and calls
+
+
+def _num_store_same_bytes(original: Library, mutant: Library) -> bool:
+    """A run: <prefix>_cal_num_store on memory of 0xA5 bytes (the struct and 16 bytes after
+    it) with distinct method, shift, offsets and six distinct upper entries gives the same
+    bytes on both libraries. store's writes do not depend on the values (straight-line
+    code, indices from its tables), so one run with distinct values shows every one."""
+    import ctypes
+
+    def run(library):
+        _, store = _num_library(library)
+        memory = ctypes.create_string_buffer(b"\xa5" * (40 + 16), 56)
+        store(ctypes.cast(memory, ctypes.c_void_p), 5, 3, (ctypes.c_int32 * 3)(-70000, 12345, 2**23),
+              (ctypes.c_int16 * 6)(1001, -2002, 3003, -4004, 5005, -6006))
+        return memory.raw
+    return run(original) == run(mutant)
+
+
+def _num_quantise_candidates_written_first(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's quantise is the original's with candidate[]'s initial value 1;
+    the entries are copied from candidate[0..count - 1] only when fits is still set, which
+    only a pass that wrote every one of them leaves (each i either writes candidate[i] or
+    clears fits)."""
+    body = _function_text(original, "cal_num", "{p}_cal_num_quantise")
+    form = _one_form("cal_num", "{p}_cal_num_quantise", (("int16_t candidate[6] = { 0 };", "int16_t candidate[6] = { 1 };"),))
+    written = ("                if ((q > 32767) || (q < -32768)) {\n                    fits = 0u;\n"
+               "                } else {\n                    candidate[i] = (int16_t)q;\n                }\n") in body
+    return form(original, mutant) and written and "            if (fits != 0u) {\n" in body
+
+
+def _num_triangle_larger(original: Library, mutant: Library) -> bool:
+    """Symbolic: the triangle's size is used once, as the size of solve's local array l[],
+    which the mutant only makes longer (56): its first 55 entries are all that tri(i, j),
+    i, j < LC_CAL_NUM_MAX_BASIS = 10 reach."""
+    upper = mutant.manifest["prefix"].upper()
+    text = _source(mutant, "cal_num")
+    return (f"#define {upper}_CAL_NUM_TRIANGLE 56u" in text and text.count(f"{upper}_CAL_NUM_TRIANGLE") == 2
+            and f"    int64_t l[{upper}_CAL_NUM_TRIANGLE];\n" in text)
+
+
+NUM_CLAMP_CHANGES = (
+    "if (c [> -> >=] 32768) {            /* the caller checked it; stated for analysers */",
+    "if (c > [32768 -> 32769]) {            /* the caller checked it; stated for analysers */",
+    "if (c > [32768 -> 32767]) {            /* the caller checked it; stated for analysers */",
+    "[c = 32768; -> ;]", "c = [32768 -> 32769];", "c = [32768 -> 32767];",
+    "} else if (c [< -> <=] -32768) {", "} else if (c < -[32768 -> 32769]) {", "} else if (c < -[32768 -> 32767]) {",
+    "[c = -32768; -> ;]", "c = -[32768 -> 32769];", "c = -[32768 -> 32767];")
+
+
+def _binomial_unread_changes() -> tuple[str, ...]:
+    """The describe() lines of every constant mutant of an unread binomial entry (row 0, or
+    column >= row), as the table's two lines of text write them."""
+    rows = [[math.comb(e, i) for i in range(5)] for e in range(5)]
+    lines = ((0, 1, 2), (3, 4))
+    out = []
+    for e, i in itertools.product(range(5), range(5)):
+        if e != 0 and i < e:
+            continue
+        for new in (rows[e][i] + 1, rows[e][i] - 1):
+            if new < 0:
+                continue
+            line = next(group for group in lines if e in group)
+            cells = []
+            for r in line:
+                values = [f"{v}u" if (r, k) != (e, i) else f"[{v}u -> {new}u]" for k, v in enumerate(rows[r])]
+                cells.append("{ " + ", ".join(values) + " }")
+            out.append(", ".join(cells) + ("," if line[-1] != 4 else ""))
+    return tuple(out)
+
+
+NUM_BINOMIAL_UNREAD = _binomial_unread_changes()
+
+
+# (describe() text, old, new) of the sign tests `(a < 0) != (b < 0)` made true at a or b = 0
+NUM_ZERO_SIGN_SITES = tuple(
+    (f"if ({a}) != ({b})) {{", "if ((a < 0) != (b < 0))", f"if ({a.replace('[< -> <=]', '<=').replace('[0 -> 1]', '1')}) "
+     f"!= ({b.replace('[< -> <=]', '<=').replace('[0 -> 1]', '1')}))")
+    for a, b in (("(a [< -> <=] 0", "b < 0"), ("(a < [0 -> 1]", "b < 0"), ("(a < 0", "b [< -> <=] 0"),
+                 ("(a < 0", "b < [0 -> 1]")))
+
+
+def _num_flag_cleared_only(function: str):
+    """A check for `uint8_t ok = 1u` made 2u in a function of <prefix>_cal_num.c: every use of
+    ok in the mutant's function is its declaration, an assignment of 0u, a comparison with
+    0u, or `&ok` as the last argument of add or chol_entry, whose only store through it is
+    `*ok = 0u;` (symbolic): 1 and 2 are the same flag."""
+    def check(original: Library, mutant: Library) -> bool:
+        from .mutate import tokenize
+
+        prefix = mutant.manifest["prefix"]
+        callees = [_function_text(mutant, "cal_num", f"{{p}}_cal_num_{name}") for name in ("add", "chol_entry")]
+        if not all(text.count("*ok = ") == text.count("*ok = 0u;") == 1 for text in callees):
+            return False
+        body = _function_text(mutant, "cal_num", function)
+        passed = len(re.findall(rf"{prefix}_cal_num_(?:add|chol_entry)\([^;]*, &ok\)", body))
+        tokens = [tok.text for tok in tokenize(body)]
+        uses = compared = 0
+        for i, token in enumerate(tokens):
+            if token != "ok":
+                continue
+            uses += 1
+            if tokens[i - 1] == "&" and tokens[i + 1] == ")":
+                passed -= 1
+            elif tokens[i + 1:i + 3] in (["==", "0u"], ["!=", "0u"]):
+                compared += 1
+            elif not (tokens[i - 1:i + 3] == ["uint8_t", "ok", "=", "2u"]
+                      or (tokens[i + 1:i + 3] == ["=", "0u"] and tokens[i - 1] in (";", "{", "}"))):
+                return False
+        return passed == 0 and compared > 0 and uses > compared
+    return check
+
+
+_BASIS_ROW = re.compile(r"\{ (\d)u, \{ \{[^{}]*\}, \{[^{}]*\}, \{[^{}]*\} \}, \{ (-?\d+), (-?\d+), (-?\d+) \}, \d+u \}")
+
+
+def _num_term_signs_are_units(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's gram_entry is the original's with the sign test `<= 0` or `< 1`,
+    and in every source of the library that calls solve, each basis row's used terms (the
+    first `terms` signs) have sign +1 or -1, so the product of two is never 0."""
+    prefix = mutant.manifest["prefix"]
+    form = _one_form("cal_num", "{p}_cal_num_gram_entry", (
+        ("(int32_t)b->sign[t]) < 0) {", "(int32_t)b->sign[t]) <= 0) {"),
+        ("(int32_t)b->sign[t]) < 0) {", "(int32_t)b->sign[t]) < 1) {")))
+    callers = [path.read_text() for path in sorted((mutant.directory / "src").glob("*.c"))
+               if f"{prefix}_cal_num_solve(" in path.read_text() and not path.name.endswith("_cal_num.c")]
+    rows = [row.groups() for text in callers for row in _BASIS_ROW.finditer(text)]
+    units = all(int(s) in (1, -1) for terms, *signs in rows for s in signs[:int(terms)])
+    return form(original, mutant) and bool(callers) and all(_BASIS_ROW.search(text) for text in callers) and units
+
+
+def _num_scale_values_below_2_62(original: Library, mutant: Library) -> bool:
+    """Symbolic: the mutant's scale is the original's with the right shift's bound `s > 63u`,
+    and every call of scale in the library passes y[i] (solve, after back substitution's
+    |y| < 2^30) or the pivot (lc_cal3d.c's fit error: solve's last Cholesky entry, <= 2^30
+    + 2^27): for |value| < 2^62, round_shift64(value, 63) = 0, the value the original stores."""
+    prefix = mutant.manifest["prefix"]
+    form = _one_form("cal_num", "{p}_cal_num_scale", (("if (s > 62u) {", "if (s > 63u) {"),))
+    calls = [m.group(1) for path in sorted((mutant.directory / "src").glob("*.c"))
+             for m in re.finditer(rf"{prefix}_cal_num_scale\((\w+(?:\[i\])?), ", path.read_text())]
+    return form(original, mutant) and bool(calls) and set(calls) <= {"y[i]", "pivot"}
+
+
 # The function of the compass step that checks the calibration and holds the heading:
 # compass_sample at d0b7a28, compass_stages since main split the step (52c9a99).
 COMPASS_STEP_FUNCTIONS = ("compass_sample", "compass_stages")
@@ -2149,6 +2472,203 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the mutant's text: the guard's block, det4's two stores, the centre's divisions by det4; "
         "muldiv fails for c <= 0) and conics beyond each guard through the fit_map harness, outputs compared",
         _fit_map_range_refusal_kept),
+    *(Equivalent(
+        "cal_num", "{p}_cal_num_recentre", (change,),
+        "solve, the re-centring's only caller, refuses every centre beyond +-32768 (ERR_RANGE) before it calls it, "
+        "so the clamp (stated for analysers) never changes c: each of these makes it store at most the value c "
+        "already holds (at c = +-32768) or changes only what it does beyond +-32768",
+        "symbolic (recentre called once, after solve's range check; the change inside the clamp) and exhaustive "
+        "(the mutated clamp evaluated for every centre -32768..32768 leaves each unchanged)",
+        _num_centre_clamp_is_a_no_op) for change in NUM_CLAMP_CHANGES),
+    Equivalent(
+        "cal_num", "{p}_cal_num_recentre", NUM_BINOMIAL_UNREAD,
+        "the binomial table is read only as binomial[e][i] with 1 <= e <= 4 and i < e: row 0 and the entries on "
+        "and above the diagonal are never read",
+        "symbolic (one entry changed, at row 0 or column >= row; the one read inside the two loops)",
+        _num_binomial_entry_never_read),
+    _num_one_form(
+        "{p}_cal_num_recentre", "each row of the initialiser is braced: a row one longer holds the same five values "
+        "and a zero, and the reads binomial[e][i] (e, i <= 4) see the same values",
+        (("static const {P}_ROM uint8_t binomial[5][[5 -> 6]] = {", "binomial[5][5] = {", "binomial[5][6] = {"),)),
+    _num_one_form(
+        "{p}_cal_num_recentre", "the 2-variable table is read only when nvar = 2, where m < sums = 15: m % 16 = m",
+        (("exponent[k] = (uint32_t)exponent2[m % [15u -> 16u]][k];", "exponent2[m % 15u]", "exponent2[m % 16u]"),)),
+    _num_one_form(
+        "{p}_cal_num_muldiv", "the sign test differs only when a or b is 0, where the product is 0 and the quotient "
+        "floor((c / 2) / c) is 0, and -(int64_t)0 = 0; `c >= 0` differs only at c = 0, where d = 0 and the unsigned "
+        "hi < d is false", NUM_ZERO_SIGN_SITES + (
+            ("if ((c [> -> >=] 0) && (hi < d)) {", "if ((c > 0) && (hi < d))", "if ((c >= 0) && (hi < d))"),)),
+    _num_one_form(
+        "{p}_cal_num_sqrt", "differs only at value = 0, where the root is isqrt(0) = 0, the value result already holds",
+        (("if (value [> -> >=] 0) {", "if (value > 0) {", "if (value >= 0) {"),)),
+    Equivalent(
+        "cal_num", "{p}_cal_num_digit",
+        ("uint64_t q = [0U -> 1U];", "uint64_t rhat = [0U -> 1U];",
+         "if (vn1 != [0U -> 1U]) {                 /* always: vn is normalised; stated for analysers */"),
+        "digit is called only by divide, with vn = v << (64 - bitlen(v)) for v = c > 0 (muldiv's guard): vn's top "
+        "bit is set, so vn1 >= 2^31 is neither 0 nor 1, the guarded block always runs, and q and rhat are assigned "
+        "there before any read",
+        "symbolic (the mutant's digit is the original's with one of these changes; divide's normalisation; divide's "
+        "one call inside muldiv's `c > 0`)", _num_divisor_normalised),
+    Equivalent(
+        "cal_num", "{p}_cal_num_divide", ("uint64_t q = [0U -> 1U];",),
+        "divide is called only by muldiv inside `c > 0`, with v = c: bits != 0, and q is assigned in that block "
+        "before the return",
+        "symbolic (as digit's: the mutant's divide is the original's with q = 1U; the one call inside `c > 0`)",
+        _num_divisor_normalised),
+    Equivalent(
+        "cal_num", "{p}_cal_num_digit",
+        ("for (k = 0u; k < [2u -> 3u]; k++) {", "for (k = 0u; k [< -> <=] 2u; k++) {",
+         "if ((rhat [<= -> <] 0xFFFFFFFFU) && ((q > 0xFFFFFFFFU) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "if ((rhat <= [0xFFFFFFFFU -> 0xFFFFFFFEU]) && ((q > 0xFFFFFFFFU) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "if ((rhat <= 0xFFFFFFFFU) && ((q > [0xFFFFFFFFU -> 0x100000000U]) || ((q * vn0) > ((rhat << 32U) | next)))) {",
+         "const uint64_t vn0 = vn & [0xFFFFFFFFU -> 0xFFFFFFFEU];"),
+        "Knuth's estimate is at most 2 too large (TAOCP 4.3.1, Theorem B) and the test is exact (with rhat < 2^32, "
+        "q vn0 > rhat 2^32 + next says q vn > un 2^32 + next): after two rounds q is the digit and a third round's "
+        "test is false; at rhat = 2^32 - 1, q <= 2^32 - 1 (q >= 2^32 leaves rhat < vn1), where q vn0 <= (2^32 - "
+        "1)^2 < rhat 2^32, so the test is false either way; at q = 2^32 (always too large) the exact test is true "
+        "too; vn = c << s with c < 2^63, so s >= 1 and vn0 is even",
+        f"symbolic (the mutant's digit is the original's with one of these changes) and a run: muldiv on "
+        f"{NUM_MULDIV_CASES} draws (every digit pattern of the quotient, every normalisation and top digit of the "
+        "divisor) on both libraries, (ok, result) compared",
+        _num_digit_by_run((
+            ("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k < 3u; k++) {"),
+            ("for (k = 0u; k < 2u; k++) {", "for (k = 0u; k <= 2u; k++) {"),
+            ("if ((rhat <= 0xFFFFFFFFU) &&", "if ((rhat < 0xFFFFFFFFU) &&"),
+            ("if ((rhat <= 0xFFFFFFFFU) &&", "if ((rhat <= 0xFFFFFFFEU) &&"),
+            ("((q > 0xFFFFFFFFU) ||", "((q > 0x100000000U) ||"),
+            ("const uint64_t vn0 = vn & 0xFFFFFFFFU;", "const uint64_t vn0 = vn & 0xFFFFFFFEU;")))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_store",
+        ("static const {P}_ROM uint8_t at[6] = { [0u -> 1u], 1u, 2u, 4u, 5u, 8u };",
+         "static const {P}_ROM uint8_t mirror[6] = { [0u -> 1u], 3u, 6u, 4u, 7u, 8u };",
+         "static const {P}_ROM uint8_t at[6] = { 0u, 1u, 2u, [4u -> 5u], 5u, 8u };",
+         "static const {P}_ROM uint8_t mirror[6] = { 0u, 3u, 6u, [4u -> 5u], 7u, 8u };"),
+        "a diagonal entry (m00, m11) is stored twice, through at[] and through mirror[]; the changed one of the two "
+        "now writes matrix[1] (matrix[5]), which the next entry, m01 (m12), overwrites: the same matrix",
+        "a run: store on memory of 0xA5 bytes (struct and 16 bytes after it) with distinct values, bytes compared "
+        "(store's writes do not depend on the values, so one run shows every one)", _num_store_same_bytes),
+    Equivalent(
+        "cal_num", "{p}_cal_num_quantise", ("int16_t candidate[6] = { [0 -> 1] };",),
+        "the entries are copied from candidate[0..count - 1] only when fits is still set, and a pass leaves it set "
+        "only when it wrote every one of them: the initial values are never read",
+        "symbolic (the mutant's quantise is the original's with the initial value 1; each i writes candidate[i] or "
+        "clears fits)", _num_quantise_candidates_written_first),
+    local_flag_equivalent("cal_num", "{p}_cal_num_quantise", "fits", "uint8_t fits = [1u -> 2u];"),
+    Equivalent(
+        "cal_num", "", ("#define {P}_CAL_NUM_TRIANGLE [55u -> 56u]",),
+        "the size of solve's local l[] only: one entry longer, never read (tri(i, j) < 55 for i, j < 10)",
+        "symbolic (the macro's one use is l[]'s size)", _num_triangle_larger),
+    _num_one_form(
+        "{p}_cal_num_product", "the sign test differs only when a or b is 0, where the product is 0 and its negation "
+        "modulo 2^128 is 0 (negate: lo = 0, hi = ~0 + 1 = 0)", NUM_ZERO_SIGN_SITES),
+    _num_one_form(
+        "{p}_cal_num_wide_times", "differs only at factor = 0, where the product is 0 and its negation modulo 2^128 "
+        "is 0", (("if (factor [< -> <=] 0) {", "if (factor < 0) {", "if (factor <= 0) {"),
+                 ("if (factor < [0 -> 1]) {", "if (factor < 0) {", "if (factor < 1) {"))),
+    _num_one_form(
+        "{p}_cal_num_wide_scale", "e = 1 takes the first branch (0 < e < 128): the else-if sees only e <= 0 and "
+        "e >= 128, where `e <= 1` and `e <= 0` agree",
+        (("} else if (e <= [0 -> 1]) {", "} else if (e <= 0) {", "} else if (e <= 1) {"),)),
+    _num_one_form(
+        "{p}_cal_num_wide_scale", "sign is compared with hi only in a conjunction with -2^31 <= v <= 2^31 (v = "
+        "(int64_t)lo), where bits 62 and 63 of lo agree and both shifts give the same word; where they differ |v| "
+        ">= 2^62 and the conjunction is false either way; the next branch does not read sign",
+        (("const uint64_t sign = {p}_cal_num_sar(value->lo, [63U -> 62U]);", "_cal_num_sar(value->lo, 63U);",
+          "_cal_num_sar(value->lo, 62U);"),)),
+    _num_one_form(
+        "{p}_cal_num_solve", "expo[a] (a < size) is written by the Gram matrix and y[i] (i < last) by back "
+        "substitution before any read, and both are read only after those succeeded; the centred sums below `sums` "
+        "are overwritten by the copy that follows, those from `sums` on are never read (the re-centring and the "
+        "Gram entries index only sums of degree <= 4 in nvar variables); a longer y[] is never read beyond 9",
+        (("int64_t y[{P}_CAL_NUM_MAX_BASIS [- -> +] 1u];", "y[{P}_CAL_NUM_MAX_BASIS - 1u];",
+          "y[{P}_CAL_NUM_MAX_BASIS + 1u];"),
+         ("for (i = [0u -> 1u]; i < {P}_CAL_NUM_MAX_BASIS; i++) {", "for (i = 0u; i < {P}_CAL_NUM_MAX_BASIS; i++) {",
+          "for (i = 1u; i < {P}_CAL_NUM_MAX_BASIS; i++) {"),
+         ("[expo[i] = 0; -> ;]", "expo[i] = 0;", ";"), ("expo[i] = [0 -> 1];", "expo[i] = 0;", "expo[i] = 1;"),
+         ("[y[i] = 0; -> ;]", "y[i] = 0;", ";"), ("y[i] = [0 -> 1];", "y[i] = 0;", "y[i] = 1;"),
+         ("if (i < ({P}_CAL_NUM_MAX_BASIS - [1u -> 2u])) {", "_CAL_NUM_MAX_BASIS - 1u)) {",
+          "_CAL_NUM_MAX_BASIS - 2u)) {"),
+         *((f"[centred[i].{w} = 0U; -> ;]", f"centred[i].{w} = 0U;", ";") for w in ("lo", "hi")),
+         *((f"centred[i].{w} = [0U -> 1U];", f"centred[i].{w} = 0U;", f"centred[i].{w} = 1U;") for w in ("lo", "hi")))),
+    _num_one_form(
+        "{p}_cal_num_solve", "solve's `sums` decides only `i < sums` for i < 35: for nvar = 3 any value >= 35 (36, "
+        "or 15 - 20 wrapped) copies all 35, and for nvar = 2 both give 15",
+        (("const uint32_t sums = 15u + ([20u -> 21u] * (nvar - 2u));", "15u + (20u * (nvar - 2u));",
+          "15u + (21u * (nvar - 2u));"),
+         ("const uint32_t sums = 15u [+ -> -] (20u * (nvar - 2u));", "15u + (20u * (nvar - 2u));",
+          "15u - (20u * (nvar - 2u));"))),
+    _num_one_form(
+        "{p}_cal_num_back", "y[i] is stored by muldiv (*result, 0 first) whenever the sums succeeded; otherwise "
+        "the status is ERR_DEGENERATE and y is read only by sums whose result no longer matters (the flag is "
+        "cleared) and never by solve; the inner loop from j = i adds L_ii y_i with y_i = 0 just stored, to an "
+        "operand below 2^57 (never refused)",
+        (("[y[i] = 0; -> ;]", "        y[i] = 0;\n        for (j", "        ;\n        for (j"),
+         ("y[i] = [0 -> 1];", "        y[i] = 0;\n        for (j", "        y[i] = 1;\n        for (j"),
+         ("[y[i] = 0; -> ;]", "                y[i] = 0;\n            }", "                ;\n            }"),
+         ("y[i] = [0 -> 1];", "                y[i] = 0;\n            }", "                y[i] = 1;\n            }"),
+         ("for (j = i + [1u -> 0u]; j < last; j++) {", "for (j = i + 1u; j < last; j++)", "for (j = i + 0u; j < last; j++)"))),
+    *(Equivalent(
+        "cal_num", function, ("uint8_t ok = [1u -> 2u];",),
+        "ok is a local flag: compared only with 0u, cleared by add and chol_entry (which only store 0u through it)",
+        "symbolic: every use of ok in the mutant's function is its declaration, an assignment of 0u, a comparison "
+        "with 0u or `&ok` passed to add / chol_entry, whose one store through it is `*ok = 0u;`",
+        _num_flag_cleared_only(function)) for function in ("{p}_cal_num_cholesky", "{p}_cal_num_back")),
+    _num_one_form(
+        "{p}_cal_num_cholesky", "the column loop runs only while ok is set and j < size - 1, so the pivot check has "
+        "passed: acc >= 2^40 and L_jj = isqrt(acc) >= 2^20; with an int64 num, |num / L_jj| < 2^43 and muldiv "
+        "never fails there (its refusal's `ok = 0u` is unreachable), and muldiv stores *result (0 first) on every "
+        "path, so entry's initial value is never read",
+        (("[ok = 0u; -> ;]", "&entry) == 0u) {\n                        ok = 0u;", "&entry) == 0u) {\n                        ;"),
+         ("ok = [0u -> 1u];", "&entry) == 0u) {\n                        ok = 0u;",
+          "&entry) == 0u) {\n                        ok = 1u;"),
+         ("int64_t entry = [0 -> 1];", "int64_t entry = 0;", "int64_t entry = 1;"))),
+    _num_one_form(
+        "{p}_cal_num_chol_entry", "the result of a refused entry goes only into l[] after ok is cleared: the status "
+        "is then ERR_DEGENERATE, after which solve reads nothing of l (pivot, back substitution) and the Cholesky "
+        "loop computes nothing that reaches an output",
+        (("int64_t result = [0 -> 1];", "int64_t result = 0;", "int64_t result = 1;"),)),
+    _num_one_form(
+        "{p}_cal_num_gram", "g is overwritten by wide_scale (*result, 0 first, on every path) while the status is OK; "
+        "once it is not, the matrix is not read (solve skips Cholesky and everything after)",
+        (("int64_t g = [0 -> 1];", "int64_t g = 0;", "int64_t g = 1;"),)),
+    _num_one_form(
+        "{p}_cal_num_gram", "the exponent's two branches agree at bits = 29: (29 - 29) / 2 = 0 = -((30 - 29) / 2); "
+        "and expo[a] is assigned in the branch that goes on, while a refused diagonal makes the status "
+        "ERR_DEGENERATE, after which expo is not read (no Gram entry, no Cholesky, no exponent out)",
+        (("if (bits [>= -> >] 29) {", "if (bits >= 29) {", "if (bits > 29) {"),
+         ("if (bits >= [29 -> 30]) {", "if (bits >= 29) {", "if (bits >= 30) {"),
+         ("[expo[a] = 0; -> ;]", "        expo[a] = 0;\n        if (((diagonal", "        ;\n        if (((diagonal"),
+         ("expo[a] = [0 -> 1];", "        expo[a] = 0;\n        if (((diagonal", "        expo[a] = 1;\n        if (((diagonal"))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_gram_entry",
+        ("if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) [< -> <=] 0) {",
+         "if (((int32_t)a->sign[s] * (int32_t)b->sign[t]) < [0 -> 1]) {"),
+        "the loops run over the used terms (s < a->terms, t < b->terms), whose signs are +-1 (the header's basis "
+        "contract; every caller's basis table): the product is +-1, never 0",
+        "symbolic (the mutant's gram_entry is the original's with `<= 0` or `< 1`; every basis row of the "
+        "library's callers of solve has signs +-1 on its used terms)", _num_term_signs_are_units),
+    _num_one_form(
+        "{p}_cal_num_divide", "rest is stored by the first digit call (its last statement, `*rest = ...`) before the "
+        "second reads it; un10 = u0 << s with s = 64 - bitlen(c) >= 1 (c < 2^63), so its bit 0 is 0",
+        (("uint64_t rest = [0U -> 1U];", "uint64_t rest = 0U;", "uint64_t rest = 1U;"),
+         ("q0 = {p}_cal_num_digit(rest, un10 & [0xFFFFFFFFU -> 0xFFFFFFFEU], vn, &rest);", "un10 & 0xFFFFFFFFU, vn",
+          "un10 & 0xFFFFFFFEU, vn"))),
+    _num_one_form(
+        "{p}_cal_num_scale", "they differ only at s = 62, where the doublings refuse every nonzero value (after "
+        "61 doublings |scaled| >= 2^61) and leave 0 at 0: ok = (value == 0) and result 0, as the original",
+        (("if (s [>= -> >] 62u) {", "if (s >= 62u) {", "if (s > 62u) {"),
+         ("if (s >= [62u -> 63u]) {", "if (s >= 62u) {", "if (s >= 63u) {"))),
+    Equivalent(
+        "cal_num", "{p}_cal_num_scale", ("if (s > [62u -> 63u]) {",),
+        "differs only at s = 63, where round_shift64(value, 63) is 0 for |value| < 2^62, and every call passes less: "
+        "solve's y (|y| < 2^30) and lc_cal3d.c's pivot (<= 2^30 + 2^27)",
+        "symbolic (the mutant's scale is the original's with `s > 63u`; every call of scale in the library passes "
+        "y[i] or pivot)", _num_scale_values_below_2_62),
+    _num_one_form(
+        "{p}_cal_num_recentre", "power[0] is never read: the terms take power[e - i] with i < e, so e - i >= 1",
+        (("[power[0] = 1; -> ;]", "power[0] = 1;", ";"), ("power[0] = [1 -> 2];", "power[0] = 1;", "power[0] = 2;"),
+         ("power[0] = [1 -> 0];", "power[0] = 1;", "power[0] = 0;"))),
 )
 
 
