@@ -240,6 +240,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from .verify.mutants import ResumeError
+
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
@@ -247,6 +249,9 @@ def main(argv=None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return 1
     except OutputError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 1
+    except ResumeError as error:
         print(f"error: {error}", file=sys.stderr)
         return 1
     except (FileNotFoundError, IsADirectoryError, PermissionError) as error:

@@ -4,6 +4,7 @@
     compassgen mutants --sample 3 --seed 7   3 mutants per file, drawn with seed 7
     compassgen mutants --file lc_mean.c      one file (repeatable); --operator OP likewise
     compassgen mutants --rerun OLD.json      only the mutants that survived an earlier run
+    compassgen mutants --resume OLD.json     finish a stopped run: the mutants it had not judged
     compassgen mutants --only ID             one mutant (repeatable), e.g. lc_mean.c:mean_sample:3
 
 The library is generated afresh from the spec into a work folder in the cache (never the
@@ -97,6 +98,9 @@ def configure_parser(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--rerun", type=Path, default=None, metavar="JSON",
                         help="only the mutants that survived (or erred) in this earlier mutants.json; the "
                              "results keep its other verdicts")
+    parser.add_argument("--resume", type=Path, default=None, metavar="JSON",
+                        help="finish the run that wrote this mutants.json and was stopped: the same "
+                             "selection, only the mutants it has no verdict for; the results keep its verdicts")
     parser.add_argument("--only", action="append", default=[], metavar="ID",
                         help="only this mutant, e.g. lc_mean.c:mean_sample:3 (repeatable)")
     parser.add_argument("--jobs", type=int, default=1, help="mutants tested at once; default: %(default)s")
@@ -137,15 +141,54 @@ def select(mutants: list[Mutant], sample: int, seed: int, rerun: set[str] | None
     return chosen
 
 
-def _rerun_ids(path: Path | None, only: list[str]) -> set[str] | None:
+def _rerun_ids(earlier: dict | None, only: list[str]) -> set[str] | None:
     """The mutants an earlier run left alive (survived or erred), and/or the ones named."""
-    if path is None and not only:
+    if earlier is None and not only:
         return None
     ids = set(only)
-    if path is not None:
-        earlier = json.loads(Path(path).read_text())
+    if earlier is not None:
         ids |= {v["id"] for v in earlier["mutants"] if v["status"] in ("survived", "error")}
     return ids
+
+
+class ResumeError(ValueError):
+    """--resume given a results file it cannot finish (named in the message)."""
+
+
+def unjudged(chosen: list[Mutant], earlier: dict, texts: dict[str, str]) -> list[Mutant]:
+    """Of the chosen mutants, those the earlier (stopped) run's document has no verdict for.
+    Each verdict it has for a chosen mutant must describe the same change of the same file
+    (`texts`: the fresh library's sources by name): a mutant name kept across an edit of the
+    C could name another change, whose verdict would be stale."""
+    known = {v["id"]: v for v in earlier["mutants"]}
+    stale = [m.id for m in chosen if m.id in known and known[m.id]["change"] != m.describe(texts[m.file])]
+    if stale:
+        raise ResumeError(f"--resume: the earlier run judged another C: {len(stale)} of its mutants name other "
+                          f"changes now (first: {stale[0]}); start a new run")
+    return [m for m in chosen if m.id not in known]
+
+
+# The arguments that choose the mutants: (their key in results_document's selection, their default).
+_SELECTION = {"file": ("files", []), "operator": ("operators", []), "sample": ("sample_per_file", 0),
+              "total": ("total", 0), "only": ("only", []), "table_entries": ("table_entries", True)}
+
+
+def _take_selection(args, earlier: dict) -> None:
+    """--resume: the stopped run's selection becomes this run's (a selection given as well
+    would judge other mutants than the ones it left)."""
+    given = [name for name, (_, default) in _SELECTION.items() if getattr(args, name) != default] + \
+        (["rerun"] if args.rerun is not None else [])
+    if given:
+        raise ResumeError(f"--resume takes the stopped run's selection: leave out --{given[0].replace('_', '-')}")
+    if earlier["complete"]:
+        raise ResumeError(f"--resume: {args.resume} is of a complete run (--rerun it for its survivors)")
+    selection = earlier["selection"]
+    if selection.get("rerun") is not None:
+        raise ResumeError(f"--resume: {args.resume} is of a stopped --rerun: --rerun that file again")
+    for name, (key, default) in _SELECTION.items():
+        setattr(args, name, selection.get(key, default))
+    if selection["seed"] is not None:
+        args.seed = selection["seed"]
 
 
 def _checkout_tests(tests: Path | None) -> Path:
@@ -234,8 +277,12 @@ class MutationRun:
             self.timeouts[kernel] = max(60.0, 10.0 * outcome.seconds)
             _progress(f"baseline: {kernel} passed in {outcome.seconds:.1f} s")
 
+    def source(self, name: str) -> str:
+        """The fresh library's text of the source file `name`."""
+        return (self.original / "src" / name).read_text()
+
     def verdict(self, m: Mutant, status: str, detail: str = "", seconds: float = 0.0) -> Verdict:
-        text = (self.original / "src" / m.file).read_text()
+        text = self.source(m.file)
         return Verdict(m.id, m.file, self.owners[m.file], m.function, m.operator, m.line, m.describe(text),
                        status, detail, round(seconds, 2))
 
@@ -243,7 +290,7 @@ class MutationRun:
         """Write the mutant's library; a verdict already if it is invalid or equivalent."""
         folder = self.work / f"m{index:05d}"
         library = folder / "libcompass"
-        text = m.apply((self.original / "src" / m.file).read_text())
+        text = m.apply(self.source(m.file))
         write_copy(self.original, library, self.needs.get(self.owners[m.file]), self.emitted, (m.file, text))
         try:
             differs = first_difference(self.original_objects(m.file), library / "include", library / "src" / m.file)
@@ -270,7 +317,7 @@ class MutationRun:
     def explain(self, m: Mutant, folder: Path, seconds: float) -> Verdict:
         """A survivor: equivalent if it is listed and its check passes (verify/equivalents.py);
         else survived, with what the sanitizers say about it (--sanitize)."""
-        text = (self.original / "src" / m.file).read_text()
+        text = self.source(m.file)
         listed = find_equivalent(m, self.designs.prefix, text)
         if listed is not None:
             outcome = self.runner.call(lambda: 0 if listed.holds(self.original, folder / "libcompass") else 1,
@@ -429,27 +476,35 @@ class MutationRun:
             shutil.rmtree(folder, ignore_errors=True)
 
 
-def results_document(run_args, verdicts: list[Verdict], seconds: float, complete: bool) -> dict:
+def results_document(run_args, verdicts: list[Verdict], seconds: float, complete: bool,
+                     earlier: list[dict] | None = None) -> dict:
     return {"generator_version": __version__, "complete": complete, "seconds": round(seconds, 1),
             "selection": {"sample_per_file": run_args.sample, "total": run_args.total,
                           "seed": run_args.seed if run_args.sample or run_args.total else None,
                           "files": run_args.file, "operators": run_args.operator,
-                          "rerun": str(run_args.rerun) if run_args.rerun else None, "only": run_args.only},
-            "builds": [b.name for b in BUILDS], "mutants": _with_earlier(run_args.rerun, [asdict(v) for v in verdicts])}
+                          "rerun": str(run_args.rerun) if run_args.rerun else None, "only": run_args.only,
+                          "table_entries": run_args.table_entries,
+                          "resume": str(run_args.resume) if run_args.resume else None},
+            "builds": [b.name for b in BUILDS],
+            "mutants": _with_earlier(earlier, [asdict(v) for v in verdicts])}
 
 
-def _with_earlier(rerun: Path | None, judged: list[dict]) -> list[dict]:
-    """With --rerun: the earlier run's verdicts of the mutants not judged again, then the
-    new ones (so the tables cover the earlier run's whole selection)."""
-    if rerun is None:
+def _with_earlier(earlier: list[dict] | None, judged: list[dict]) -> list[dict]:
+    """With --rerun or --resume: the earlier run's verdicts of the mutants not judged again,
+    then the new ones (so the tables cover the earlier run's whole selection)."""
+    if earlier is None:
         return judged
     again = {v["id"] for v in judged}
-    earlier = json.loads(Path(rerun).read_text())["mutants"]
     return [v for v in earlier if v["id"] not in again] + judged
 
 
 def run(args) -> int:
     tests = _checkout_tests(args.tests)
+    # read once, before anything is written: with --out the folder it came from, the first save replaces it
+    earlier_path = args.resume if args.resume is not None else args.rerun
+    earlier = json.loads(Path(earlier_path).read_text()) if earlier_path is not None else None
+    if args.resume is not None:
+        _take_selection(args, earlier)
     absent = missing_compilers()
     if absent:
         raise FileNotFoundError(f"compassgen mutants needs {', '.join(absent)} (the object-code builds "
@@ -460,7 +515,8 @@ def run(args) -> int:
     out = Path(args.out)
 
     def save(verdicts, complete=False):
-        document = results_document(args, verdicts, time.monotonic() - started, complete)
+        document = results_document(args, verdicts, time.monotonic() - started, complete,
+                                    earlier["mutants"] if earlier is not None else None)
         write_atomic(out / "mutants.json", json.dumps(document, indent=1) + "\n", announce=False)
         return document
 
@@ -469,7 +525,11 @@ def run(args) -> int:
     try:
         _progress(f"generating a fresh library into {work}")
         mutation = MutationRun(args, spec, tests, work)
-        chosen = select(mutation.mutants(), args.sample, args.seed, _rerun_ids(args.rerun, args.only), args.total)
+        alive = _rerun_ids(earlier if args.rerun is not None else None, args.only)
+        chosen = select(mutation.mutants(), args.sample, args.seed, alive, args.total)
+        if args.resume is not None:
+            chosen = unjudged(chosen, earlier, {m.file: mutation.source(m.file) for m in chosen})
+            _progress(f"--resume: {len(chosen)} mutants not judged yet")
         _progress(f"{len(chosen)} mutants of {len({m.file for m in chosen})} files")
         mutation.prepare_tests({mutation.owners[m.file] for m in chosen})
         verdicts = mutation.test(chosen, save)

@@ -195,3 +195,61 @@ def test_sampled_mutation_run_scores_at_least_95_percent(tmp_path):
     total = scores(document)[-1]
     assert total["file"] == "all" and total["killed"] + total["survived"] >= TOTAL // 2, table
     assert total["score"] >= 95.0, f"{rerun}\n{table}"
+
+
+def _mutants_cli(tmp_path, *args):
+    argv = [sys.executable, "-m", "compassgen.cli", "mutants", *args, "--no-sanitize"]
+    return subprocess.run(argv, capture_output=True, text=True, cwd=ctools.REPO, timeout=900,
+                          env=dict(os.environ, COMPASSGEN_CACHE=str(tmp_path / "cache")))
+
+
+def _stopped_run(path, verdicts, only):
+    """A mutants.json as a run of `only` (lc_limit.c's) writes it when stopped after `verdicts`."""
+    selection = {"sample_per_file": 0, "total": 0, "seed": None, "files": ["lc_limit.c"], "operators": [],
+                 "rerun": None, "only": only, "table_entries": True, "resume": None}
+    path.write_text(json.dumps({"complete": False, "selection": selection, "mutants": verdicts}))
+    return path
+
+
+def test_resume_judges_only_what_the_stopped_run_left(tmp_path):
+    """--resume: the stopped run's verdicts are kept as they are, the rest of its selection
+    is judged, and the document is complete; a verdict of another C is refused."""
+    for tool in {b.compiler for b in BUILDS}:
+        ctools.require_tool(tool)
+    text = (ctools.LIBCOMPASS / "src" / "lc_limit.c").read_text()
+    first, second = find_mutants("lc_limit.c", text)[:2]
+    kept = {"id": first.id, "file": first.file, "kernel": "limit", "function": first.function,
+            "operator": first.operator, "line": first.line, "change": first.describe(text), "status": "killed",
+            "detail": "as the stopped run judged it", "seconds": 1.5}
+    earlier = _stopped_run(tmp_path / "stopped.json", [kept], [first.id, second.id])
+    proc = _mutants_cli(tmp_path, "--resume", str(earlier), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
+    assert "--resume: 1 mutants not judged yet" in proc.stderr + proc.stdout
+    document = json.loads((tmp_path / "out" / "mutants.json").read_text())
+    assert document["complete"] and document["selection"]["files"] == ["lc_limit.c"]
+    by_id = {v["id"]: v for v in document["mutants"]}
+    assert set(by_id) == {first.id, second.id} and by_id[first.id] == kept
+    assert by_id[second.id]["change"] == second.describe(text) and by_id[second.id]["status"] in ("killed", "equivalent")
+
+    other = _stopped_run(tmp_path / "other.json", [dict(kept, change="a line of another C")], [first.id, second.id])
+    proc = _mutants_cli(tmp_path, "--resume", str(other), "--out", str(tmp_path / "other"))
+    assert proc.returncode == 1 and "the earlier run judged another C" in proc.stderr, proc.stderr[-2000:]
+    assert not (tmp_path / "other" / "mutants.json").exists()
+
+
+@pytest.mark.parametrize("extra, message", [
+    (("--file", "lc_mean.c"), "leave out --file"),
+    (("--rerun", "x.json"), "leave out --rerun"),
+    (("--no-table-entries",), "leave out --table-entries"),
+])
+def test_resume_refuses_a_selection_of_its_own(tmp_path, extra, message):
+    earlier = _stopped_run(tmp_path / "stopped.json", [], [])
+    proc = _mutants_cli(tmp_path, "--resume", str(earlier), *extra)
+    assert proc.returncode == 1 and message in proc.stderr, proc.stderr[-2000:]
+
+
+def test_resume_refuses_a_complete_run(tmp_path):
+    earlier = _stopped_run(tmp_path / "done.json", [], [])
+    earlier.write_text(json.dumps(dict(json.loads(earlier.read_text()), complete=True)))
+    proc = _mutants_cli(tmp_path, "--resume", str(earlier))
+    assert proc.returncode == 1 and "is of a complete run" in proc.stderr, proc.stderr[-2000:]
