@@ -476,17 +476,23 @@ def test_offsets_at_their_limit(solved, genuine, hamagure_state, axis):
 @pytest.mark.parametrize("axis", [0, 1, 2])
 def test_centre_at_its_limit(solved, genuine, hamagure_state, axis):
     """A sphere whose centre on one axis is +-2^32 (Q16, about the box centre: refused) and
-    one inside (then refused for its offset, later: the report differs)."""
+    one inside (then refused for its offset, later: the report differs). Both take the
+    constant G that puts the inside one's k near 2^31: a centre let through at the limit
+    (the limit one larger) would reach the offset check too, not fail on a huge k."""
     coef, pivot, expo = genuine[k3.SPHERE]
-    for centre in (k3.CENTRE_LIMIT, k3.CENTRE_LIMIT - 1, -k3.CENTRE_LIMIT, -k3.CENTRE_LIMIT + 1):
-        lin = [0, 0, 0]
-        lin[axis] = -2 * centre
-        solved.set(k3.SPHERE, sphere_coef(lin, 0), pivot, expo)
-        k0 = solved.trace(hamagure_state, k3.SPHERE).get("k_q16")
-        solved.set(k3.SPHERE, sphere_coef(lin, 0 if k0 is None else (k0 >> 8) - 2**31), pivot, expo)
-        status, rep = solved.finish(hamagure_state, k3.SPHERE)
-        assert status == "ERR_RANGE"
-        assert (rep.field == 0) == (abs(centre) == k3.CENTRE_LIMIT), (centre, rep)
+    for sign in (1, -1):
+        def line(centre):
+            lin = [0, 0, 0]
+            lin[axis] = -2 * centre
+            return lin
+        inside = sign * (k3.CENTRE_LIMIT - 1)
+        solved.set(k3.SPHERE, sphere_coef(line(inside), 0), pivot, expo)
+        g = (solved.trace(hamagure_state, k3.SPHERE)["k_q16"] >> 8) - 2**31
+        for centre in (sign * k3.CENTRE_LIMIT, inside):
+            solved.set(k3.SPHERE, sphere_coef(line(centre), g), pivot, expo)
+            status, rep = solved.finish(hamagure_state, k3.SPHERE)
+            assert status == "ERR_RANGE"
+            assert (rep.field == 0) == (centre != inside), (centre, rep)
 
 
 def raw_error(pivot: int, expo: int, count: int, k: int) -> int:
