@@ -349,6 +349,9 @@ class MutationRun:
         running: dict[int, tuple] = {}
         try:
             self._test(ordinary, verdicts, running, lambda judged: save([*fast.values(), *judged]))
+        except Stopped:
+            save([*fast.values(), *(v for v in verdicts if v is not None)])  # every verdict so far, for --resume
+            raise
         finally:
             for _, run in running.values():
                 run.stop()
@@ -534,7 +537,8 @@ def run(args) -> int:
         mutation.prepare_tests({mutation.owners[m.file] for m in chosen})
         verdicts = mutation.test(chosen, save)
     except Stopped as stopped:
-        print(f"error: stopped by {stopped}; the mutants judged so far are in {out / 'mutants.json'}")
+        print(f"error: stopped by {stopped}; the mutants judged so far are in {out / 'mutants.json'} "
+              f"(--resume {out / 'mutants.json'} finishes the run)")
         return 1
     finally:
         if not args.keep:

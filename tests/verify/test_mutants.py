@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 
@@ -211,28 +212,44 @@ def _stopped_run(path, verdicts, only):
     return path
 
 
-def test_resume_judges_only_what_the_stopped_run_left(tmp_path):
-    """--resume: the stopped run's verdicts are kept as they are, the rest of its selection
-    is judged, and the document is complete; a verdict of another C is refused."""
+def test_a_stopped_run_saves_its_verdicts_and_resume_finishes_it(tmp_path):
+    """SIGTERM after the first verdict: the run saves every verdict so far (complete: false);
+    --resume judges only the rest of its selection, keeps those verdicts as they are and
+    writes the document complete; verdicts of another C are refused."""
     for tool in {b.compiler for b in BUILDS}:
         ctools.require_tool(tool)
     text = (ctools.LIBCOMPASS / "src" / "lc_limit.c").read_text()
-    first, second = find_mutants("lc_limit.c", text)[:2]
-    kept = {"id": first.id, "file": first.file, "kernel": "limit", "function": first.function,
-            "operator": first.operator, "line": first.line, "change": first.describe(text), "status": "killed",
-            "detail": "as the stopped run judged it", "seconds": 1.5}
-    earlier = _stopped_run(tmp_path / "stopped.json", [kept], [first.id, second.id])
-    proc = _mutants_cli(tmp_path, "--resume", str(earlier), "--out", str(tmp_path / "out"))
+    chosen = find_mutants("lc_limit.c", text)[:4]
+    only = [arg for m in chosen for arg in ("--only", m.id)]
+    argv = [sys.executable, "-m", "compassgen.cli", "mutants", "--file", "lc_limit.c", *only, "--no-sanitize",
+            "--out", str(tmp_path / "stopped")]
+    run = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ctools.REPO,
+                           env=dict(os.environ, COMPASSGEN_CACHE=str(tmp_path / "cache")))
+    output = []
+    for line in run.stdout:
+        output.append(line)
+        if "[mutants] 1/4 " in line:
+            run.send_signal(signal.SIGTERM)
+    assert run.wait(timeout=600) == 1 and "stopped by SIGTERM" in "".join(output), "".join(output)[-3000:]
+    stopped = json.loads((tmp_path / "stopped" / "mutants.json").read_text())
+    judged = {v["id"]: v for v in stopped["mutants"]}
+    assert not stopped["complete"] and 1 <= len(judged) < 4, "".join(output)[-3000:]
+
+    proc = _mutants_cli(tmp_path, "--resume", str(tmp_path / "stopped" / "mutants.json"),
+                        "--out", str(tmp_path / "out"))
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    assert "--resume: 1 mutants not judged yet" in proc.stderr + proc.stdout
+    assert f"--resume: {4 - len(judged)} mutants not judged yet" in proc.stderr + proc.stdout
     document = json.loads((tmp_path / "out" / "mutants.json").read_text())
     assert document["complete"] and document["selection"]["files"] == ["lc_limit.c"]
     by_id = {v["id"]: v for v in document["mutants"]}
-    assert set(by_id) == {first.id, second.id} and by_id[first.id] == kept
-    assert by_id[second.id]["change"] == second.describe(text) and by_id[second.id]["status"] in ("killed", "equivalent")
+    assert set(by_id) == {m.id for m in chosen} and all(by_id[k] == v for k, v in judged.items())
+    assert all(by_id[m.id]["change"] == m.describe(text) for m in chosen)
 
-    other = _stopped_run(tmp_path / "other.json", [dict(kept, change="a line of another C")], [first.id, second.id])
-    proc = _mutants_cli(tmp_path, "--resume", str(other), "--out", str(tmp_path / "other"))
+    first = next(iter(judged))
+    other = dict(stopped, mutants=[dict(v, change="a line of another C") if v["id"] == first else v
+                                   for v in stopped["mutants"]])
+    (tmp_path / "other.json").write_text(json.dumps(other))
+    proc = _mutants_cli(tmp_path, "--resume", str(tmp_path / "other.json"), "--out", str(tmp_path / "other"))
     assert proc.returncode == 1 and "the earlier run judged another C" in proc.stderr, proc.stderr[-2000:]
     assert not (tmp_path / "other" / "mutants.json").exists()
 
