@@ -1401,6 +1401,35 @@ def _unused_basis_fields(original: Library, mutant: Library) -> bool:
             and _ellipse_finishes(original) == _ellipse_finishes(mutant))
 
 
+def _ellipse_target_format_unread(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: solve reads a basis row's format only as
+    basis[i].format in its loop over i < last = size - 1, and the ellipse finish passes its
+    six rows with size 6u, so the target's (the sixth row's) format is never read; and three
+    turns' finishes agree."""
+    num = _source(mutant, "cal_num")
+    solve = _function_text(mutant, "cal_num", "{p}_cal_num_solve")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_ellipse_finish")
+    loop = solve[solve.find("for (i = 0u; i < last; i++) {"):]
+    return (num.count(".format") == solve.count(".format") == loop.count("basis[i].format") == 1
+            and "const uint32_t last = size - 1u;" in solve
+            and ", basis, 6u, conic, &pivot, &expo_last);" in finish
+            and _ellipse_finishes(original) == _ellipse_finishes(mutant))
+
+
+def _ellipse_solve_outputs_unread(original: Library, mutant: Library) -> bool:
+    """Symbolic, on the mutant's texts: the ellipse finish names pivot and expo_last only in
+    their declarations and as solve's &pivot, &expo_last, and solve stores 0 through both
+    before anything else reads or writes them; and three turns' finishes agree."""
+    solve = _function_text(mutant, "cal_num", "{p}_cal_num_solve")
+    finish = _function_text(mutant, "cal_fit", "{p}_cal_ellipse_finish")
+    body = solve[solve.find("{"):]
+    return (finish.count("pivot") == finish.count("expo_last") == 2
+            and ", conic, &pivot, &expo_last);" in finish
+            and body.find("*pivot") == body.find("*pivot = 0;") >= 0
+            and body.find("*expo_last") == body.find("*expo_last = 0;") >= 0
+            and _ellipse_finishes(original) == _ellipse_finishes(mutant))
+
+
 # --- <prefix>_cal_num.c -------------------------------------------------------------------
 
 def _one_form(stem: str, function: str, changes: tuple[tuple[str, str], ...]):
@@ -2459,6 +2488,21 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (the numeric helpers' text: the one reader of exponents and signs, its loops and its sign "
         "test; every basis row has one term) and the finishes of three level turns, outputs compared",
         _unused_basis_fields),
+    Equivalent(
+        "cal_fit", "{p}_cal_ellipse_finish",
+        ("{ 1u, { { 2u, 0u, 0u }, { 0u, 0u, 0u }, { 0u, 0u, 0u } }, { 1, 0, 0 }, [0u -> 1u] }",),
+        "the target's format: the last basis function is the target (its coefficient fixed to 1), and solve "
+        "reads the formats of the solved coefficients only (basis[i].format for i < size - 1)",
+        "symbolic (solve's text: its one read of a format, in the loop over i < last = size - 1; the finish's "
+        "call with its six rows and size 6u) and the finishes of three level turns, outputs compared",
+        _ellipse_target_format_unread),
+    Equivalent(
+        "cal_fit", "{p}_cal_ellipse_finish", ("int64_t pivot = [0 -> 1];", "int32_t expo_last = [0 -> 1];"),
+        "solve's last pivot and exponent are not used by the 2-D fit, and solve stores 0 through both pointers "
+        "first: the initial value is overwritten before any read",
+        "symbolic (the finish names them only in their declarations and solve's call; solve's first use of "
+        "*pivot and *expo_last is a store of 0) and the finishes of three level turns, outputs compared",
+        _ellipse_solve_outputs_unread),
     Equivalent(
         "cal_fit", "{p}_cal_fit_map", ("uint8_t ok = [1u -> 2u];",), "ok is a local flag: every use of it "
         "compares it with 0u or clears it, here or through the pointer md and add get",
