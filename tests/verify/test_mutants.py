@@ -172,7 +172,8 @@ def test_subsets_by_mark_or_by_name():
 # they are left out of it, and tests/verify/test_table_mutants.py runs two of them.
 CI_FILES = ("lc_limit.c", "lc_mean.c", "lc_median.c", "lc_median_average.c", "lc_median_average_block.c",
             "lc_moving_average.c", "lc_setreset.c", "lc_iir.c", "lc_cal.c", "lc_compass.c", "lc_heading.c",
-            "lc_atan2.c", "lc_fir.c", "lc_disturbance.c", "lc_frame.c", "lc_cal3d_online.c")
+            "lc_atan2.c", "lc_fir.c", "lc_disturbance.c", "lc_frame.c", "lc_cal3d_online.c", "lc_wmm_table.c",
+            "lc_cal_fit.c")
 TOTAL = 10
 SEED = 19
 
