@@ -2531,10 +2531,6 @@ LISTED: tuple[Equivalent, ...] = (
         "symbolic (one entry changed, at row 0 or column >= row; the one read inside the two loops)",
         _num_binomial_entry_never_read),
     _num_one_form(
-        "{p}_cal_num_recentre", "each row of the initialiser is braced: a row one longer holds the same five values "
-        "and a zero, and the reads binomial[e][i] (e, i <= 4) see the same values",
-        (("static const {P}_ROM uint8_t binomial[5][[5 -> 6]] = {", "binomial[5][5] = {", "binomial[5][6] = {"),)),
-    _num_one_form(
         "{p}_cal_num_recentre", "the 2-variable table is read only when nvar = 2, where m < sums = 15: m % 16 = m",
         (("exponent[k] = (uint32_t)exponent2[m % [15u -> 16u]][k];", "exponent2[m % 15u]", "exponent2[m % 16u]"),)),
     _num_one_form(

@@ -9,7 +9,7 @@ parsed beyond what an operator needs. The operators (issue 19):
     relational  < -> <=, <= -> <, > -> >=, >= -> >
     equality    == <-> !=
     logical     && <-> ||
-    constant    an integer literal +1 and -1 (not below 0); array sizes in declarations
+    constant    an integer literal +1 and -1 (not below 0); array sizes in declarations (every dimension)
                 are left alone (a larger array changes no behaviour, a smaller one does
                 not compile). `shift` when the literal is a shift amount (the right
                 operand of << / >>, or the last argument of a *shift* call)
@@ -191,6 +191,7 @@ class _Walker:
         stack: list[int] = []
         previous = ";"
         declarator_depth = []
+        declarator_ends: set[int] = set()       # the `]` of each declared array size
         for i, t in enumerate(self.tokens):
             if t.text in "([{" and t.kind == "punct":
                 stack.append(i)
@@ -211,9 +212,12 @@ class _Walker:
                 braces -= 1
                 if braces == 0:
                     current = ""
-            elif t.kind == "punct" and t.text == "[" and i >= 2 and self.tokens[i - 1].kind == "ident" \
-                    and self.tokens[i - 2].kind == "ident" and self.tokens[i - 2].text not in ("return",):
+            elif t.kind == "punct" and t.text == "[" and i >= 2 and (
+                    (self.tokens[i - 1].kind == "ident" and self.tokens[i - 2].kind == "ident"
+                     and self.tokens[i - 2].text not in ("return",))
+                    or (i - 1) in declarator_ends):     # a further dimension: `name[13][3]`
                 declarator_depth.append(self.close.get(i, i))
+                declarator_ends.add(self.close.get(i, i))
             self.function[i] = current if braces > 0 or t.kind == "punct" and t.text == "}" else ""
             self.statement_start[i] = braces > 0 and parens == 0 and previous in (";", "{", "}")
             self.in_declarator[i] = any(i < end for end in declarator_depth)

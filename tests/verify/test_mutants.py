@@ -81,6 +81,11 @@ def test_what_is_not_mutated():
     assert not lines & {1, 3, 5, 6, 7}                                               # #include, #if, comments
     assert not any("[- -> +](int32_t)v[0]" in c for c in found)                     # unary minus
     assert not any("k[[4" in c or "v[[4" in c for c in found)                        # declared sizes
+    grid = "static const int8_t g[2][3] = { { 1, 2, 3 }, { 4, 5, 6 } };\nint8_t f(void) { return g[1][2]; }\n"
+    described = [(m.line, m.describe(grid)) for m in find_mutants("g.c", grid, ("constant",))]
+    assert not any(c.startswith("static const int8_t g[[") or "g[2][[" in c for _, c in described)  # every dimension
+    assert len([c for line, c in described if line == 1]) == 12                     # the six entries +-1
+    assert len([c for line, c in described if line == 2]) == 4                      # the indices +-1
     assert not any(c.startswith("[int32_t acc") or c.startswith("[uint32_t i") for c in found)  # declarations
     assert not any("[0 -> -1]" in c for c in found)                                  # no negative literal
 
