@@ -248,10 +248,7 @@ def main(argv=None) -> int:
     except SpecError as error:
         print(f"error: {error}", file=sys.stderr)
         return 1
-    except OutputError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 1
-    except ResumeError as error:
+    except (OutputError, ResumeError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 1
     except (FileNotFoundError, IsADirectoryError, PermissionError) as error:

@@ -241,7 +241,7 @@ class MutationRun:
         found = []
         for name in sorted(self.owners):
             if not wanted or name in wanted:
-                text = (self.original / "src" / name).read_text()
+                text = self.source(name)
                 of_file = find_mutants(name, text, operators)
                 if not self.args.table_entries:
                     file_tables = tables(text)
@@ -368,7 +368,7 @@ class MutationRun:
     def table_fast_path(self, chosen: list[Mutant]) -> dict[str, Verdict]:
         """The kills of the table fast path (verify/table_mutants.py), each kernel's table
         mutants in batches of TABLE_BATCH, `jobs` forked children at a time."""
-        file_tables = {name: tables((self.original / "src" / name).read_text()) for name in {m.file for m in chosen}}
+        file_tables = {name: tables(self.source(name)) for name in {m.file for m in chosen}}
         found = [t for t in (table_mutant(m, file_tables[m.file]) for m in chosen) if t is not None]
         self.table_of = {t.mutant.id: f"{t.mutant.file}:{t.table.name}" for t in found}
         by_kernel: dict[str, list[TableMutant]] = {}
